@@ -1,0 +1,95 @@
+cmake_minimum_required(VERSION 3.16)
+project(prospec LANGUAGES C CXX)
+
+# Layers (see docs/architecture.md):
+#   prospec_sim   MuJoCo tasks + OSMesa renderer, no ROS, no torch
+#   prospec_core  learning on libtorch, no ROS
+#   prospec_ros   thin ROS adapters and the two nodes (only when catkin is found)
+# Without catkin (a GPU box with its own libtorch) core, sim, the trainer and benchmarks build alone.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(PROSPEC_WITH_ROS "Build the ROS nodes when catkin is available" ON)
+option(PROSPEC_TSAN "Build with ThreadSanitizer" OFF)
+
+set(PROSPEC_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(PROSPEC_TSAN)
+  add_compile_options(-fsanitize=thread -g -O1)
+  add_link_options(-fsanitize=thread)
+endif()
+
+find_package(mujoco REQUIRED)
+find_package(Torch REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+
+set(PROSPEC_HAVE_ROS OFF)
+if(PROSPEC_WITH_ROS)
+  find_package(catkin QUIET COMPONENTS
+    roscpp std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
+    tf2 tf2_ros message_generation rostest)
+  if(catkin_FOUND)
+    set(PROSPEC_HAVE_ROS ON)
+  endif()
+endif()
+
+if(PROSPEC_HAVE_ROS)
+  add_message_files(FILES Observation.msg Action.msg TrainingStats.msg)
+  add_service_files(FILES ResetEpisode.srv DescribeTask.srv SaveCheckpoint.srv
+    LoadCheckpoint.srv SetPlannerParams.srv GetPlannerParams.srv)
+  generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES prospec_sim prospec_core
+    CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
+      tf2 tf2_ros message_runtime)
+  set(PROSPEC_BIN_DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  set(PROSPEC_LIB_DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  set(PROSPEC_SHARE_DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+else()
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  set(PROSPEC_BIN_DESTINATION bin)
+  set(PROSPEC_LIB_DESTINATION lib)
+  set(PROSPEC_SHARE_DESTINATION share/prospec)
+endif()
+
+# Where tests and tools find models/ and config/ in the source tree.
+add_compile_definitions(PROSPEC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# prospec_add_gtest(<name> SOURCES ... LIBS ...): a gtest under catkin or plain CTest.
+function(prospec_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(PROSPEC_HAVE_ROS)
+    catkin_add_gtest(${name} ${ARG_SOURCES})
+    if(TARGET ${name})
+      target_link_libraries(${name} gtest_main)
+    endif()
+  else()
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} GTest::gtest_main)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+  if(TARGET ${name})
+    target_link_libraries(${name} ${ARG_LIBS} Threads::Threads)
+    target_compile_options(${name} PRIVATE ${PROSPEC_WARNINGS})
+  endif()
+endfunction()
+
+include(cmake/sim.cmake)
+include(cmake/core.cmake)
+if(PROSPEC_HAVE_ROS)
+  include(cmake/ros.cmake)
+endif()
+
+install(DIRECTORY include/prospec/ DESTINATION include/prospec)
+install(DIRECTORY launch config models rviz DESTINATION ${PROSPEC_SHARE_DESTINATION})

@@ -1,0 +1,1 @@
+# core component: see docs/architecture.md

@@ -1,0 +1,1 @@
+# ros component: see docs/architecture.md

@@ -1,0 +1,1 @@
+# sim component: see docs/architecture.md

@@ -1,0 +1,18 @@
+# Learner and planner statistics, one message per report interval.
+std_msgs/Header header
+uint64 env_steps
+uint64 agent_steps
+uint64 updates
+uint32 episode
+float32 episode_return      # return of the last finished episode
+float32 eval_return         # mean return of the last evaluation (NaN before the first)
+float32 critic_loss
+float32 actor_loss
+float32 alpha_loss
+float32 prediction_loss
+float32 cycle_loss
+float32 temperature
+float32 updates_per_second
+float32 agent_steps_per_second
+float32 planner_latency_ms
+float32[] candidate_cq      # CQ of each planner candidate at the last action

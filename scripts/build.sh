@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs what is missing (scripts/setup.sh), then builds the package with colcon into
+# build/ and install/ at the repository root. Extra arguments go to CMake.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+. "$here/env.sh"
+bash "$here/setup.sh"
+cd "$PROSPEC_ROOT"
+jobs="${PROSPEC_JOBS:-$(nproc)}"
+colcon build --base-paths . --event-handlers console_cohesion+ \
+  --parallel-workers 1 \
+  --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 "$@" \
+  -- -j"$jobs"

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The whole test suite from nothing: set-up, build, then every gtest and rostest through CTest.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+. "$here/env.sh"
+bash "$here/build.sh"
+prospec_source_install
+cd "$PROSPEC_ROOT/build/prospec"
+# Test binaries are built by the tests target of catkin; build them with both cores.
+cmake --build . --target tests -- -j"${PROSPEC_JOBS:-$(nproc)}"
+ctest --output-on-failure --timeout 900 "$@"
