@@ -1,1 +1,0 @@
-# ros component: see docs/architecture.md

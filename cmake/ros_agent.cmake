@@ -1,0 +1,1 @@
+# ros_agent component: see docs/architecture.md

@@ -1,0 +1,1 @@
+# ros_sim component: see docs/architecture.md
