@@ -1,0 +1,115 @@
+// A DeepMind-Control-style task (walker stand/walk/run, cartpole swingup) on MuJoCo, with
+// optional OSMesa pixel rendering. No ROS, no torch: the ROS node and the headless trainer both
+// drive this class.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace prospec::sim {
+
+struct EnvironmentOptions {
+  std::string task = "walker_walk";  // walker_stand | walker_walk | walker_run | cartpole_swingup
+  int action_repeat = 0;             // 0 = the task's benchmark default (walker 2, cartpole 8)
+  bool render = true;                // false: state only (no GL context at all)
+  int image_width = 84, image_height = 84;
+  int camera = 0;
+  uint64_t seed = 0;
+  // Directory holding walker.xml / cartpole.xml. Empty: $PROSPEC_MODEL_DIR if set, else the
+  // source tree's models/ (PROSPEC_SOURCE_DIR, known at compile time).
+  std::string model_dir;
+};
+
+struct EnvironmentSpec {
+  std::string task;
+  int state_dim = 0, action_dim = 0;
+  std::vector<double> action_low, action_high;
+  int image_width = 0, image_height = 0;  // 0 when !render
+  int action_repeat = 1;
+  double control_timestep = 0;  // sim seconds per agent step
+  int episode_length = 0;       // agent steps per episode (1000 env steps / repeat)
+  std::vector<std::string> body_names;  // names for TimeStep::body_positions
+};
+
+struct TimeStep {
+  std::vector<float> state;     // proprioceptive, DMC layout
+  std::vector<uint8_t> image;   // H*W*3 rgb8, row-major, top row first; empty if !render
+  double reward = 0, discount = 1;  // reward summed over the action repeat
+  bool first = false, last = false, terminal = false;  // time limit: last && !terminal
+  bool unstable = false;        // episode ended because MuJoCo went unstable
+  int episode = 0, step = 0;    // step = agent step within the episode
+  double sim_time = 0;          // monotonic across resets
+  std::vector<std::array<double, 3>> body_positions;  // world xyz of each body in spec.body_names
+};
+
+// Pose of one MuJoCo body in the world frame (for tf).
+struct BodyPose {
+  std::string name;
+  std::array<double, 3> position{};
+  std::array<double, 4> quaternion{1, 0, 0, 0};  // w x y z (MuJoCo order)
+};
+
+// One MuJoCo joint with a single degree of freedom (hinge or slide), for joint_states.
+struct JointReading {
+  std::string name;
+  double position = 0, velocity = 0;
+};
+
+class Environment {
+ public:
+  // Throws std::invalid_argument on an unknown task, bad sizes or a missing/invalid model file,
+  // std::runtime_error when the OSMesa context cannot be created.
+  explicit Environment(const EnvironmentOptions& options);
+  ~Environment();
+  Environment(const Environment&) = delete;
+  Environment& operator=(const Environment&) = delete;
+
+  const EnvironmentSpec& spec() const;
+
+  // Starts a new episode. With a seed, the random stream restarts from it (std::mt19937_64);
+  // without, it continues. Sim time keeps running (it never goes back).
+  TimeStep reset(std::optional<uint64_t> seed = std::nullopt);
+
+  // Throws std::invalid_argument (and changes nothing) on wrong length or non-finite values;
+  // values outside the bounds are clipped. After `last`, step() throws std::logic_error until
+  // reset(). Before the first reset() it also throws std::logic_error.
+  TimeStep step(const std::vector<double>& action);
+
+  // Episodes ended because MuJoCo went unstable, over the life of this object.
+  uint64_t instability_count() const;
+
+  // True when the last step() clipped at least one action value into the bounds.
+  bool last_action_clipped() const;
+
+  // World poses of every body except the world body, and every 1-dof joint, of the current state.
+  std::vector<BodyPose> body_poses() const;
+  std::vector<JointReading> joint_readings() const;
+
+  // Physics state for tests: qpos then qvel. set_physics_state() runs mj_forward and throws
+  // std::invalid_argument on a wrong length.
+  std::vector<double> physics_state() const;
+  void set_physics_state(const std::vector<double>& qpos_qvel);
+
+  // Reward and observation of the current physics state (as the last step would report them).
+  double current_reward() const;
+  std::vector<float> current_observation() const;
+
+  // Renders the current state (throws std::logic_error when !render).
+  std::vector<uint8_t> render();
+
+  // Absolute path of the MJCF file this environment loaded.
+  const std::string& model_path() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The MJCF directory used when EnvironmentOptions::model_dir is empty.
+std::string default_model_dir();
+
+}  // namespace prospec::sim
