@@ -7,7 +7,6 @@ here="$(cd "$(dirname "$0")" && pwd)"
 bash "$here/setup.sh"
 cd "$PROSPEC_ROOT"
 jobs="${PROSPEC_JOBS:-$(nproc)}"
-colcon build --base-paths . --event-handlers console_cohesion+ \
-  --parallel-workers 1 \
-  --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 "$@" \
-  -- -j"$jobs"
+export MAKEFLAGS="-j$jobs"
+colcon build --base-paths . --event-handlers console_direct+ \
+  --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 "$@"

@@ -8,4 +8,4 @@ prospec_source_install
 cd "$PROSPEC_ROOT/build/prospec"
 # Test binaries are built by the tests target of catkin; build them with both cores.
 cmake --build . --target tests -- -j"${PROSPEC_JOBS:-$(nproc)}"
-ctest --output-on-failure --timeout 900 "$@"
+ctest --output-on-failure --no-tests=error --timeout 900 "$@"

@@ -1,0 +1,37 @@
+// What makes a MuJoCo model a task: episode initialisation, reward, observation and timing.
+// One Task per DMC domain (WalkerTask, CartpoleTask); Environment owns the physics.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace prospec::sim {
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual std::string name() const = 0;           // e.g. walker_walk
+  virtual std::string model_file() const = 0;     // file name inside the model directory
+  virtual int default_action_repeat() const = 0;  // the pixel benchmarks' action repeat
+  virtual int physics_steps_per_env_step() const = 0;
+  virtual int env_steps_per_episode() const { return 1000; }
+  // Bodies whose world positions go into TimeStep::body_positions.
+  virtual std::vector<std::string> probe_bodies() const = 0;
+  // Called after mj_resetData; the Environment calls mj_forward afterwards.
+  virtual void initialize_episode(const mjModel* model, mjData* data,
+                                  std::mt19937_64& rng) const = 0;
+  // Both read a state on which mj_forward has run.
+  virtual double reward(const mjModel* model, const mjData* data) const = 0;
+  virtual std::vector<float> observation(const mjModel* model, const mjData* data) const = 0;
+  // Throws std::invalid_argument when the model is not the one this task expects.
+  virtual void check_model(const mjModel* model) const = 0;
+};
+
+// Throws std::invalid_argument naming the known tasks when `name` is not one of them.
+std::unique_ptr<Task> make_task(const std::string& name);
+
+}  // namespace prospec::sim
