@@ -1,0 +1,90 @@
+// The SAC networks of the CURL pixel pipeline (the paper's C.1 and SPR-dagger base): a shared
+// encoder, a tanh-Gaussian actor and a twin-Q critic, plus parameter copy / EMA helpers.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <utility>
+
+#include "prospec/core/config.h"
+
+namespace prospec::core {
+
+// What the encoder sees: a stack of rgb frames after cropping, or a proprioceptive vector.
+struct ObservationShape {
+  bool pixels = true;
+  int64_t channels = 9;  // 3 * frame_stack
+  int64_t height = 84, width = 84;
+  int64_t state_dim = 0;  // only for !pixels
+};
+
+struct PolicySample {
+  torch::Tensor action;    // [B, A], tanh-squashed into (-1, 1)
+  torch::Tensor log_prob;  // [B, 1], including the tanh change-of-variables correction
+  torch::Tensor mean;      // [B, A], tanh(mean of the Gaussian)
+};
+
+// Pixels: x/255 -> conv 3x3 s2 -> (num_conv_layers-1) x conv 3x3 s1, ReLU each -> fc -> LayerNorm
+// -> tanh. State: MLP -> fc -> LayerNorm -> tanh, so the latent means the same kind of thing.
+class EncoderImpl : public torch::nn::Module {
+ public:
+  EncoderImpl(const NetworkConfig& config, const ObservationShape& shape);
+  // pixels: [B, C, H, W] uint8 or float in 0..255; state: [B, S] float. Returns [B, latent_dim].
+  torch::Tensor forward(const torch::Tensor& obs);
+  int64_t latent_dim() const { return latent_dim_; }
+  const ObservationShape& shape() const { return shape_; }
+
+ private:
+  torch::Tensor trunk(const torch::Tensor& obs);
+  ObservationShape shape_;
+  int64_t latent_dim_;
+  torch::nn::Sequential body_{nullptr};  // convs (pixels) or hidden MLP layers (state)
+  torch::nn::Linear fc_{nullptr};
+  torch::nn::LayerNorm norm_{nullptr};
+};
+TORCH_MODULE(Encoder);
+
+// latent -> hidden -> hidden -> (mean, log_std); log_std = min + (max-min) * (tanh + 1) / 2.
+class ActorImpl : public torch::nn::Module {
+ public:
+  ActorImpl(int64_t latent_dim, int64_t action_dim, const NetworkConfig& config);
+  // Pre-squash mean [B, A] and log_std [B, A] in [log_std_min, log_std_max].
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& z);
+  // Reparameterised sample; the Gaussian noise is drawn on the CPU from `gen` (a CPU generator)
+  // and moved to z's device, so the same seed gives the same actions on every device.
+  PolicySample sample(const torch::Tensor& z, c10::optional<at::Generator> gen = c10::nullopt);
+  torch::Tensor mean_action(const torch::Tensor& z);  // tanh(mean), the deterministic policy
+  int64_t action_dim() const { return action_dim_; }
+
+ private:
+  int64_t action_dim_;
+  double log_std_min_, log_std_max_;
+  torch::nn::Sequential trunk_{nullptr};
+};
+TORCH_MODULE(Actor);
+
+// Twin Q: each (latent ++ action) -> hidden -> hidden -> 1.
+class CriticImpl : public torch::nn::Module {
+ public:
+  CriticImpl(int64_t latent_dim, int64_t action_dim, const NetworkConfig& config);
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& z, const torch::Tensor& a);
+  torch::Tensor min_q(const torch::Tensor& z, const torch::Tensor& a);
+
+ private:
+  torch::nn::Sequential q1_{nullptr}, q2_{nullptr};
+};
+TORCH_MODULE(Critic);
+
+// Orthogonal init for linear layers (bias 0), delta-orthogonal for convs (orthogonal centre tap,
+// zero elsewhere, ReLU gain): the CURL/SAC-AE initialisation. Applied by the constructors.
+void init_weights(torch::nn::Module& module);
+
+// Copies parameters and buffers (no grad, same names and shapes). Throws std::invalid_argument
+// naming the first mismatch; `to` is untouched on a mismatch.
+void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to);
+
+// target <- tau * online + (1 - tau) * target, parameters and buffers, in place, no grad.
+void soft_update(const torch::nn::Module& online, torch::nn::Module& target, double tau);
+
+}  // namespace prospec::core
