@@ -1,0 +1,32 @@
+#pragma once
+// The latent dynamics model h(z, a) of ProSpec (eq. 2): predicts the next latent state from
+// the current one and an action. FlowDynamics (the paper's FDM) is invertible; MlpDynamics
+// (the ProSpec-MLP ablation) is not.
+
+#include <torch/torch.h>
+
+#include <stdexcept>
+#include <utility>
+
+namespace prospec::core {
+
+class LatentDynamics : public torch::nn::Module {
+ public:
+  ~LatentDynamics() override = default;
+
+  // z [B, D], a [B, A] -> z_next [B, D].
+  virtual torch::Tensor forward(const torch::Tensor& z, const torch::Tensor& a) = 0;
+
+  virtual bool invertible() const = 0;
+
+  // h^{-1} (eq. 7): z_next [B, D] -> (z [B, D], a [B, A]).
+  // Throws std::logic_error when the model is not invertible.
+  virtual std::pair<torch::Tensor, torch::Tensor> inverse(const torch::Tensor& z_next) {
+    throw std::logic_error("LatentDynamics::inverse: this dynamics model is not invertible");
+  }
+
+  virtual int64_t latent_dim() const = 0;
+  virtual int64_t action_dim() const = 0;
+};
+
+}  // namespace prospec::core

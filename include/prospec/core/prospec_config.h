@@ -1,0 +1,69 @@
+#pragma once
+// Configuration of the ProSpec components (flow dynamics, prospective planner, consistency
+// losses). No torch here: ROS code and the config tooling include it.
+//
+// Defaults are the paper's Table 14; every value the paper leaves open is a named field, and
+// docs/algorithm.md says which choice it is and why.
+
+#include <cstdint>
+#include <string>
+
+namespace YAML {
+class Node;
+class Emitter;
+}  // namespace YAML
+
+namespace prospec::core {
+
+struct ProSpecConfig {
+  // --- Prospective planner (Algorithm 1, eq. 32) ---
+  bool planner_enabled = true;  // false = ProSpec-NP ablation
+  int planner_candidates = 3;   // k (Table 14)
+  int planner_horizon = 6;      // t (Table 14): imagined steps after the first action
+  // How the policy picks the actions of imagined steps j >= 1: "sample" (Algorithm 1:
+  // a ~ pi(z_hat)) or "mean" (the tanh-squashed mean, as the authors' release does).
+  std::string planner_rollout_policy = "sample";
+
+  // --- Latent dynamics h (eqs. 2-3, 19-22) ---
+  std::string dynamics = "flow";  // "flow" (FDM) | "mlp" (ProSpec-MLP ablation, C.1)
+  int dynamics_hidden = 256;      // hidden units of each coupling net / of the MLP dynamics
+  // Log-scales of the coupling are soft-clamped: sc = b * tanh(raw / b), so exp(sc) lies in
+  // [e^-b, e^b]; keeps long forward/backward chains finite (RealNVP's usual tanh bound).
+  double flow_scale_bound = 2.0;
+
+  // --- Prediction loss (eq. 4, SPR-style) ---
+  bool prediction_loss = true;
+  int prediction_steps = 5;             // U: imagined steps compared with real future observations
+  double lambda_pred = 1.0;             // Table 14
+  int projection_hidden = 512;          // g and q: two FC layers with 512 hidden units (C.1)
+  int projection_dim = 512;             // output size of g, q and g_m
+  double projection_target_tau = 0.05;  // EMA rate of g_m (Table 14 "target network EMA")
+
+  // --- Cycle-consistency loss (eqs. 7-10, Algorithm 2) ---
+  bool cycle_loss = true;         // false = ProSpec-NC ablation
+  double lambda_c = 1.0;          // Table 14
+  int cycle_batch = 128;          // start latents per update (Table 14)
+  int virtual_trajectories = 10;  // M (Table 14)
+  int cycle_horizon = 6;          // t of Algorithm 2 (forward steps, then as many back)
+  // lambda_c(i) = lambda_c * exp(-5 (1 - min(i / cycle_rampup_end, 1))^2) (Laine & Aila);
+  // 0 disables the ramp-up.
+  int64_t cycle_rampup_end = 50000;
+  double cycle_action_weight = 1.0;  // weight of the recovered-action term of d in eq. 10
+};
+
+// Reads the keys of `node` (a map, may be null/empty). Missing keys keep their defaults.
+// Throws std::invalid_argument naming the key on a wrong type, an out-of-range value or an
+// unknown key. The result is validated.
+ProSpecConfig parse_prospec_config(const YAML::Node& node);
+
+// Writes `config` as a YAML map (all keys) that parse_prospec_config reads back identically.
+void emit_prospec_config(const ProSpecConfig& config, YAML::Emitter& out);
+
+// Checks ranges and combinations; throws std::invalid_argument naming the offending key.
+void validate(const ProSpecConfig& config);
+
+// Upper limits validate() enforces (sane sizes for 50-d latents and one CPU core per action).
+inline constexpr int kMaxPlannerCandidates = 256;
+inline constexpr int kMaxPlannerHorizon = 64;
+
+}  // namespace prospec::core
