@@ -1,1 +1,24 @@
-# sim component: see docs/architecture.md
+# sim component: MuJoCo tasks + OSMesa renderer (no ROS, no torch). See docs/development.md.
+add_library(prospec_sim
+  src/sim/tolerance.cpp
+  src/sim/task.cpp
+  src/sim/walker_task.cpp
+  src/sim/cartpole_task.cpp
+  src/sim/offscreen_renderer.cpp
+  src/sim/environment.cpp)
+target_include_directories(prospec_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(prospec_sim SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
+# OSMesa only (no libGL / libEGL): MuJoCo 2.2 picks its GL entry points from what is loaded.
+target_link_libraries(prospec_sim PUBLIC mujoco::mujoco PRIVATE ${OSMESA_LIBRARY})
+target_compile_options(prospec_sim PRIVATE ${PROSPEC_WARNINGS})
+set_target_properties(prospec_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+install(TARGETS prospec_sim
+  ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
+  LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION})
+
+# Tests: each reads models/ from the source tree (PROSPEC_SOURCE_DIR).
+prospec_add_gtest(test_sim_tolerance SOURCES test/sim/test_tolerance.cpp LIBS prospec_sim)
+prospec_add_gtest(test_sim_rewards SOURCES test/sim/test_rewards.cpp LIBS prospec_sim)
+prospec_add_gtest(test_sim_models SOURCES test/sim/test_models.cpp LIBS prospec_sim)
+prospec_add_gtest(test_sim_environment SOURCES test/sim/test_environment.cpp LIBS prospec_sim)

@@ -30,20 +30,20 @@ struct EnvironmentSpec {
   std::vector<double> action_low, action_high;
   int image_width = 0, image_height = 0;  // 0 when !render
   int action_repeat = 1;
-  double control_timestep = 0;  // sim seconds per agent step
-  int episode_length = 0;       // agent steps per episode (1000 env steps / repeat)
+  double control_timestep = 0;          // sim seconds per agent step
+  int episode_length = 0;               // agent steps per episode (1000 env steps / repeat)
   std::vector<std::string> body_names;  // names for TimeStep::body_positions
 };
 
 struct TimeStep {
-  std::vector<float> state;     // proprioceptive, DMC layout
-  std::vector<uint8_t> image;   // H*W*3 rgb8, row-major, top row first; empty if !render
+  std::vector<float> state;         // proprioceptive, DMC layout
+  std::vector<uint8_t> image;       // H*W*3 rgb8, row-major, top row first; empty if !render
   double reward = 0, discount = 1;  // reward summed over the action repeat
   bool first = false, last = false, terminal = false;  // time limit: last && !terminal
-  bool unstable = false;        // episode ended because MuJoCo went unstable
-  int episode = 0, step = 0;    // step = agent step within the episode
-  double sim_time = 0;          // monotonic across resets
-  std::vector<std::array<double, 3>> body_positions;  // world xyz of each body in spec.body_names
+  bool unstable = false;                               // episode ended because MuJoCo went unstable
+  int episode = 0, step = 0;                           // step = agent step within the episode
+  double sim_time = 0;                                 // monotonic across resets
+  std::vector<std::array<double, 3>> body_positions;   // world xyz of each body in spec.body_names
 };
 
 // Pose of one MuJoCo body in the world frame (for tf).
