@@ -51,6 +51,7 @@ if(PROSPEC_HAVE_ROS)
     LIBRARIES prospec_sim prospec_core
     CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
       tf2 tf2_ros message_runtime)
+  include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
   set(PROSPEC_BIN_DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   set(PROSPEC_LIB_DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   set(PROSPEC_SHARE_DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -84,6 +85,15 @@ function(prospec_add_gtest name)
     target_compile_options(${name} PRIVATE ${PROSPEC_WARNINGS})
   endif()
 endfunction()
+
+# The package itself must stay clean for catkin: catkin_lint exits non-zero on any error.
+if(PROSPEC_HAVE_ROS)
+  find_program(CATKIN_LINT catkin_lint)
+  if(CATKIN_LINT)
+    add_test(NAME catkin_lint COMMAND ${CATKIN_LINT} -q --ignore missing_install_target,uninstalled_script
+      ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
+endif()
 
 include(cmake/sim.cmake)
 include(cmake/core.cmake)
