@@ -22,3 +22,19 @@ prospec_add_gtest(test_sim_tolerance SOURCES test/sim/test_tolerance.cpp LIBS pr
 prospec_add_gtest(test_sim_rewards SOURCES test/sim/test_rewards.cpp LIBS prospec_sim)
 prospec_add_gtest(test_sim_models SOURCES test/sim/test_models.cpp LIBS prospec_sim)
 prospec_add_gtest(test_sim_environment SOURCES test/sim/test_environment.cpp LIBS prospec_sim)
+
+# URDF forward kinematics (urdfdom, Eigen): a separate library so prospec_sim needs no urdfdom.
+find_package(urdfdom QUIET)
+if(urdfdom_FOUND)
+  add_library(prospec_sim_urdf src/sim/urdf_kinematics.cpp)
+  target_include_directories(prospec_sim_urdf PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  target_include_directories(prospec_sim_urdf SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(prospec_sim_urdf PRIVATE ${urdfdom_LIBRARIES} Eigen3::Eigen)
+  target_compile_options(prospec_sim_urdf PRIVATE ${PROSPEC_WARNINGS})
+  install(TARGETS prospec_sim_urdf
+    ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
+    LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION})
+  prospec_add_gtest(test_sim_urdf SOURCES test/sim/test_urdf.cpp
+    LIBS prospec_sim_urdf prospec_sim)
+endif()
