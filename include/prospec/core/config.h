@@ -76,7 +76,8 @@ struct ReplayConfig {
 
 // Sequences sampled with the SAC batch for an AuxiliaryObjective (the ProSpec losses).
 struct AuxiliaryConfig {
-  int sequence_length = 6;  // U future observations after o_0 (Table 14 t = 6)
+  // U future observations after o_0; 0 = prospec.prediction_steps (when a ProSpec loss is on).
+  int sequence_length = 0;
   double lr = 1e-4;         // Adam lr of the objective's own parameters (Table 14)
 };
 
@@ -110,6 +111,9 @@ struct Config {
   ProSpecConfig prospec;
 
   bool pixels() const { return env.observation == "pixels"; }
+  bool auxiliary_enabled() const { return prospec.prediction_loss || prospec.cycle_loss; }
+  // U of the sampled SequenceBatch (0 when no auxiliary objective runs).
+  int sequence_length() const;
 };
 
 // Parses YAML text (missing keys keep their defaults; unknown keys are an error). Throws

@@ -1,0 +1,92 @@
+// The whole agent: a Learner (training state + replay), an ActingModel (the consistent copy
+// that picks actions), the episode frame stack and the run's counters, with checkpoints of all
+// of it. Used by the headless trainer (one thread) and the ROS agent node (acting on the ROS
+// callback thread, learning on a background thread).
+//
+// Thread-safety rules:
+//  - act(), begin_episode(), observe(): the acting thread (serialised by an internal mutex).
+//  - update(): the learning thread; it may run concurrently with act()/observe().
+//  - sync(): either thread; copies learner weights into the acting copy atomically w.r.t. both.
+//  - save_checkpoint(): any time (it locks both sides). load_checkpoint(): only while no thread
+//    runs update() (the node pauses its learner first); it locks out act()/observe().
+// Reproducible mode: call sync() at fixed update counts (the trainer syncs after every update).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "prospec/core/acting_model.h"
+#include "prospec/core/checkpoint.h"
+#include "prospec/core/config.h"
+#include "prospec/core/replay_buffer.h"
+#include "prospec/core/sac_learner.h"
+
+namespace prospec::core {
+
+struct TrainingProgress {
+  int64_t agent_steps = 0;  // transitions observed
+  int64_t env_steps = 0;    // agent_steps * action repeat
+  int64_t episodes = 0;     // episodes finished
+};
+
+// One observation from the environment: the rendered frame (pixels), the state, extras.
+using AgentObservation = ReplayObservation;
+
+class Agent {
+ public:
+  Agent(const Config& config, const AgentSpec& spec);
+
+  // Starts an episode: resets the frame stack and records the first observation in the replay.
+  void begin_episode(const AgentObservation& obs);
+  // Training action: uniform random for the first sac.initial_random_steps agent steps, then
+  // the stochastic policy (or planner). Evaluation (deterministic): the mean (or planner).
+  ActResult act(bool deterministic);
+  // Records (a_t, r_{t+1}, discount, o_{t+1}, last) in the replay and advances the counters.
+  void observe(const std::vector<double>& action, double reward, double discount,
+               const AgentObservation& next, bool last);
+
+  // Evaluation episodes (never recorded): reset / push the frame stack only.
+  void begin_evaluation_episode(const AgentObservation& obs);
+  void observe_evaluation(const AgentObservation& next);
+
+  // True once initial_random_steps agent steps are in the replay.
+  bool ready_to_update() const;
+  // sac.updates_per_step learner updates (empty stats when not ready).
+  std::map<std::string, double> update();
+  void sync();
+
+  void save_checkpoint(const std::string& dir, bool with_replay) const;
+  // Loads into fresh objects, then swaps them in: on any error (CheckpointError) *this is
+  // untouched. Without replay.pt the replay starts empty.
+  void load_checkpoint(const std::string& dir);
+
+  TrainingProgress progress() const;
+  const Config& config() const { return config_; }
+  const AgentSpec& spec() const { return spec_; }
+  Learner& learner() { return *learner_; }
+  ActingModel& acting() { return *acting_; }
+
+ private:
+  torch::Tensor current_observation() const;
+  void remember(const AgentObservation& obs, bool first);
+
+  Config config_;
+  AgentSpec spec_;
+  std::unique_ptr<Learner> learner_;
+  std::unique_ptr<ActingModel> acting_;
+  std::unique_ptr<FrameStack> frames_;  // pixels
+  torch::Tensor state_;                 // state observations: the latest one
+  TrainingProgress progress_;
+  mutable std::mutex acting_mutex_;
+};
+
+// Reads only the config stored in a checkpoint (the trainer resumes from it).
+Config read_checkpoint_config(const std::string& dir);
+
+}  // namespace prospec::core

@@ -1,0 +1,97 @@
+// Experience replay that stores each agent-step frame once (uint8, CHW), never obs and next_obs
+// twice and never stacked: frame stacks and the sequences of the auxiliary losses are assembled
+// at sample time and never cross an episode boundary (at an episode start the first frame is
+// repeated, as DMC frame stacking does). Thread-safe: add*() and sample() may run on different
+// threads (one internal mutex).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+namespace prospec::core {
+
+struct ReplayLayout {
+  bool pixels = true;
+  int64_t frame_height = 100, frame_width = 100;  // rendered frames (before cropping)
+  int64_t state_dim = 0;   // only for !pixels
+  int64_t action_dim = 1;
+  int64_t extras_dim = 0;  // optional per-step float vector (e.g. body positions), 0 = none
+  int64_t frame_stack = 3;
+  int64_t capacity = 100000;
+};
+
+// One observation as the environment gives it.
+struct ReplayObservation {
+  std::vector<uint8_t> image;  // H*W*3 rgb8, row-major (pixels)
+  std::vector<float> state;    // (state)
+  std::vector<float> extras;   // extras_dim values, or empty when extras_dim == 0
+};
+
+// Raw (un-augmented) batch on the CPU. Pixels are uint8 [B, 3*stack, H, W]; state float [B, S].
+struct ReplayBatch {
+  torch::Tensor obs, next_obs;
+  torch::Tensor action;    // [B, A]
+  torch::Tensor reward;    // [B, 1]
+  torch::Tensor discount;  // [B, 1]: the environment's (1, or 0 after a terminal state)
+  torch::Tensor extras;    // [B, E] of obs, undefined when extras_dim == 0
+  // Filled when sequence_length U > 0: o_1..o_U, a_0..a_{U-1}, r_1..r_U, valid (float).
+  torch::Tensor future_obs, future_actions, future_rewards, future_valid;
+  torch::Tensor indices;   // [B] int64 global step index of o_0 (for tests and debugging)
+};
+
+class ReplayBuffer {
+ public:
+  explicit ReplayBuffer(const ReplayLayout& layout);
+
+  // Starts an episode with its first observation (an open episode is simply left unfinished).
+  void add_first(const ReplayObservation& obs);
+  // Records action a_t, reward r_{t+1}, discount (0 on a terminal state) and o_{t+1}. `last`
+  // closes the episode (a time-limit end keeps discount 1 and is bootstrapped).
+  // Throws std::logic_error without an open episode, std::invalid_argument on wrong sizes;
+  // nothing is changed then.
+  void add(const std::vector<float>& action, double reward, double discount,
+           const ReplayObservation& next, bool last);
+
+  // Uniform over stored transitions whose frame stack is still in the buffer. Throws
+  // std::logic_error when none is stored yet.
+  ReplayBatch sample(int64_t batch_size, int64_t sequence_length, at::Generator& gen) const;
+
+  int64_t num_transitions() const;  // transitions that sample() can draw from
+  int64_t num_steps() const;        // observations stored (<= capacity)
+  int64_t total_steps_added() const;
+  const ReplayLayout& layout() const { return layout_; }
+  // Storage bytes per stored step (frame + state + action + reward + discount + bookkeeping).
+  int64_t bytes_per_step() const;
+
+  void save(torch::serialize::OutputArchive& archive) const;
+  // Throws std::runtime_error on a layout mismatch; *this is untouched then.
+  void load(torch::serialize::InputArchive& archive);
+
+ private:
+  int64_t slot(int64_t global) const { return global % layout_.capacity; }
+  int64_t oldest() const;
+  bool sampleable(int64_t global) const;
+  void write_observation(int64_t global, const ReplayObservation& obs, int64_t step_in_episode);
+  void check_observation(const ReplayObservation& obs) const;
+  // Global indices of the frame stack of `global`, oldest first, never before its episode start.
+  void stack_indices(int64_t global, int64_t* out) const;
+  torch::Tensor gather_observations(const std::vector<int64_t>& globals) const;
+
+  ReplayLayout layout_;
+  torch::Tensor frames_;    // uint8 [capacity, 3, H, W] (pixels)
+  torch::Tensor states_;    // float [capacity, S] (state)
+  torch::Tensor actions_;   // float [capacity, A]: action taken at that step
+  torch::Tensor rewards_;   // float [capacity]: reward received after it
+  torch::Tensor discounts_; // float [capacity]
+  torch::Tensor extras_;    // float [capacity, E]
+  std::vector<int64_t> step_in_episode_;
+  std::vector<uint8_t> has_next_;
+  int64_t total_ = 0;       // steps ever written; the newest is total_ - 1
+  bool episode_open_ = false;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace prospec::core

@@ -1,0 +1,114 @@
+// The training side of SAC from pixels or state (CURL-style, the paper's SPR-dagger base): the
+// online and target networks, their optimizers, the temperature, the replay buffer, the
+// optional auxiliary objective (ProSpec losses, trained jointly with the critic, eq. 11) and the
+// latent dynamics it trains. One Learner is driven by one thread; weights_mutex() guards the
+// weights against an acting copy being synced from another thread.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "prospec/core/augmentation.h"
+#include "prospec/core/auxiliary_objective.h"
+#include "prospec/core/config.h"
+#include "prospec/core/networks.h"
+#include "prospec/core/replay_buffer.h"
+
+namespace prospec::core {
+
+class LatentDynamics;
+
+// What the agent needs to know about the task (from sim::EnvironmentSpec, without sim here).
+struct AgentSpec {
+  std::string task;
+  int64_t state_dim = 0;
+  int64_t action_dim = 1;
+  std::vector<double> action_low, action_high;  // [-1, 1] for all our tasks (tanh policy)
+  int64_t extras_dim = 0;                       // per-step float vector stored in the replay
+};
+
+// Resolves the device of `config` (throws std::runtime_error for cuda without a GPU).
+torch::Device resolve_device(const SystemConfig& config);
+// The encoder's input shape for `config` (stacked, cropped frames or the state vector).
+ObservationShape observation_shape(const Config& config, const AgentSpec& spec);
+ReplayLayout replay_layout(const Config& config, const AgentSpec& spec);
+// Throws std::invalid_argument naming the problem for bounds that are not [-1, 1].
+void check_spec(const AgentSpec& spec);
+
+class Learner {
+ public:
+  // Builds networks (targets start as copies), optimizers and the replay buffer; the generators
+  // are seeded from config.system.seed. With prospec losses on, the dynamics and the objective
+  // come from prospec_factory.h.
+  Learner(const Config& config, const AgentSpec& spec);
+  ~Learner();
+  Learner(const Learner&) = delete;
+  Learner& operator=(const Learner&) = delete;
+
+  // One gradient update from a replay batch: critic (+ auxiliary loss, jointly) every call; actor
+  // and temperature every sac.actor_update_freq updates; targets every sac.target_update_freq.
+  // Returns training statistics (losses, alpha, Q, entropy, aux stats). Holds weights_mutex()
+  // while it changes weights. Throws std::logic_error when the replay is empty.
+  std::map<std::string, double> update();
+
+  ReplayBuffer& replay() { return *replay_; }
+  const ReplayBuffer& replay() const { return *replay_; }
+  int64_t update_count() const { return update_count_; }
+  double alpha() const;
+  const Config& config() const { return config_; }
+  const AgentSpec& spec() const { return spec_; }
+  torch::Device device() const { return device_; }
+
+  // The online networks (what an acting copy syncs from) and the targets.
+  Encoder& encoder() { return encoder_; }
+  Actor& actor() { return actor_; }
+  Critic& critic() { return critic_; }
+  Encoder& target_encoder() { return target_encoder_; }
+  Critic& target_critic() { return target_critic_; }
+  std::shared_ptr<LatentDynamics> dynamics() const { return dynamics_; }  // null: no ProSpec
+  AuxiliaryObjective* auxiliary() { return auxiliary_.get(); }
+  std::mutex& weights_mutex() const { return weights_mutex_; }
+
+  // Every tensor of the training state except the replay (nets, targets, optimizers, log alpha,
+  // counter, generators, auxiliary objective). Reading checks shapes first: on any error it
+  // throws and leaves *this in an unspecified state, so load into a fresh Learner, then swap.
+  void save(torch::serialize::OutputArchive& archive) const;
+  void load(torch::serialize::InputArchive& archive);
+
+  // All learnable tensors in a fixed order (tests compare runs with it).
+  std::vector<torch::Tensor> state_tensors() const;
+
+ private:
+  struct Batch;
+  Batch sample_batch();
+  torch::Tensor encode(Encoder& encoder, const torch::Tensor& obs);
+  void update_critic(const Batch& batch, std::map<std::string, double>& stats);
+  void update_actor_and_alpha(const Batch& batch, std::map<std::string, double>& stats);
+  void update_targets();
+
+  Config config_;
+  AgentSpec spec_;
+  torch::Device device_;
+  Encoder encoder_{nullptr}, target_encoder_{nullptr};
+  Actor actor_{nullptr};
+  Critic critic_{nullptr}, target_critic_{nullptr};
+  torch::Tensor log_alpha_;
+  double target_entropy_;
+  std::unique_ptr<torch::optim::Adam> critic_optimizer_, actor_optimizer_, alpha_optimizer_,
+      auxiliary_optimizer_;
+  std::shared_ptr<LatentDynamics> dynamics_;
+  std::unique_ptr<AuxiliaryObjective> auxiliary_;
+  std::unique_ptr<ReplayBuffer> replay_;
+  std::unique_ptr<Augmenter> augmenter_;
+  at::Generator sample_generator_, augment_generator_, policy_generator_;
+  int64_t update_count_ = 0;
+  mutable std::mutex weights_mutex_;
+};
+
+}  // namespace prospec::core

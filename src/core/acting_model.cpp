@@ -1,0 +1,156 @@
+#include "prospec/core/acting_model.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "prospec/core/generators.h"
+#include "prospec/core/latent_dynamics.h"
+#ifndef PROSPEC_CORE_NO_FACTORY
+#include "prospec/core/prospec_factory.h"
+#endif
+
+namespace prospec::core {
+
+FrameStack::FrameStack(int64_t stack, int64_t height, int64_t width)
+    : stack_(stack), height_(height), width_(width) {
+  if (stack < 1 || height < 1 || width < 1) {
+    throw std::invalid_argument("FrameStack: stack, height and width must be >= 1");
+  }
+  frames_ = torch::zeros({stack, 3, height, width}, torch::kUInt8);
+}
+
+torch::Tensor FrameStack::frame_tensor(const std::vector<uint8_t>& hwc_rgb) const {
+  if (hwc_rgb.size() != static_cast<size_t>(3 * height_ * width_)) {
+    throw std::invalid_argument("FrameStack: frame has " + std::to_string(hwc_rgb.size()) +
+                                " bytes, expected " + std::to_string(3 * height_ * width_));
+  }
+  return torch::from_blob(const_cast<uint8_t*>(hwc_rgb.data()), {height_, width_, 3},
+                          torch::kUInt8)
+      .permute({2, 0, 1});
+}
+
+void FrameStack::reset(const std::vector<uint8_t>& hwc_rgb) {
+  auto frame = frame_tensor(hwc_rgb);
+  for (int64_t i = 0; i < stack_; ++i) frames_[i].copy_(frame);
+  started_ = true;
+}
+
+void FrameStack::push(const std::vector<uint8_t>& hwc_rgb) {
+  if (!started_) throw std::logic_error("FrameStack::push before reset()");
+  auto frame = frame_tensor(hwc_rgb);
+  if (stack_ > 1) frames_.narrow(0, 0, stack_ - 1).copy_(frames_.narrow(0, 1, stack_ - 1).clone());
+  frames_[stack_ - 1].copy_(frame);
+}
+
+torch::Tensor FrameStack::stacked() const {
+  return frames_.reshape({3 * stack_, height_, width_}).clone();
+}
+
+ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
+    : config_(config),
+      spec_(spec),
+      device_(resolve_device(config.system)),
+      acting_generator_(make_generator(config.system.seed, GeneratorRole::kActing)),
+      exploration_generator_(make_generator(config.system.seed, GeneratorRole::kExploration)) {
+  validate(config);
+  check_spec(spec);
+  const auto shape = observation_shape(config, spec);
+  encoder_ = Encoder(config.network, shape);
+  actor_ = Actor(config.network.latent_dim, spec.action_dim, config.network);
+  critic_ = Critic(config.network.latent_dim, spec.action_dim, config.network);
+  encoder_->to(device_);
+  actor_->to(device_);
+  critic_->to(device_);
+  encoder_->eval();
+  if (config.auxiliary_enabled() || config.prospec.planner_enabled) {
+#ifdef PROSPEC_CORE_NO_FACTORY
+    throw std::invalid_argument("ActingModel: the ProSpec components are not built in");
+#else
+    dynamics_ = make_latent_dynamics(config.prospec, config.network.latent_dim, spec.action_dim);
+    dynamics_->to(device_);
+    if (config.prospec.planner_enabled) {
+      planner_.emplace(make_prospective_planner(config.prospec, config.sac.discount));
+    }
+#endif
+  }
+  if (config.pixels()) {
+    AugmentationConfig centre_only;
+    centre_only.mode = "none";
+    centre_only.intensity = false;
+    view_ = std::make_unique<Augmenter>(centre_only, config.env.render_size, config.env.image_size);
+  }
+}
+
+void ActingModel::sync_from(const Learner& learner) {
+  std::lock_guard<std::mutex> lock(learner.weights_mutex());
+  auto& l = const_cast<Learner&>(learner);  // read-only use of the online modules
+  copy_parameters(*l.encoder(), *encoder_);
+  copy_parameters(*l.actor(), *actor_);
+  copy_parameters(*l.critic(), *critic_);
+  if (dynamics_ && learner.dynamics()) {
+    copy_parameters(static_cast<const torch::nn::Module&>(*learner.dynamics()), *dynamics_);
+  }
+}
+
+torch::Tensor ActingModel::encode(const torch::Tensor& obs) {
+  torch::NoGradGuard no_grad;
+  if (config_.pixels()) {
+    const int64_t c = 3 * config_.env.frame_stack, r = config_.env.render_size;
+    if (obs.dim() != 3 || obs.size(0) != c || obs.size(1) != r || obs.size(2) != r) {
+      std::ostringstream msg;
+      msg << "ActingModel: expected pixels [" << c << ", " << r << ", " << r << "], got "
+          << obs.sizes();
+      throw std::invalid_argument(msg.str());
+    }
+    return encoder_->forward(view_->centre(obs.unsqueeze(0).to(device_)));
+  }
+  if (obs.dim() != 1 || obs.size(0) != spec_.state_dim) {
+    std::ostringstream msg;
+    msg << "ActingModel: expected state [" << spec_.state_dim << "], got " << obs.sizes();
+    throw std::invalid_argument(msg.str());
+  }
+  return encoder_->forward(obs.unsqueeze(0).to(device_, torch::kFloat32));
+}
+
+ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic) {
+  torch::NoGradGuard no_grad;
+  auto z = encode(obs);
+  ActResult result;
+  torch::Tensor action;
+  if (planner_ && dynamics_) {
+    result.plan = planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic,
+                                 acting_generator_);
+    action = result.plan->action;
+  } else {
+    action = deterministic ? actor_->mean_action(z)[0]
+                           : actor_->sample(z, acting_generator_).action[0];
+  }
+  action = action.to(torch::kCPU, torch::kFloat64).contiguous();
+  result.action.assign(action.data_ptr<double>(), action.data_ptr<double>() + action.numel());
+  return result;
+}
+
+std::vector<double> ActingModel::random_action() {
+  auto u = torch::rand({spec_.action_dim}, exploration_generator_, torch::kFloat64);
+  std::vector<double> action(spec_.action_dim);
+  for (int64_t i = 0; i < spec_.action_dim; ++i) {
+    action[i] = spec_.action_low[i] + (spec_.action_high[i] - spec_.action_low[i]) *
+                                          u[i].item<double>();
+  }
+  return action;
+}
+
+void ActingModel::save(torch::serialize::OutputArchive& archive) const {
+  archive.write("generator_acting", generator_state(acting_generator_));
+  archive.write("generator_exploration", generator_state(exploration_generator_));
+}
+
+void ActingModel::load(torch::serialize::InputArchive& archive) {
+  torch::Tensor acting, exploration;
+  archive.read("generator_acting", acting);
+  archive.read("generator_exploration", exploration);
+  set_generator_state(acting_generator_, acting);
+  set_generator_state(exploration_generator_, exploration);
+}
+
+}  // namespace prospec::core

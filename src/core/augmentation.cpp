@@ -1,0 +1,79 @@
+#include "prospec/core/augmentation.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace prospec::core {
+
+Augmenter::Augmenter(const AugmentationConfig& config, int64_t render_size, int64_t image_size)
+    : config_(config), render_size_(render_size), image_size_(image_size) {
+  if (image_size < 1 || render_size < image_size) {
+    throw std::invalid_argument("Augmenter: need 1 <= image_size <= render_size");
+  }
+  if (config.mode == "shift" && render_size != image_size) {
+    throw std::invalid_argument("Augmenter: mode 'shift' needs render_size == image_size");
+  }
+  if (config.mode != "crop" && config.mode != "shift" && config.mode != "none") {
+    throw std::invalid_argument("Augmenter: unknown mode '" + config.mode + "'");
+  }
+}
+
+// out[n, c, i, j] = images[n, c, top[n] + i, left[n] + j], by two gathers (one kernel each,
+// whatever the batch size, instead of one copy per image).
+torch::Tensor Augmenter::crop(const torch::Tensor& images, const torch::Tensor& top,
+                              const torch::Tensor& left) const {
+  const int64_t n = images.size(0), c = images.size(1), w = images.size(3);
+  const auto dev = images.device();
+  auto span = torch::arange(image_size_, torch::TensorOptions().dtype(torch::kInt64).device(dev));
+  auto rows = (top.to(dev).view({n, 1, 1, 1}) + span.view({1, 1, image_size_, 1}))
+                  .expand({n, c, image_size_, w});
+  auto cut_rows = images.gather(2, rows);
+  auto cols = (left.to(dev).view({n, 1, 1, 1}) + span.view({1, 1, 1, image_size_}))
+                  .expand({n, c, image_size_, image_size_});
+  return cut_rows.gather(3, cols);
+}
+
+torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen) const {
+  if (frames.dim() != 4 && frames.dim() != 5) {
+    std::ostringstream msg;
+    msg << "Augmenter: expected [N,C,H,W] or [N,U,C,H,W], got " << frames.sizes();
+    throw std::invalid_argument(msg.str());
+  }
+  if (frames.size(-1) != render_size_ || frames.size(-2) != render_size_) {
+    throw std::invalid_argument("Augmenter: frames are not render_size x render_size");
+  }
+  auto shape = frames.sizes().vec();
+  auto images = frames.reshape({-1, shape[shape.size() - 3], render_size_, render_size_});
+  const int64_t n = images.size(0);
+  torch::Tensor out;
+  if (config_.mode == "none") {
+    out = centre(images);
+  } else {
+    auto source = images;  // crop uint8 frames before converting: 4x less memory traffic
+    if (config_.mode == "shift") {
+      source = torch::nn::functional::pad(
+          source.to(torch::kFloat32), torch::nn::functional::PadFuncOptions({config_.pad, config_.pad, config_.pad,
+                                                         config_.pad})
+                      .mode(torch::kReplicate));
+    }
+    const int64_t max_offset = source.size(2) - image_size_;  // inclusive upper bound
+    auto top = torch::randint(0, max_offset + 1, {n}, gen, torch::kInt64);
+    auto left = torch::randint(0, max_offset + 1, {n}, gen, torch::kInt64);
+    out = crop(source, top, left).to(torch::kFloat32);
+  }
+  if (config_.intensity) {
+    auto noise = torch::randn({n}, gen, torch::kFloat32).clamp(-2.0, 2.0);
+    out = out * (1.0 + config_.intensity_scale * noise.to(out.device())).view({n, 1, 1, 1});
+  }
+  shape[shape.size() - 1] = image_size_;
+  shape[shape.size() - 2] = image_size_;
+  return out.view(shape);
+}
+
+torch::Tensor Augmenter::centre(const torch::Tensor& frames) const {
+  const int64_t offset = (render_size_ - image_size_) / 2;
+  return frames.narrow(-2, offset, image_size_).narrow(-1, offset, image_size_)
+      .to(torch::kFloat32);
+}
+
+}  // namespace prospec::core

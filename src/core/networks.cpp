@@ -1,0 +1,205 @@
+#include "prospec/core/networks.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace prospec::core {
+namespace {
+
+torch::nn::Sequential mlp(int64_t in, int64_t hidden, int64_t out) {
+  return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
+                               torch::nn::Linear(hidden, hidden), torch::nn::ReLU(),
+                               torch::nn::Linear(hidden, out));
+}
+
+void check_rank(const torch::Tensor& t, int64_t rank, const char* what) {
+  if (t.dim() != rank) {
+    std::ostringstream msg;
+    msg << what << ": expected a rank-" << rank << " tensor, got " << t.sizes();
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+}  // namespace
+
+EncoderImpl::EncoderImpl(const NetworkConfig& config, const ObservationShape& shape)
+    : shape_(shape), latent_dim_(config.latent_dim) {
+  body_ = register_module("body", torch::nn::Sequential());
+  int64_t flat = 0;
+  if (shape.pixels) {
+    int64_t in = shape.channels;
+    for (int i = 0; i < config.num_conv_layers; ++i) {
+      // First conv stride 2, the rest stride 1 (84 -> 41 -> 39 -> 37 -> 35).
+      body_->push_back(torch::nn::Conv2d(
+          torch::nn::Conv2dOptions(in, config.num_filters, 3).stride(i == 0 ? 2 : 1)));
+      body_->push_back(torch::nn::ReLU());
+      in = config.num_filters;
+    }
+    torch::NoGradGuard no_grad;
+    flat = body_->forward(torch::zeros({1, shape.channels, shape.height, shape.width}))
+               .flatten(1)
+               .size(1);
+  } else {
+    int64_t in = shape.state_dim;
+    for (int i = 0; i < config.state_hidden_layers; ++i) {
+      body_->push_back(torch::nn::Linear(in, config.state_hidden_dim));
+      body_->push_back(torch::nn::ReLU());
+      in = config.state_hidden_dim;
+    }
+    flat = in;
+  }
+  fc_ = register_module("fc", torch::nn::Linear(flat, latent_dim_));
+  norm_ = register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({latent_dim_})));
+  init_weights(*this);
+}
+
+torch::Tensor EncoderImpl::trunk(const torch::Tensor& obs) {
+  if (shape_.pixels) {
+    check_rank(obs, 4, "Encoder pixels");
+    if (obs.size(1) != shape_.channels || obs.size(2) != shape_.height ||
+        obs.size(3) != shape_.width) {
+      std::ostringstream msg;
+      msg << "Encoder: expected [B, " << shape_.channels << ", " << shape_.height << ", "
+          << shape_.width << "], got " << obs.sizes();
+      throw std::invalid_argument(msg.str());
+    }
+    return body_->forward(obs.to(torch::kFloat32) / 255.0).flatten(1);
+  }
+  check_rank(obs, 2, "Encoder state");
+  if (obs.size(1) != shape_.state_dim) {
+    std::ostringstream msg;
+    msg << "Encoder: expected [B, " << shape_.state_dim << "], got " << obs.sizes();
+    throw std::invalid_argument(msg.str());
+  }
+  return body_->forward(obs.to(torch::kFloat32));
+}
+
+torch::Tensor EncoderImpl::forward(const torch::Tensor& obs) {
+  return torch::tanh(norm_(fc_(trunk(obs))));
+}
+
+ActorImpl::ActorImpl(int64_t latent_dim, int64_t action_dim, const NetworkConfig& config)
+    : action_dim_(action_dim),
+      log_std_min_(config.log_std_min),
+      log_std_max_(config.log_std_max) {
+  trunk_ = register_module("trunk", mlp(latent_dim, config.hidden_dim, 2 * action_dim));
+  init_weights(*this);
+}
+
+std::pair<torch::Tensor, torch::Tensor> ActorImpl::forward(const torch::Tensor& z) {
+  check_rank(z, 2, "Actor");
+  auto out = trunk_->forward(z).chunk(2, /*dim=*/1);
+  auto log_std = log_std_min_ + 0.5 * (log_std_max_ - log_std_min_) * (torch::tanh(out[1]) + 1);
+  return {out[0], log_std};
+}
+
+PolicySample ActorImpl::sample(const torch::Tensor& z, c10::optional<at::Generator> gen) {
+  auto [mu, log_std] = forward(z);
+  auto noise = torch::randn(mu.sizes(), gen, torch::TensorOptions().dtype(mu.dtype()))
+                   .to(mu.device());
+  auto u = mu + noise * log_std.exp();
+  // log N(u; mu, std) - sum log(1 - tanh(u)^2), the latter as 2 (log 2 - u - softplus(-2u))
+  // which stays finite where tanh saturates.
+  auto gaussian = (-0.5 * noise.pow(2) - log_std - 0.5 * std::log(2 * M_PI)).sum(1, true);
+  auto squash = (2.0 * (std::log(2.0) - u - torch::softplus(-2.0 * u))).sum(1, true);
+  return {torch::tanh(u), gaussian - squash, torch::tanh(mu)};
+}
+
+torch::Tensor ActorImpl::mean_action(const torch::Tensor& z) { return torch::tanh(forward(z).first); }
+
+CriticImpl::CriticImpl(int64_t latent_dim, int64_t action_dim, const NetworkConfig& config) {
+  q1_ = register_module("q1", mlp(latent_dim + action_dim, config.hidden_dim, 1));
+  q2_ = register_module("q2", mlp(latent_dim + action_dim, config.hidden_dim, 1));
+  init_weights(*this);
+}
+
+std::pair<torch::Tensor, torch::Tensor> CriticImpl::forward(const torch::Tensor& z,
+                                                            const torch::Tensor& a) {
+  check_rank(z, 2, "Critic latent");
+  check_rank(a, 2, "Critic action");
+  auto za = torch::cat({z, a}, 1);
+  return {q1_->forward(za), q2_->forward(za)};
+}
+
+torch::Tensor CriticImpl::min_q(const torch::Tensor& z, const torch::Tensor& a) {
+  auto [q1, q2] = forward(z, a);
+  return torch::min(q1, q2);
+}
+
+void init_weights(torch::nn::Module& module) {
+  torch::NoGradGuard no_grad;
+  for (auto& child : module.modules(/*include_self=*/true)) {
+    if (auto* linear = child->as<torch::nn::Linear>()) {
+      torch::nn::init::orthogonal_(linear->weight);
+      if (linear->bias.defined()) linear->bias.zero_();
+    } else if (auto* conv = child->as<torch::nn::Conv2d>()) {
+      // Delta-orthogonal: an orthogonal matrix at the kernel centre, zeros elsewhere.
+      auto& w = conv->weight;
+      w.zero_();
+      auto centre = torch::empty({w.size(0), w.size(1)});
+      torch::nn::init::orthogonal_(centre, std::sqrt(2.0));  // ReLU gain
+      w.select(3, w.size(3) / 2).select(2, w.size(2) / 2).copy_(centre);
+      if (conv->bias.defined()) conv->bias.zero_();
+    }
+  }
+}
+
+namespace {
+
+// Parameters then buffers, by name, with their shapes checked against each other.
+std::vector<std::pair<torch::Tensor, torch::Tensor>> matched_tensors(const torch::nn::Module& from,
+                                                                     torch::nn::Module& to) {
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> pairs;
+  auto match = [&pairs](const torch::OrderedDict<std::string, torch::Tensor>& src,
+                        const torch::OrderedDict<std::string, torch::Tensor>& dst,
+                        const char* kind) {
+    if (src.size() != dst.size()) {
+      std::ostringstream msg;
+      msg << "copy_parameters: " << kind << " count differs (" << src.size() << " vs "
+          << dst.size() << ")";
+      throw std::invalid_argument(msg.str());
+    }
+    for (const auto& item : src) {
+      const torch::Tensor* target = dst.find(item.key());
+      if (target == nullptr) {
+        throw std::invalid_argument(std::string("copy_parameters: no ") + kind + " named '" +
+                                    item.key() + "' in the destination");
+      }
+      if (target->sizes() != item.value().sizes()) {
+        std::ostringstream msg;
+        msg << "copy_parameters: " << kind << " '" << item.key() << "' has shape "
+            << item.value().sizes() << " in the source but " << target->sizes()
+            << " in the destination";
+        throw std::invalid_argument(msg.str());
+      }
+      pairs.emplace_back(item.value(), *target);
+    }
+  };
+  match(from.named_parameters(true), to.named_parameters(true), "parameter");
+  match(from.named_buffers(true), to.named_buffers(true), "buffer");
+  return pairs;
+}
+
+}  // namespace
+
+void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to) {
+  auto pairs = matched_tensors(from, to);  // throws before anything is written
+  torch::NoGradGuard no_grad;
+  for (auto& [src, dst] : pairs) dst.copy_(src);
+}
+
+void soft_update(const torch::nn::Module& online, torch::nn::Module& target, double tau) {
+  if (!(tau >= 0 && tau <= 1)) throw std::invalid_argument("soft_update: tau must be in [0, 1]");
+  auto pairs = matched_tensors(online, target);
+  torch::NoGradGuard no_grad;
+  for (auto& [src, dst] : pairs) {
+    if (dst.is_floating_point()) {
+      dst.mul_(1.0 - tau).add_(src, tau);
+    } else {
+      dst.copy_(src);
+    }
+  }
+}
+
+}  // namespace prospec::core

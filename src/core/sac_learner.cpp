@@ -1,0 +1,394 @@
+#include "prospec/core/sac_learner.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "prospec/core/generators.h"
+#include "prospec/core/latent_dynamics.h"
+#ifndef PROSPEC_CORE_NO_FACTORY
+#include "prospec/core/prospec_factory.h"
+#endif
+
+namespace prospec::core {
+
+torch::Device resolve_device(const SystemConfig& config) {
+  if (config.device == "cpu") return torch::kCPU;
+  if (config.device == "cuda") {
+    if (!torch::cuda::is_available()) {
+      throw std::runtime_error("system.device is 'cuda' but libtorch sees no CUDA device");
+    }
+    return torch::kCUDA;
+  }
+  throw std::invalid_argument("system.device must be 'cpu' or 'cuda', got '" + config.device + "'");
+}
+
+ObservationShape observation_shape(const Config& config, const AgentSpec& spec) {
+  ObservationShape shape;
+  shape.pixels = config.pixels();
+  shape.channels = 3 * config.env.frame_stack;
+  shape.height = shape.width = config.env.image_size;
+  shape.state_dim = spec.state_dim;
+  return shape;
+}
+
+ReplayLayout replay_layout(const Config& config, const AgentSpec& spec) {
+  ReplayLayout layout;
+  layout.pixels = config.pixels();
+  layout.frame_height = layout.frame_width = config.env.render_size;
+  layout.state_dim = spec.state_dim;
+  layout.action_dim = spec.action_dim;
+  layout.extras_dim = config.replay.store_body_positions ? spec.extras_dim : 0;
+  layout.frame_stack = config.env.frame_stack;
+  layout.capacity = config.replay.capacity;
+  return layout;
+}
+
+void check_spec(const AgentSpec& spec) {
+  if (spec.action_dim < 1) throw std::invalid_argument("AgentSpec: action_dim must be >= 1");
+  if (spec.action_low.size() != static_cast<size_t>(spec.action_dim) ||
+      spec.action_high.size() != static_cast<size_t>(spec.action_dim)) {
+    throw std::invalid_argument("AgentSpec: action bounds must have action_dim entries");
+  }
+  for (int64_t i = 0; i < spec.action_dim; ++i) {
+    // The tanh policy covers exactly [-1, 1]; other bounds would need an affine map.
+    if (spec.action_low[i] != -1.0 || spec.action_high[i] != 1.0) {
+      throw std::invalid_argument("AgentSpec: action bounds must be [-1, 1] (tanh policy)");
+    }
+  }
+}
+
+struct Learner::Batch {
+  torch::Tensor obs, next_obs, action, reward, discount;
+  SequenceBatch sequence;
+};
+
+Learner::Learner(const Config& config, const AgentSpec& spec)
+    : config_(config),
+      spec_(spec),
+      device_(resolve_device(config.system)),
+      sample_generator_(make_generator(config.system.seed, GeneratorRole::kReplay)),
+      augment_generator_(make_generator(config.system.seed, GeneratorRole::kAugmentation)),
+      policy_generator_(make_generator(config.system.seed, GeneratorRole::kLearnerPolicy)) {
+  validate(config);
+  check_spec(spec);
+  if (!config.pixels() && spec.state_dim < 1) {
+    throw std::invalid_argument("Learner: state observations need spec.state_dim >= 1");
+  }
+  torch::manual_seed(config.system.seed);  // initial weights (init uses the global generator)
+  const auto shape = observation_shape(config, spec);
+  encoder_ = Encoder(config.network, shape);
+  target_encoder_ = Encoder(config.network, shape);
+  actor_ = Actor(config.network.latent_dim, spec.action_dim, config.network);
+  critic_ = Critic(config.network.latent_dim, spec.action_dim, config.network);
+  target_critic_ = Critic(config.network.latent_dim, spec.action_dim, config.network);
+  copy_parameters(*encoder_, *target_encoder_);
+  copy_parameters(*critic_, *target_critic_);
+  for (auto* m : std::initializer_list<torch::nn::Module*>{
+           encoder_.get(), target_encoder_.get(), actor_.get(), critic_.get(),
+           target_critic_.get()}) {
+    m->to(device_);
+  }
+  for (auto& p : target_encoder_->parameters()) p.set_requires_grad(false);
+  for (auto& p : target_critic_->parameters()) p.set_requires_grad(false);
+
+  log_alpha_ = torch::full({1}, std::log(config.sac.init_temperature),
+                           torch::TensorOptions().device(device_).requires_grad(true));
+  target_entropy_ = config.sac.target_entropy < 0 ? config.sac.target_entropy
+                                                  : -static_cast<double>(spec.action_dim);
+  const auto& s = config.sac;
+  auto adam = [&s](double lr) { return torch::optim::AdamOptions(lr).betas({s.beta1, s.beta2}); };
+  std::vector<torch::optim::OptimizerParamGroup> critic_groups;
+  critic_groups.emplace_back(critic_->parameters(),
+                             std::make_unique<torch::optim::AdamOptions>(adam(s.critic_lr)));
+  critic_groups.emplace_back(encoder_->parameters(),
+                             std::make_unique<torch::optim::AdamOptions>(adam(s.encoder_lr)));
+  critic_optimizer_ = std::make_unique<torch::optim::Adam>(std::move(critic_groups), adam(s.critic_lr));
+  actor_optimizer_ = std::make_unique<torch::optim::Adam>(actor_->parameters(), adam(s.actor_lr));
+  alpha_optimizer_ = std::make_unique<torch::optim::Adam>(
+      std::vector<torch::Tensor>{log_alpha_},
+      torch::optim::AdamOptions(s.alpha_lr).betas({s.alpha_beta1, s.alpha_beta2}));
+
+  if (config.auxiliary_enabled() || config.prospec.planner_enabled) {
+#ifdef PROSPEC_CORE_NO_FACTORY
+    throw std::invalid_argument(
+        "Learner: prospec losses/planner are on but the ProSpec components are not built into "
+        "this prospec_core (set prospec.prediction_loss, prospec.cycle_loss and "
+        "prospec.planner_enabled to false)");
+#else
+    dynamics_ = make_latent_dynamics(config.prospec, config.network.latent_dim, spec.action_dim);
+    dynamics_->to(device_);
+    auxiliary_ = make_prospec_objective(config.prospec, dynamics_, config.network.latent_dim,
+                                        spec.action_dim);
+    if (auxiliary_) {
+      auxiliary_->to(device_);
+      auxiliary_optimizer_ = std::make_unique<torch::optim::Adam>(
+          auxiliary_->parameters(), adam(config.aux.lr));
+    }
+#endif
+  }
+  replay_ = std::make_unique<ReplayBuffer>(replay_layout(config, spec));
+  if (config.pixels()) {
+    augmenter_ = std::make_unique<Augmenter>(config.augmentation, config.env.render_size,
+                                             config.env.image_size);
+  }
+}
+
+Learner::~Learner() = default;
+
+double Learner::alpha() const { return log_alpha_.detach().exp().item<double>(); }
+
+Learner::Batch Learner::sample_batch() {
+  const int64_t u = auxiliary_ ? config_.sequence_length() : 0;
+  auto raw = replay_->sample(config_.sac.batch_size, u, sample_generator_);
+  Batch batch;
+  auto view = [&](const torch::Tensor& t) {
+    auto on_device = t.to(device_);
+    return augmenter_ ? augmenter_->augment(on_device, augment_generator_) : on_device;
+  };
+  batch.obs = view(raw.obs);
+  batch.next_obs = view(raw.next_obs);
+  batch.action = raw.action.to(device_);
+  batch.reward = raw.reward.to(device_);
+  batch.discount = raw.discount.to(device_);
+  if (u > 0) {
+    batch.sequence.future_obs = view(raw.future_obs);
+    batch.sequence.actions = raw.future_actions.to(device_);
+    batch.sequence.rewards = raw.future_rewards.to(device_);
+    batch.sequence.valid = raw.future_valid.to(device_);
+  }
+  return batch;
+}
+
+// The encoder in chunks of sac.encoder_micro_batch rows: every chunk is its own conv node in the
+// autograd graph, so conv backward also runs per chunk (see docs/BENCHMARKS.md, "Learning core").
+torch::Tensor Learner::encode(Encoder& encoder, const torch::Tensor& obs) {
+  const int64_t chunk = config_.sac.encoder_micro_batch;
+  if (chunk <= 0 || obs.size(0) <= chunk) return encoder->forward(obs);
+  std::vector<torch::Tensor> parts;
+  for (const auto& part : obs.split(chunk, 0)) parts.push_back(encoder->forward(part));
+  return torch::cat(parts, 0);
+}
+
+void Learner::update_critic(const Batch& batch, std::map<std::string, double>& stats) {
+  torch::Tensor target_q;
+  {
+    torch::NoGradGuard no_grad;
+    auto next_z = encode(encoder_, batch.next_obs);
+    auto next = actor_->sample(next_z, policy_generator_);
+    auto next_target_z = encode(target_encoder_, batch.next_obs);
+    auto next_v = target_critic_->min_q(next_target_z, next.action) -
+                  log_alpha_.exp() * next.log_prob;
+    target_q = batch.reward + batch.discount * config_.sac.discount * next_v;
+  }
+  auto z = encode(encoder_, batch.obs);
+  auto [q1, q2] = critic_->forward(z, batch.action);
+  auto critic_loss = torch::mse_loss(q1, target_q) + torch::mse_loss(q2, target_q);
+  auto loss = critic_loss;
+  if (auxiliary_) {
+    auto aux = auxiliary_->loss(z, batch.sequence, *target_encoder_, update_count_, stats);
+    stats["aux_loss"] = aux.item<double>();
+    loss = loss + aux;
+    auxiliary_optimizer_->zero_grad();
+  }
+  critic_optimizer_->zero_grad();
+  loss.backward();
+  critic_optimizer_->step();
+  if (auxiliary_) auxiliary_optimizer_->step();
+  stats["critic_loss"] = critic_loss.item<double>();
+  stats["q_mean"] = q1.detach().mean().item<double>();
+}
+
+void Learner::update_actor_and_alpha(const Batch& batch, std::map<std::string, double>& stats) {
+  torch::Tensor z;
+  {
+    // The actor loss does not train the encoder (CURL): it sees the updated encoder, detached.
+    torch::NoGradGuard no_grad;
+    z = encode(encoder_, batch.obs);
+  }
+  auto policy = actor_->sample(z, policy_generator_);
+  auto alpha = log_alpha_.exp();
+  auto actor_loss =
+      (alpha.detach() * policy.log_prob - critic_->min_q(z, policy.action)).mean();
+  actor_optimizer_->zero_grad();
+  actor_loss.backward();
+  actor_optimizer_->step();
+  auto alpha_loss = (alpha * (-policy.log_prob - target_entropy_).detach()).mean();
+  alpha_optimizer_->zero_grad();
+  alpha_loss.backward();
+  alpha_optimizer_->step();
+  stats["actor_loss"] = actor_loss.item<double>();
+  stats["alpha_loss"] = alpha_loss.item<double>();
+  stats["entropy"] = -policy.log_prob.detach().mean().item<double>();
+}
+
+void Learner::update_targets() {
+  soft_update(*critic_, *target_critic_, config_.sac.critic_tau);
+  soft_update(*encoder_, *target_encoder_, config_.sac.encoder_tau);
+  if (auxiliary_) auxiliary_->update_targets();
+}
+
+std::map<std::string, double> Learner::update() {
+  std::map<std::string, double> stats;
+  Batch batch = sample_batch();  // outside the lock: acting may sync meanwhile
+  std::lock_guard<std::mutex> lock(weights_mutex_);
+  update_critic(batch, stats);
+  if (update_count_ % config_.sac.actor_update_freq == 0) update_actor_and_alpha(batch, stats);
+  if (update_count_ % config_.sac.target_update_freq == 0) update_targets();
+  ++update_count_;
+  stats["alpha"] = log_alpha_.detach().exp().item<double>();
+  return stats;
+}
+
+namespace {
+
+void write_module(torch::serialize::OutputArchive& archive, const char* key,
+                  const torch::nn::Module& module) {
+  torch::serialize::OutputArchive sub;
+  module.save(sub);
+  archive.write(key, sub);
+}
+
+// Module::load replaces tensors whatever their shape, so the archive is read into fresh tensors,
+// every name and shape is checked against `module`, and only then is anything copied.
+void collect_tensors(torch::serialize::InputArchive& archive, const torch::nn::Module& module,
+                     const std::string& path,
+                     std::vector<std::pair<torch::Tensor, torch::Tensor>>& pairs) {
+  auto take = [&](const std::string& name, const torch::Tensor& dst, bool is_buffer) {
+    torch::Tensor src;
+    if (!archive.try_read(name, src, is_buffer)) {
+      throw std::runtime_error("checkpoint: missing tensor '" + path + name + "'");
+    }
+    if (!src.sizes().equals(dst.sizes()) || src.scalar_type() != dst.scalar_type()) {
+      std::ostringstream msg;
+      msg << "checkpoint: tensor '" << path << name << "' has shape " << src.sizes()
+          << " but this network has " << dst.sizes();
+      throw std::runtime_error(msg.str());
+    }
+    pairs.emplace_back(dst, src);
+  };
+  for (const auto& p : module.named_parameters(false)) take(p.key(), p.value(), false);
+  for (const auto& b : module.named_buffers(false)) take(b.key(), b.value(), true);
+  for (const auto& child : module.named_children()) {
+    torch::serialize::InputArchive sub;
+    if (!archive.try_read(child.key(), sub)) {
+      throw std::runtime_error("checkpoint: missing module '" + path + child.key() + "'");
+    }
+    collect_tensors(sub, *child.value(), path + child.key() + ".", pairs);
+  }
+}
+
+void read_module(torch::serialize::InputArchive& archive, const char* key,
+                 torch::nn::Module& module) {
+  torch::serialize::InputArchive sub;
+  if (!archive.try_read(key, sub)) {
+    throw std::runtime_error(std::string("checkpoint: missing '") + key + "'");
+  }
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> pairs;
+  collect_tensors(sub, module, std::string(key) + ".", pairs);
+  torch::NoGradGuard no_grad;
+  for (auto& [dst, src] : pairs) dst.copy_(src);
+}
+
+void write_optimizer(torch::serialize::OutputArchive& archive, const char* key,
+                     const torch::optim::Optimizer& optimizer) {
+  torch::serialize::OutputArchive sub;
+  optimizer.save(sub);
+  archive.write(key, sub);
+}
+
+void read_optimizer(torch::serialize::InputArchive& archive, const char* key,
+                    torch::optim::Optimizer& optimizer) {
+  torch::serialize::InputArchive sub;
+  if (!archive.try_read(key, sub)) {
+    throw std::runtime_error(std::string("checkpoint: missing '") + key + "'");
+  }
+  optimizer.load(sub);
+}
+
+}  // namespace
+
+void Learner::save(torch::serialize::OutputArchive& archive) const {
+  std::lock_guard<std::mutex> lock(weights_mutex_);
+  write_module(archive, "encoder", *encoder_);
+  write_module(archive, "target_encoder", *target_encoder_);
+  write_module(archive, "actor", *actor_);
+  write_module(archive, "critic", *critic_);
+  write_module(archive, "target_critic", *target_critic_);
+  archive.write("log_alpha", log_alpha_.detach().cpu());
+  write_optimizer(archive, "critic_optimizer", *critic_optimizer_);
+  write_optimizer(archive, "actor_optimizer", *actor_optimizer_);
+  write_optimizer(archive, "alpha_optimizer", *alpha_optimizer_);
+  archive.write("update_count", torch::tensor({update_count_}, torch::kInt64));
+  archive.write("generator_replay", generator_state(sample_generator_));
+  archive.write("generator_augmentation", generator_state(augment_generator_));
+  archive.write("generator_learner_policy", generator_state(policy_generator_));
+  if (auxiliary_) {
+    torch::serialize::OutputArchive sub;
+    auxiliary_->save(sub);
+    archive.write("auxiliary", sub);
+    write_optimizer(archive, "auxiliary_optimizer", *auxiliary_optimizer_);
+  } else if (dynamics_) {
+    write_module(archive, "dynamics", *dynamics_);
+  }
+}
+
+void Learner::load(torch::serialize::InputArchive& archive) {
+  std::lock_guard<std::mutex> lock(weights_mutex_);
+  read_module(archive, "encoder", *encoder_);
+  read_module(archive, "target_encoder", *target_encoder_);
+  read_module(archive, "actor", *actor_);
+  read_module(archive, "critic", *critic_);
+  read_module(archive, "target_critic", *target_critic_);
+  torch::Tensor log_alpha, count;
+  archive.read("log_alpha", log_alpha);
+  if (log_alpha.numel() != 1) throw std::runtime_error("checkpoint: bad 'log_alpha'");
+  {
+    torch::NoGradGuard no_grad;
+    log_alpha_.copy_(log_alpha.view({1}));
+  }
+  read_optimizer(archive, "critic_optimizer", *critic_optimizer_);
+  read_optimizer(archive, "actor_optimizer", *actor_optimizer_);
+  read_optimizer(archive, "alpha_optimizer", *alpha_optimizer_);
+  archive.read("update_count", count);
+  update_count_ = count.item<int64_t>();
+  for (auto [key, gen] : {std::pair{"generator_replay", &sample_generator_},
+                          {"generator_augmentation", &augment_generator_},
+                          {"generator_learner_policy", &policy_generator_}}) {
+    torch::Tensor state;
+    archive.read(key, state);
+    set_generator_state(*gen, state);
+  }
+  if (auxiliary_) {
+    torch::serialize::InputArchive sub;
+    if (!archive.try_read("auxiliary", sub)) {
+      throw std::runtime_error("checkpoint: no auxiliary objective state (saved without ProSpec?)");
+    }
+    auxiliary_->load(sub);
+    read_optimizer(archive, "auxiliary_optimizer", *auxiliary_optimizer_);
+  } else if (dynamics_) {
+    read_module(archive, "dynamics", *dynamics_);
+  }
+}
+
+std::vector<torch::Tensor> Learner::state_tensors() const {
+  std::vector<torch::Tensor> out;
+  for (const torch::nn::Module* m : {static_cast<const torch::nn::Module*>(encoder_.get()),
+                                     static_cast<const torch::nn::Module*>(target_encoder_.get()),
+                                     static_cast<const torch::nn::Module*>(actor_.get()),
+                                     static_cast<const torch::nn::Module*>(critic_.get()),
+                                     static_cast<const torch::nn::Module*>(target_critic_.get())}) {
+    for (const auto& p : m->parameters()) out.push_back(p.detach().cpu());
+  }
+  if (dynamics_) {
+    for (const auto& p : static_cast<const torch::nn::Module&>(*dynamics_).parameters()) {
+      out.push_back(p.detach().cpu());
+    }
+  }
+  out.push_back(log_alpha_.detach().cpu());
+  return out;
+}
+
+}  // namespace prospec::core
