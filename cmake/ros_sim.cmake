@@ -1,1 +1,35 @@
-# ros_sim component: see docs/architecture.md
+# ros_sim component: the mujoco_sim node (thin ROS plumbing over prospec_sim). Catkin only.
+add_library(prospec_ros_sim
+  src/ros/sim_lock_step.cpp
+  src/ros/sim_conversions.cpp
+  src/ros/sim_node.cpp)
+target_include_directories(prospec_ros_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(prospec_ros_sim SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(prospec_ros_sim PUBLIC prospec_sim prospec_sim_urdf ${catkin_LIBRARIES})
+target_compile_options(prospec_ros_sim PRIVATE ${PROSPEC_WARNINGS})
+add_dependencies(prospec_ros_sim ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+add_executable(mujoco_sim src/nodes/mujoco_sim_main.cpp)
+target_link_libraries(mujoco_sim prospec_ros_sim)
+target_compile_options(mujoco_sim PRIVATE ${PROSPEC_WARNINGS})
+
+# Benchmark helper: answers every observation at once (bench/sim_responder.cpp).
+add_executable(prospec_sim_responder bench/sim_responder.cpp)
+target_link_libraries(prospec_sim_responder prospec_ros_sim)
+target_compile_options(prospec_sim_responder PRIVATE ${PROSPEC_WARNINGS})
+
+install(TARGETS prospec_ros_sim
+  ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
+  LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION})
+install(TARGETS mujoco_sim prospec_sim_responder RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
+
+# Tests.
+prospec_add_gtest(sim_test_lock_step SOURCES test/ros/sim_test_lock_step.cpp LIBS prospec_ros_sim)
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(sim_test_node test/ros/sim_node.test test/ros/sim_test_node.cpp)
+  target_link_libraries(sim_test_node prospec_ros_sim gtest_main)
+  target_compile_options(sim_test_node PRIVATE ${PROSPEC_WARNINGS})
+  add_dependencies(sim_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim)
+endif()

@@ -1,0 +1,20 @@
+// prospec::sim values <-> ROS messages for the mujoco_sim node.
+#pragma once
+
+#include <string>
+
+#include "prospec/DescribeTask.h"
+#include "prospec/Observation.h"
+#include "prospec/sim/environment.h"
+
+namespace prospec::ros_bridge {
+
+// Moves the state and image out of `ts` (no pixel copy). The stamp is the sim time.
+prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
+                                           const sim::EnvironmentSpec& spec,
+                                           const std::string& camera_frame);
+
+void fill_describe_response(const sim::EnvironmentSpec& spec, bool lock_step,
+                            prospec::DescribeTask::Response& res);
+
+}  // namespace prospec::ros_bridge

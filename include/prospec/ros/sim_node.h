@@ -1,0 +1,85 @@
+// The mujoco_sim ROS node: ROS plumbing around prospec::sim::Environment.
+//
+// Topics (private names unless noted):
+//   ~observation  prospec/Observation, one per agent step, latched (a late subscriber in
+//                 lock-step still gets the observation it must answer)
+//   ~action       prospec/Action (subscribed, TCP_NODELAY)
+//   /clock        rosgraph_msgs/Clock from sim time (param publish_clock)
+//   joint_states  sensor_msgs/JointState; /tf world -> every body (MuJoCo xpos/xquat) and
+//                 world -> the URDF's dummy links (its own forward kinematics)
+//   ~instabilities std_msgs/UInt64, latched: episodes ended because MuJoCo went unstable
+// Services: ~reset (prospec/ResetEpisode), ~describe (prospec/DescribeTask).
+// Parameter robot_description: models/walker.urdf (walker tasks), checked with urdfdom first.
+// rviz's RobotModel shows the walker from /tf directly: no robot_state_publisher is needed, and
+// none must run (it would publish the same frames from joint_states a second time).
+//
+// Episode ends: after an observation with last = true the node resets at once and publishes
+// the first observation of the next episode; an action answering the last one is ignored.
+#pragma once
+
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "prospec/Action.h"
+#include "prospec/DescribeTask.h"
+#include "prospec/ResetEpisode.h"
+#include "prospec/ros/sim_lock_step.h"
+#include "prospec/sim/environment.h"
+#include "prospec/sim/urdf_kinematics.h"
+
+namespace prospec::ros_bridge {
+
+struct SimNodeOptions {
+  sim::EnvironmentOptions environment;
+  std::string urdf_path;  // empty: no robot_description, tf of the MuJoCo bodies only
+  bool lock_step = true;
+  double real_time_factor = 1.0;  // free-running only
+  bool publish_clock = true;
+  bool publish_tf = true;  // tf and joint_states
+  std::string world_frame = "world";
+};
+
+// Reads the node's private parameters (documented in launch/sim.launch). Throws
+// std::invalid_argument naming the bad parameter.
+SimNodeOptions read_sim_node_options(const ros::NodeHandle& private_nh);
+
+class MujocoSimNode {
+ public:
+  // Throws std::invalid_argument / std::runtime_error (bad task, model or URDF, no GL).
+  MujocoSimNode(ros::NodeHandle nh, ros::NodeHandle private_nh, SimNodeOptions options);
+
+  // Resets and publishes the first observation; in free-running mode starts the step timer.
+  void start();
+
+ private:
+  void on_action(const prospec::Action::ConstPtr& action);
+  void on_timer(const ros::WallTimerEvent&);
+  bool on_reset(prospec::ResetEpisode::Request& req, prospec::ResetEpisode::Response& res);
+  bool on_describe(prospec::DescribeTask::Request& req, prospec::DescribeTask::Response& res);
+
+  void step_and_publish(const std::vector<float>& values);
+  void reset_and_publish(std::optional<uint64_t> seed);
+  void publish(sim::TimeStep&& ts);
+  void publish_transforms(const ros::Time& stamp);
+  void publish_instability_count();
+
+  SimNodeOptions options_;
+  ros::NodeHandle nh_, private_nh_;
+  sim::Environment env_;
+  std::optional<sim::UrdfKinematics> urdf_;
+  LockStepGate gate_;
+  uint64_t next_seq_ = 0;
+  std::vector<float> latest_action_;  // free-running: the action applied at each tick
+
+  ros::Publisher observation_pub_, clock_pub_, joint_state_pub_, instability_pub_;
+  ros::Subscriber action_sub_;
+  ros::ServiceServer reset_srv_, describe_srv_;
+  ros::WallTimer timer_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+};
+
+}  // namespace prospec::ros_bridge

@@ -1,0 +1,59 @@
+#include "prospec/ros/sim_conversions.h"
+
+#include <sensor_msgs/image_encodings.h>
+
+#include <boost/make_shared.hpp>
+
+namespace prospec::ros_bridge {
+
+prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
+                                           const sim::EnvironmentSpec& spec,
+                                           const std::string& camera_frame) {
+  auto msg = boost::make_shared<prospec::Observation>();
+  msg->header.stamp = ros::Time(ts.sim_time);
+  msg->header.frame_id = camera_frame;
+  msg->seq = seq;
+  msg->episode = static_cast<uint32_t>(ts.episode);
+  msg->step = static_cast<uint32_t>(ts.step);
+  msg->first = ts.first;
+  msg->last = ts.last;
+  msg->terminal = ts.terminal;
+  msg->reward = static_cast<float>(ts.reward);
+  msg->discount = static_cast<float>(ts.discount);
+  if (!ts.image.empty()) {
+    msg->image.header = msg->header;
+    msg->image.height = static_cast<uint32_t>(spec.image_height);
+    msg->image.width = static_cast<uint32_t>(spec.image_width);
+    msg->image.encoding = sensor_msgs::image_encodings::RGB8;
+    msg->image.is_bigendian = 0;
+    msg->image.step = static_cast<uint32_t>(spec.image_width * 3);
+    msg->image.data = std::move(ts.image);
+  }
+  msg->state = std::move(ts.state);
+  msg->body_positions.resize(ts.body_positions.size());
+  for (size_t i = 0; i < ts.body_positions.size(); ++i) {
+    msg->body_positions[i].x = ts.body_positions[i][0];
+    msg->body_positions[i].y = ts.body_positions[i][1];
+    msg->body_positions[i].z = ts.body_positions[i][2];
+  }
+  return msg;
+}
+
+void fill_describe_response(const sim::EnvironmentSpec& spec, bool lock_step,
+                            prospec::DescribeTask::Response& res) {
+  res.task = spec.task;
+  res.image_width = static_cast<uint32_t>(spec.image_width);
+  res.image_height = static_cast<uint32_t>(spec.image_height);
+  res.image_encoding = spec.image_width > 0 ? sensor_msgs::image_encodings::RGB8 : "";
+  res.state_dim = static_cast<uint32_t>(spec.state_dim);
+  res.action_dim = static_cast<uint32_t>(spec.action_dim);
+  res.action_low.assign(spec.action_low.begin(), spec.action_low.end());
+  res.action_high.assign(spec.action_high.begin(), spec.action_high.end());
+  res.control_timestep = spec.control_timestep;
+  res.action_repeat = static_cast<uint32_t>(spec.action_repeat);
+  res.episode_length = static_cast<uint32_t>(spec.episode_length);
+  res.body_names = spec.body_names;
+  res.lock_step = lock_step;
+}
+
+}  // namespace prospec::ros_bridge

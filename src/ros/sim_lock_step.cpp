@@ -1,0 +1,60 @@
+#include "prospec/ros/sim_lock_step.h"
+
+#include <cmath>
+
+namespace prospec::ros_bridge {
+
+const char* to_string(ActionVerdict verdict) {
+  switch (verdict) {
+    case ActionVerdict::kAccept:
+      return "accepted";
+    case ActionVerdict::kNoObservation:
+      return "no observation published yet";
+    case ActionVerdict::kStale:
+      return "stale seq (older observation, or already answered)";
+    case ActionVerdict::kFuture:
+      return "future seq (no such observation yet)";
+    case ActionVerdict::kAfterLast:
+      return "answers the last observation of an episode";
+  }
+  return "?";
+}
+
+void LockStepGate::observation_published(uint64_t seq, bool last) {
+  if (published_ && latest_last_) {
+    have_episode_end_ = true;
+    episode_end_seq_ = latest_seq_;
+  }
+  published_ = true;
+  answered_ = false;
+  latest_seq_ = seq;
+  latest_last_ = last;
+}
+
+ActionVerdict LockStepGate::check(uint64_t action_seq) const {
+  if (!published_) return ActionVerdict::kNoObservation;
+  if (action_seq > latest_seq_) return ActionVerdict::kFuture;
+  if (have_episode_end_ && action_seq == episode_end_seq_) return ActionVerdict::kAfterLast;
+  if (action_seq < latest_seq_ || answered_) return ActionVerdict::kStale;
+  if (latest_last_) return ActionVerdict::kAfterLast;
+  return ActionVerdict::kAccept;
+}
+
+void LockStepGate::consume() { answered_ = true; }
+
+std::string action_problem(const std::vector<float>& values, const sim::EnvironmentSpec& spec) {
+  if (values.size() != static_cast<size_t>(spec.action_dim))
+    return "action has " + std::to_string(values.size()) + " values, task " + spec.task +
+           " needs " + std::to_string(spec.action_dim);
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i])) return "action value " + std::to_string(i) + " is not finite";
+  return "";
+}
+
+bool action_out_of_bounds(const std::vector<float>& values, const sim::EnvironmentSpec& spec) {
+  for (size_t i = 0; i < values.size() && i < spec.action_low.size(); ++i)
+    if (values[i] < spec.action_low[i] || values[i] > spec.action_high[i]) return true;
+  return false;
+}
+
+}  // namespace prospec::ros_bridge

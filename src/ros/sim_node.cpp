@@ -1,0 +1,215 @@
+#include "prospec/ros/sim_node.h"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/UInt64.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "prospec/ros/sim_conversions.h"
+
+namespace prospec::ros_bridge {
+namespace {
+
+constexpr double kLogThrottleSeconds = 1.0;
+
+int int_param(const ros::NodeHandle& nh, const std::string& name, int fallback, int min) {
+  int value = fallback;
+  nh.param(name, value, fallback);
+  if (value < min)
+    throw std::invalid_argument("parameter ~" + name + " must be >= " + std::to_string(min) +
+                                ", got " + std::to_string(value));
+  return value;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<double> to_double(const std::vector<float>& values) {
+  return {values.begin(), values.end()};
+}
+
+}  // namespace
+
+SimNodeOptions read_sim_node_options(const ros::NodeHandle& pnh) {
+  SimNodeOptions o;
+  sim::EnvironmentOptions& e = o.environment;
+  pnh.param<std::string>("task", e.task, e.task);
+  e.action_repeat = int_param(pnh, "action_repeat", 0, 0);
+  pnh.param("render", e.render, e.render);
+  e.image_width = int_param(pnh, "image_width", e.image_width, 1);
+  e.image_height = int_param(pnh, "image_height", e.image_height, 1);
+  e.camera = int_param(pnh, "camera", e.camera, 0);
+  e.seed = static_cast<uint64_t>(int_param(pnh, "seed", 0, 0));
+  pnh.param<std::string>("model_dir", e.model_dir, sim::default_model_dir());
+  const bool walker = e.task.rfind("walker_", 0) == 0;
+  pnh.param<std::string>("urdf", o.urdf_path, walker ? e.model_dir + "/walker.urdf" : "");
+  pnh.param("lock_step", o.lock_step, o.lock_step);
+  pnh.param("real_time_factor", o.real_time_factor, o.real_time_factor);
+  if (!(o.real_time_factor > 0))
+    throw std::invalid_argument("parameter ~real_time_factor must be > 0");
+  pnh.param("publish_clock", o.publish_clock, o.publish_clock);
+  pnh.param("publish_tf", o.publish_tf, o.publish_tf);
+  pnh.param<std::string>("world_frame", o.world_frame, o.world_frame);
+  return o;
+}
+
+MujocoSimNode::MujocoSimNode(ros::NodeHandle nh, ros::NodeHandle private_nh, SimNodeOptions options)
+    : options_(std::move(options)), nh_(nh), private_nh_(private_nh), env_(options_.environment) {
+  if (!options_.urdf_path.empty()) {
+    urdf_ = sim::UrdfKinematics::from_file(options_.urdf_path);  // throws with urdfdom's reason
+    nh_.setParam("robot_description", read_file(options_.urdf_path));
+  }
+  latest_action_.assign(env_.spec().action_dim, 0.0f);
+  observation_pub_ = private_nh_.advertise<prospec::Observation>("observation", 10, true);
+  instability_pub_ = private_nh_.advertise<std_msgs::UInt64>("instabilities", 1, true);
+  if (options_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  if (options_.publish_tf)
+    joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  action_sub_ = private_nh_.subscribe("action", 10, &MujocoSimNode::on_action, this,
+                                      ros::TransportHints().tcpNoDelay());
+  reset_srv_ = private_nh_.advertiseService("reset", &MujocoSimNode::on_reset, this);
+  describe_srv_ = private_nh_.advertiseService("describe", &MujocoSimNode::on_describe, this);
+}
+
+void MujocoSimNode::start() {
+  publish_instability_count();
+  reset_and_publish(std::nullopt);
+  const auto& spec = env_.spec();
+  ROS_INFO("mujoco_sim: %s, %s, %dx%d images, action repeat %d, %.3f s per agent step",
+           spec.task.c_str(), options_.lock_step ? "lock-step" : "free-running", spec.image_width,
+           spec.image_height, spec.action_repeat, spec.control_timestep);
+  if (!options_.lock_step)
+    timer_ =
+        nh_.createWallTimer(ros::WallDuration(spec.control_timestep / options_.real_time_factor),
+                            &MujocoSimNode::on_timer, this);
+}
+
+void MujocoSimNode::on_action(const prospec::Action::ConstPtr& action) {
+  const std::string problem = action_problem(action->values, env_.spec());
+  if (!problem.empty()) {
+    ROS_ERROR_THROTTLE(kLogThrottleSeconds, "mujoco_sim: refused action for seq %lu: %s",
+                       static_cast<unsigned long>(action->seq), problem.c_str());
+    return;
+  }
+  if (action_out_of_bounds(action->values, env_.spec()))
+    ROS_WARN_THROTTLE(kLogThrottleSeconds,
+                      "mujoco_sim: action for seq %lu outside the bounds: clipped",
+                      static_cast<unsigned long>(action->seq));
+  if (!options_.lock_step) {
+    latest_action_ = action->values;
+    return;
+  }
+  const ActionVerdict verdict = gate_.check(action->seq);
+  if (verdict == ActionVerdict::kAfterLast) return;  // the next episode is already out
+  if (verdict != ActionVerdict::kAccept) {
+    ROS_ERROR_THROTTLE(kLogThrottleSeconds,
+                       "mujoco_sim: ignored action for seq %lu (latest observation %lu): %s",
+                       static_cast<unsigned long>(action->seq),
+                       static_cast<unsigned long>(gate_.latest_seq()), to_string(verdict));
+    return;
+  }
+  gate_.consume();
+  step_and_publish(action->values);
+}
+
+void MujocoSimNode::on_timer(const ros::WallTimerEvent&) { step_and_publish(latest_action_); }
+
+bool MujocoSimNode::on_reset(prospec::ResetEpisode::Request& req,
+                             prospec::ResetEpisode::Response& res) {
+  reset_and_publish(req.use_seed ? std::optional<uint64_t>(req.seed) : std::nullopt);
+  res.success = true;
+  res.seq = next_seq_ - 1;
+  res.message = "reset: first observation of the new episode has seq " + std::to_string(res.seq);
+  return true;
+}
+
+bool MujocoSimNode::on_describe(prospec::DescribeTask::Request&,
+                                prospec::DescribeTask::Response& res) {
+  fill_describe_response(env_.spec(), options_.lock_step, res);
+  return true;
+}
+
+void MujocoSimNode::step_and_publish(const std::vector<float>& values) {
+  sim::TimeStep ts = env_.step(to_double(values));  // validated and in an episode: no throw
+  const bool ended = ts.last;
+  if (ts.unstable) {
+    ROS_WARN(
+        "mujoco_sim: MuJoCo went unstable in episode %d at step %d; episode ended "
+        "(%lu so far)",
+        ts.episode, ts.step, static_cast<unsigned long>(env_.instability_count()));
+    publish_instability_count();
+  }
+  publish(std::move(ts));
+  if (ended) reset_and_publish(std::nullopt);
+}
+
+void MujocoSimNode::reset_and_publish(std::optional<uint64_t> seed) { publish(env_.reset(seed)); }
+
+void MujocoSimNode::publish(sim::TimeStep&& ts) {
+  const ros::Time stamp(ts.sim_time);
+  if (options_.publish_clock) {
+    rosgraph_msgs::Clock clock;
+    clock.clock = stamp;
+    clock_pub_.publish(clock);
+  }
+  if (options_.publish_tf) publish_transforms(stamp);
+  const uint64_t seq = next_seq_++;
+  gate_.observation_published(seq, ts.last);
+  observation_pub_.publish(to_observation_msg(std::move(ts), seq, env_.spec(), "camera"));
+}
+
+void MujocoSimNode::publish_transforms(const ros::Time& stamp) {
+  std::vector<geometry_msgs::TransformStamped> transforms;
+  std::set<std::string> bodies;
+  auto add = [&](const std::string& name, const std::array<double, 3>& p,
+                 const std::array<double, 4>& q) {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = stamp;
+    t.header.frame_id = options_.world_frame;
+    t.child_frame_id = name;
+    t.transform.translation.x = p[0];
+    t.transform.translation.y = p[1];
+    t.transform.translation.z = p[2];
+    t.transform.rotation.w = q[0];
+    t.transform.rotation.x = q[1];
+    t.transform.rotation.y = q[2];
+    t.transform.rotation.z = q[3];
+    transforms.push_back(t);
+  };
+  for (const auto& body : env_.body_poses()) {
+    add(body.name, body.position, body.quaternion);
+    bodies.insert(body.name);
+  }
+  sensor_msgs::JointState joints;
+  joints.header.stamp = stamp;
+  std::map<std::string, double> positions;
+  for (const auto& j : env_.joint_readings()) {
+    joints.name.push_back(j.name);
+    joints.position.push_back(j.position);
+    joints.velocity.push_back(j.velocity);
+    positions[j.name] = j.position;
+  }
+  if (urdf_)  // the URDF's dummy links (planar base, knee/ankle pivots) have no MuJoCo body
+    for (const auto& link : urdf_->link_poses(positions))
+      if (!bodies.count(link.name)) add(link.name, link.position, link.quaternion);
+  tf_broadcaster_.sendTransform(transforms);
+  joint_state_pub_.publish(joints);
+}
+
+void MujocoSimNode::publish_instability_count() {
+  std_msgs::UInt64 count;
+  count.data = env_.instability_count();
+  instability_pub_.publish(count);
+}
+
+}  // namespace prospec::ros_bridge
