@@ -1,1 +1,30 @@
-# ros_agent component: see docs/architecture.md
+# ros_agent component (owned by AGENT): the ROS-free agent runtime (src/agent), the prospec_agent
+# node (src/ros/agent_*, src/nodes/prospec_agent_main.cpp), its tests and benchmark helpers.
+# See docs/architecture.md and docs/BENCHMARKS.md ("Agent node").
+if(NOT TARGET prospec_core)
+  message(STATUS "ros_agent: prospec_core not defined yet; agent targets skipped")
+  return()
+endif()
+
+# Runtime: frame stack / replay through core::Agent, background learner, probe head, tracks.
+add_library(prospec_agent_runtime STATIC
+  src/agent/agent_input.cpp
+  src/agent/candidate_trajectories.cpp
+  src/agent/training_stats.cpp
+  src/agent/background_learner.cpp
+  src/agent/probe_head.cpp
+  src/agent/agent_runtime.cpp)
+target_include_directories(prospec_agent_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(prospec_agent_runtime PUBLIC prospec_core Threads::Threads)
+target_compile_options(prospec_agent_runtime PRIVATE ${PROSPEC_WARNINGS})
+set_target_properties(prospec_agent_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+install(TARGETS prospec_agent_runtime
+  ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
+  LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION})
+
+# ROS-free tests of the runtime (driven by sim::Environment, state observations).
+prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
+  LIBS prospec_agent_runtime)
+prospec_add_gtest(test_agent_runtime SOURCES test/agent/test_agent_runtime.cpp
+  LIBS prospec_agent_runtime prospec_sim)

@@ -1,0 +1,47 @@
+// What the agent runtime receives from a simulator or robot, and what it knows of the task.
+// Plain C++ (no ROS, no torch): the ROS node converts its messages into these, and the runtime
+// checks them (check_input) before anything touches the replay or the networks.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace prospec::agent {
+
+// The task as the simulator describes it (DescribeTask service), in plain types.
+struct TaskDescription {
+  std::string task;
+  int image_width = 0, image_height = 0;  // 0 in state-only mode
+  int state_dim = 0;
+  int action_dim = 0;
+  std::vector<double> action_low, action_high;
+  double control_timestep = 0;  // sim seconds per agent step
+  int action_repeat = 1;
+  int episode_length = 0;  // agent steps per episode
+  std::vector<std::string> body_names;
+};
+
+// One observation (one agent step) of the environment.
+struct AgentInput {
+  uint64_t seq = 0;  // strictly increasing over a simulator's life
+  uint32_t episode = 0, step = 0;
+  bool first = false, last = false, terminal = false;
+  double reward = 0, discount = 1;
+  int image_width = 0, image_height = 0;
+  std::vector<uint8_t> image;  // rgb8, rows top-down, empty in state mode
+  std::vector<float> state;
+  std::vector<std::array<double, 3>> body_positions;
+};
+
+// Why an observation cannot be used, or nullopt when it can. `need_image`: pixels mode.
+// Checks image size, state length, body count and that every number is finite. A non-finite
+// reward is reported separately (reward_problem) because the observation itself may still
+// start a new episode segment.
+std::optional<std::string> check_input(const AgentInput& input, const TaskDescription& task,
+                                       bool need_image);
+std::optional<std::string> reward_problem(const AgentInput& input);
+
+}  // namespace prospec::agent

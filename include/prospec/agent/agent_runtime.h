@@ -1,0 +1,120 @@
+// The ROS-free agent runtime behind the prospec_agent node: takes one observation at a time
+// (in seq order, possibly with gaps, repeats, restarts and bad data), keeps the episode's frame
+// stack and the replay through core::Agent, drives a background learner in reproducible or
+// asynchronous mode, acts with the acting copy (the prospective planner when enabled), runs
+// evaluation episodes and autosaves, and decodes the planner's imagined latents with a probe
+// head for visualisation. No ROS and no torch in this header (pimpl).
+//
+// Threads: on_observation() on one acting thread; save/load/set/get/report from any thread
+// (service and timer threads). Checkpoint loads pause the learner, load into fresh objects and
+// swap them in between two observations.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "prospec/agent/agent_input.h"
+#include "prospec/agent/candidate_trajectories.h"
+#include "prospec/agent/training_stats.h"
+#include "prospec/core/config.h"
+
+namespace prospec::agent {
+
+enum class LearnerMode {
+  kReproducible,  // observation n is answered after the updates due by then; fixed sync points
+  kAsynchronous,  // the learner runs free; it pushes weights to the acting copy itself
+};
+// "reproducible" | "async"; throws std::invalid_argument otherwise.
+LearnerMode parse_learner_mode(const std::string& name);
+
+struct RuntimeOptions {
+  LearnerMode mode = LearnerMode::kReproducible;
+  // The acting copy takes the learner's weights every this many updates.
+  int sync_every_updates = 1;
+  // Asynchronous mode: at most this many updates per agent step taken so far (0 = no limit).
+  double async_max_update_ratio = 0;
+  std::string run_dir = "runs/agent";          // statistics CSV, checkpoints
+  std::string checkpoint_name = "checkpoint";  // save_checkpoint("") writes run_dir/<this>
+  int64_t autosave_every_env_steps = 0;        // 0 = off; writes run_dir/autosave
+  bool autosave_replay = true;                 // a real resume needs the replay
+  bool save_on_shutdown = true;                // autosave once more in shutdown()
+  int max_planner_candidates = 32;             // set_planner_params refuses more
+  int max_planner_horizon = 32;
+  bool probe = true;  // train and use the probe head (imagined trajectories)
+  int probe_hidden = 128;
+  double probe_lr = 1e-3;
+  int probe_batch = 64;
+  int probe_every_updates = 1;
+  std::string probe_body = "torso";
+  int64_t eval_every_env_steps = -1;  // -1: config train.eval_every_env_steps; 0 = never
+  int eval_episodes = -1;             // -1: config train.eval_episodes
+};
+
+struct Decision {
+  bool answer = false;  // publish `action` as the answer to `seq`
+  uint64_t seq = 0;
+  std::vector<double> action;
+  std::string problem;  // non-empty: why the observation was refused or handled specially
+  bool evaluation = false;
+  bool random = false;                          // an initial uniform random step
+  std::vector<CandidateTrajectory> candidates;  // the planner's tracks (empty without probe)
+  std::vector<double> cq;
+  double latency_ms = 0;  // observation in -> action out, inside the runtime
+};
+
+struct ServiceResult {
+  bool success = false;
+  std::string message;
+  std::string path;          // save: the directory written
+  uint64_t agent_steps = 0;  // load: the step count restored
+};
+
+struct PlannerParams {
+  int k = 0, t = 0;
+  bool enabled = false;
+};
+
+struct PlannerParamsResult {
+  bool success = false;
+  std::string message;
+  PlannerParams params;  // in force after the call
+};
+
+class AgentRuntime {
+ public:
+  // Throws std::invalid_argument (naming the problem) when the config does not fit the task,
+  // core::ConfigError on a bad config, core::CheckpointError when `resume` (a checkpoint
+  // directory, or empty) cannot be loaded.
+  AgentRuntime(const core::Config& config, const TaskDescription& task,
+               const RuntimeOptions& options, const std::string& resume = "");
+  ~AgentRuntime();
+  AgentRuntime(const AgentRuntime&) = delete;
+  AgentRuntime& operator=(const AgentRuntime&) = delete;
+
+  Decision on_observation(const AgentInput& input);
+
+  ServiceResult save_checkpoint(const std::string& path, bool include_replay);
+  ServiceResult load_checkpoint(const std::string& path);
+  PlannerParamsResult set_planner_params(int k, int t);
+  PlannerParams planner_params() const;
+
+  // Current statistics; also appended to run_dir/training_stats.csv when `log_csv`.
+  TrainingStatsRecord report(double sim_time, bool log_csv);
+  // Episode returns of finished training and evaluation episodes, in order.
+  std::vector<double> episode_returns() const;
+  std::vector<double> evaluation_returns() const;
+  uint64_t agent_steps() const;
+  uint64_t updates() const;
+  std::string run_dir() const;
+
+  // Stops the learner (and autosaves when configured). Idempotent.
+  void shutdown();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace prospec::agent

@@ -1,0 +1,52 @@
+// A learner thread that runs one update at a time up to a limit the acting side sets.
+// Reproducible mode: the acting thread raises the limit to the updates due and waits for them
+// (wait_for), so updates and replay additions alternate in a fixed order. Asynchronous mode:
+// the limit is left open and the thread runs free. pause() returns only once no update is in
+// progress, so a checkpoint can be loaded and swapped in meanwhile. No torch in this header.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+namespace prospec::agent {
+
+class BackgroundLearner {
+ public:
+  // `update` runs one learner update (it may throw: the thread then pauses itself and reports
+  // the error). `torch_threads` is the intra-op thread count set on the learner thread (the
+  // OpenMP count of libtorch here is per thread once each thread sets it).
+  BackgroundLearner(std::function<void()> update, int torch_threads, int64_t initial_count);
+  ~BackgroundLearner();
+  BackgroundLearner(const BackgroundLearner&) = delete;
+  BackgroundLearner& operator=(const BackgroundLearner&) = delete;
+
+  // Updates may run while count() < limit.
+  void set_limit(int64_t limit);
+  // Blocks until count() >= target. False when the learner stopped, failed or is paused.
+  bool wait_for(int64_t target);
+  void pause();  // returns once no update runs; none starts until resume()
+  void resume();
+  void reset_count(int64_t count);  // after a checkpoint load (call while paused)
+  int64_t count() const;
+  std::optional<std::string> error() const;
+  void stop();  // joins the thread
+
+ private:
+  void run(int torch_threads);
+  bool may_update() const;  // with mutex_ held
+
+  std::function<void()> update_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  int64_t count_ = 0, limit_ = 0;
+  bool paused_ = false, busy_ = false, stopping_ = false;
+  std::optional<std::string> error_;
+  std::thread thread_;
+};
+
+}  // namespace prospec::agent

@@ -1,0 +1,193 @@
+// Unit tests of the agent runtime's ROS-free pieces: input checks, candidate ranking and track
+// integration, the background learner's pause / limit / wait protocol, the statistics CSV.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include "prospec/agent/agent_input.h"
+#include "prospec/agent/background_learner.h"
+#include "prospec/agent/candidate_trajectories.h"
+#include "prospec/agent/training_stats.h"
+
+namespace prospec::agent {
+namespace {
+
+TaskDescription walker_like() {
+  TaskDescription t;
+  t.task = "walker_walk";
+  t.image_width = 4;
+  t.image_height = 2;
+  t.state_dim = 3;
+  t.action_dim = 2;
+  t.action_low = {-1, -1};
+  t.action_high = {1, 1};
+  t.body_names = {"torso"};
+  return t;
+}
+
+AgentInput good_input() {
+  AgentInput in;
+  in.image_width = 4;
+  in.image_height = 2;
+  in.image.assign(4 * 2 * 3, 7);
+  in.state = {0.f, 1.f, 2.f};
+  in.body_positions = {{0, 0, 1}};
+  return in;
+}
+
+TEST(CheckInput, AcceptsAGoodObservation) {
+  EXPECT_FALSE(check_input(good_input(), walker_like(), true));
+}
+
+TEST(CheckInput, NamesEachProblem) {
+  auto task = walker_like();
+  auto in = good_input();
+  in.image_width = 5;
+  EXPECT_NE(check_input(in, task, true)->find("image is 5x2"), std::string::npos);
+  EXPECT_FALSE(check_input(in, task, false));  // state mode ignores the image
+  in = good_input();
+  in.image.pop_back();
+  EXPECT_NE(check_input(in, task, true)->find("image data"), std::string::npos);
+  in = good_input();
+  in.state.push_back(1);
+  EXPECT_NE(check_input(in, task, true)->find("state has 4 values, expected 3"), std::string::npos);
+  in = good_input();
+  in.state[1] = NAN;
+  EXPECT_NE(check_input(in, task, true)->find("non-finite"), std::string::npos);
+  in = good_input();
+  in.body_positions.clear();
+  EXPECT_NE(check_input(in, task, true)->find("body_positions"), std::string::npos);
+  in = good_input();
+  in.discount = 2;
+  EXPECT_NE(check_input(in, task, true)->find("discount"), std::string::npos);
+}
+
+TEST(CheckInput, RewardProblemIgnoresTheFirstReward) {
+  auto in = good_input();
+  in.reward = NAN;
+  EXPECT_TRUE(reward_problem(in));
+  in.first = true;
+  EXPECT_FALSE(reward_problem(in));
+}
+
+TEST(RankCandidates, RanksByCqAndMarksTheChosen) {
+  std::vector<std::vector<Point3>> pts = {
+      {{0, 0, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 0, 1}}, {{0, 0, 2}, {1, 0, 2}}};
+  auto out = rank_candidates(pts, {1.0, 3.0, 2.0}, 1);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0].rank, 2);
+  EXPECT_EQ(out[1].rank, 0);
+  EXPECT_EQ(out[2].rank, 1);
+  EXPECT_TRUE(out[1].chosen);
+  EXPECT_FALSE(out[0].chosen);
+  EXPECT_EQ(out[2].points[1][2], 2.0);
+  EXPECT_THROW(rank_candidates(pts, {1.0}, 0), std::invalid_argument);
+  EXPECT_THROW(rank_candidates(pts, {1.0, 2.0, 3.0}, 3), std::invalid_argument);
+}
+
+TEST(RankColour, BestIsGreenWorstIsRed) {
+  auto best = rank_colour(0, 3), worst = rank_colour(2, 3);
+  EXPECT_GT(best.g, best.r);
+  EXPECT_GT(worst.r, worst.g);
+  EXPECT_FLOAT_EQ(rank_colour(0, 1).g, 1.f);
+}
+
+TEST(IntegrateProbeTracks, StartsAtTheTorsoAndIntegratesVelocity) {
+  // Two steps after the start at vx 2 and 4 m/s, dt 0.5 s: x = 10, 11, 13.
+  auto tracks =
+      integrate_probe_tracks({{{9, 0, 1.2}, {2, 0, 1.1}, {4, 0, 1.0}}}, {10, 0, 1.3}, 0.5);
+  ASSERT_EQ(tracks.size(), 1u);
+  ASSERT_EQ(tracks[0].size(), 3u);
+  EXPECT_DOUBLE_EQ(tracks[0][0][0], 10);
+  EXPECT_DOUBLE_EQ(tracks[0][1][0], 11);
+  EXPECT_DOUBLE_EQ(tracks[0][2][0], 13);
+  EXPECT_DOUBLE_EQ(tracks[0][2][2], 1.0);
+}
+
+TEST(BackgroundLearner, RunsExactlyToTheLimit) {
+  std::atomic<int> calls{0};
+  BackgroundLearner learner([&] { ++calls; }, 1, 0);
+  learner.set_limit(5);
+  EXPECT_TRUE(learner.wait_for(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(calls.load(), 5);
+  EXPECT_EQ(learner.count(), 5);
+  learner.set_limit(8);
+  EXPECT_TRUE(learner.wait_for(8));
+  EXPECT_EQ(calls.load(), 8);
+}
+
+TEST(BackgroundLearner, PauseWaitsForTheRunningUpdate) {
+  std::atomic<bool> inside{false};
+  std::atomic<bool> overlap{false};
+  BackgroundLearner learner(
+      [&] {
+        inside = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        inside = false;
+      },
+      1, 0);
+  learner.set_limit(1000000);
+  for (int i = 0; i < 20; ++i) {
+    learner.pause();
+    const auto before = learner.count();
+    if (inside) overlap = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    EXPECT_EQ(learner.count(), before);  // nothing ran while paused
+    learner.resume();
+  }
+  EXPECT_FALSE(overlap.load());
+  learner.stop();
+}
+
+TEST(BackgroundLearner, AFailingUpdateIsReportedAndStops) {
+  int calls = 0;
+  BackgroundLearner learner(
+      [&] {
+        if (++calls == 3) throw std::runtime_error("boom");
+      },
+      1, 10);
+  learner.set_limit(20);
+  EXPECT_FALSE(learner.wait_for(20));
+  ASSERT_TRUE(learner.error());
+  EXPECT_NE(learner.error()->find("boom"), std::string::npos);
+  EXPECT_EQ(learner.count(), 12);
+  learner.reset_count(4);
+  EXPECT_FALSE(learner.error());
+  EXPECT_EQ(learner.count(), 4);
+}
+
+TEST(TrainingStatsCsv, WritesAHeaderOnceAndOneRowPerRecord) {
+  const auto path = std::filesystem::temp_directory_path() / "prospec_agent_stats_test.csv";
+  std::filesystem::remove(path);
+  {
+    TrainingStatsCsv csv(path.string());
+    TrainingStatsRecord r;
+    r.agent_steps = 12;
+    r.candidate_cq = {1.5f, 2.5f};
+    csv.write(r);
+  }
+  {
+    TrainingStatsCsv csv(path.string());
+    csv.write(TrainingStatsRecord{});
+  }
+  std::ifstream in(path);
+  std::string header, row1, row2, extra;
+  std::getline(in, header);
+  std::getline(in, row1);
+  std::getline(in, row2);
+  EXPECT_FALSE(std::getline(in, extra));
+  EXPECT_EQ(header.rfind("sim_time,env_steps,agent_steps", 0), 0u);
+  EXPECT_NE(row1.find(",12,"), std::string::npos);
+  EXPECT_NE(row1.find("1.5;2.5"), std::string::npos);
+  EXPECT_THROW(TrainingStatsCsv("/nonexistent_dir/x.csv"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace prospec::agent

@@ -1,0 +1,325 @@
+// The agent runtime driven in lock-step by sim::Environment (walker_walk, state observations,
+// the tiny test/agent/small_state.yaml config): reproducibility, checkpoints, planner
+// parameters, bad and out-of-order observations, simulator restarts, evaluation episodes and
+// the asynchronous mode. Episodes are cut to `episode_steps` agent steps by the driver (a time
+// limit, as the simulator would report it) so that several fit in a short test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "prospec/agent/agent_runtime.h"
+#include "prospec/core/config.h"
+#include "prospec/sim/environment.h"
+
+namespace prospec::agent {
+namespace {
+
+namespace fs = std::filesystem;
+
+core::Config small_config(uint64_t seed) {
+  auto config =
+      core::load_config_file(std::string(PROSPEC_SOURCE_DIR) + "/test/agent/small_state.yaml");
+  config.system.seed = seed;
+  return config;
+}
+
+TaskDescription describe(const sim::Environment& env) {
+  const auto& s = env.spec();
+  TaskDescription t;
+  t.task = s.task;
+  t.state_dim = s.state_dim;
+  t.action_dim = s.action_dim;
+  t.action_low = s.action_low;
+  t.action_high = s.action_high;
+  t.control_timestep = s.control_timestep;
+  t.action_repeat = s.action_repeat;
+  t.episode_length = s.episode_length;
+  t.body_names = s.body_names;
+  return t;
+}
+
+std::string fresh_dir(const std::string& name) {
+  auto dir = fs::temp_directory_path() / ("prospec_agent_test_" + name);
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+RuntimeOptions options_in(const std::string& dir) {
+  RuntimeOptions o;
+  o.run_dir = dir;
+  o.save_on_shutdown = false;
+  o.probe_batch = 16;
+  return o;
+}
+
+// Plays the environment against the runtime like the lock-step simulator node does.
+class LockStepDriver {
+ public:
+  LockStepDriver(sim::Environment& env, int episode_steps)
+      : env_(env), episode_steps_(episode_steps) {}
+
+  AgentInput next_input() {
+    if (!started_ || pending_.last) {
+      pending_ = env_.reset(started_ ? std::nullopt : std::optional<uint64_t>(11));
+      started_ = true;
+    }
+    AgentInput in;
+    in.seq = seq_++;
+    in.episode = pending_.episode;
+    in.step = pending_.step;
+    in.first = pending_.first;
+    in.last = pending_.last || pending_.step >= episode_steps_;
+    pending_.last = in.last;
+    in.terminal = pending_.terminal;
+    in.reward = pending_.reward;
+    in.discount = pending_.discount;
+    in.state = pending_.state;
+    for (const auto& p : pending_.body_positions) in.body_positions.push_back(p);
+    return in;
+  }
+
+  void answer(const Decision& d) {
+    if (!pending_.last) pending_ = env_.step(d.action);
+  }
+
+  // Runs n observations; returns every action taken, flattened.
+  std::vector<double> run(AgentRuntime& agent, int n) {
+    std::vector<double> actions;
+    for (int i = 0; i < n; ++i) {
+      auto d = agent.on_observation(next_input());
+      EXPECT_TRUE(d.answer) << d.problem;
+      actions.insert(actions.end(), d.action.begin(), d.action.end());
+      answer(d);
+    }
+    return actions;
+  }
+
+  uint64_t seq() const { return seq_; }
+
+ private:
+  sim::Environment& env_;
+  int episode_steps_;
+  sim::TimeStep pending_;
+  bool started_ = false;
+  uint64_t seq_ = 0;
+};
+
+sim::EnvironmentOptions state_env() {
+  sim::EnvironmentOptions o;
+  o.task = "walker_walk";
+  o.render = false;
+  return o;
+}
+
+struct RunRecord {
+  std::vector<double> actions, returns;
+  uint64_t updates = 0;
+};
+
+RunRecord reproducible_run(uint64_t seed, const std::string& dir, int steps) {
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(seed), describe(env), options_in(dir));
+  LockStepDriver driver(env, 40);
+  RunRecord r;
+  r.actions = driver.run(agent, steps);
+  r.returns = agent.episode_returns();
+  r.updates = agent.updates();
+  return r;
+}
+
+TEST(AgentRuntime, ReproducibleModeGivesTheSameRunForTheSameSeed) {
+  const int steps = 150;  // 20 random steps, then 130 updates and planner actions
+  auto a = reproducible_run(7, fresh_dir("repro_a"), steps);
+  auto b = reproducible_run(7, fresh_dir("repro_b"), steps);
+  auto c = reproducible_run(8, fresh_dir("repro_c"), steps);
+  ASSERT_GE(a.returns.size(), 3u);
+  EXPECT_EQ(a.actions, b.actions);
+  EXPECT_EQ(a.returns, b.returns);
+  EXPECT_EQ(a.updates, b.updates);
+  EXPECT_NE(a.actions, c.actions);  // the seed matters: the test can fail
+  // Updates due: one per agent step from the 20th on (steps 20..146 of the training episodes).
+  EXPECT_GT(a.updates, 100u);
+}
+
+TEST(AgentRuntime, CheckpointRoundTripAndBadFiles) {
+  const auto dir = fresh_dir("ckpt");
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(3), describe(env), options_in(dir));
+  LockStepDriver driver(env, 40);
+  driver.run(agent, 60);
+  const auto steps = agent.agent_steps();
+  const auto updates = agent.updates();
+  auto saved = agent.save_checkpoint("", true);
+  ASSERT_TRUE(saved.success) << saved.message;
+  EXPECT_EQ(saved.path, (fs::path(dir) / "checkpoint").string());
+  EXPECT_TRUE(fs::exists(fs::path(saved.path) / "state.pt"));
+  EXPECT_TRUE(fs::exists(fs::path(saved.path) / "replay.pt"));
+  EXPECT_TRUE(fs::exists(fs::path(saved.path) / "probe.pt"));
+
+  driver.run(agent, 30);
+  EXPECT_GT(agent.agent_steps(), steps);
+
+  auto bad = agent.load_checkpoint(dir + "/does_not_exist");
+  EXPECT_FALSE(bad.success);
+  EXPECT_FALSE(bad.message.empty());
+  const auto before_bad = agent.agent_steps();
+  fs::create_directories(dir + "/corrupt");
+  { std::ofstream(dir + "/corrupt/state.pt") << "not a checkpoint"; }
+  bad = agent.load_checkpoint(dir + "/corrupt");
+  EXPECT_FALSE(bad.success);
+  EXPECT_NE(bad.message.find("nothing changed"), std::string::npos) << bad.message;
+  EXPECT_EQ(agent.agent_steps(), before_bad);
+  driver.run(agent, 5);  // still acting normally
+
+  auto loaded = agent.load_checkpoint(saved.path);
+  ASSERT_TRUE(loaded.success) << loaded.message;
+  EXPECT_EQ(loaded.agent_steps, steps);
+  EXPECT_EQ(agent.agent_steps(), steps);
+  EXPECT_EQ(agent.updates(), updates);
+  driver.run(agent, 20);  // the run goes on from the restored state
+  EXPECT_GT(agent.updates(), updates);
+
+  // A fresh runtime resumes from it on start.
+  AgentRuntime resumed(small_config(3), describe(env), options_in(fresh_dir("ckpt_resume")),
+                       saved.path);
+  EXPECT_EQ(resumed.agent_steps(), steps);
+  EXPECT_EQ(resumed.updates(), updates);
+}
+
+TEST(AgentRuntime, PlannerParametersAreCheckedAndApplyFromTheNextAction) {
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(5), describe(env), options_in(fresh_dir("planner")));
+  LockStepDriver driver(env, 1000);
+  driver.run(agent, 25);  // past the random steps
+  auto params = agent.planner_params();
+  EXPECT_TRUE(params.enabled);
+  EXPECT_EQ(params.k, 3);
+  EXPECT_EQ(params.t, 2);
+  for (auto [k, t] : {std::pair{0, 2}, {3, 0}, {-1, 2}, {3, -4}, {1000, 2}, {3, 1000}}) {
+    auto refused = agent.set_planner_params(k, t);
+    EXPECT_FALSE(refused.success) << k << " " << t;
+    EXPECT_FALSE(refused.message.empty());
+    EXPECT_EQ(refused.params.k, 3);
+    EXPECT_EQ(refused.params.t, 2);
+  }
+  auto ok = agent.set_planner_params(5, 4);
+  ASSERT_TRUE(ok.success) << ok.message;
+  EXPECT_EQ(agent.planner_params().k, 5);
+  EXPECT_EQ(agent.planner_params().t, 4);
+  auto d = agent.on_observation(driver.next_input());
+  ASSERT_EQ(d.candidates.size(), 5u);
+  int chosen = 0;
+  for (const auto& c : d.candidates) {
+    EXPECT_EQ(c.points.size(), 5u);  // t + 1
+    chosen += c.chosen;
+    for (const auto& p : c.points) {
+      for (double v : p) EXPECT_TRUE(std::isfinite(v));
+    }
+  }
+  EXPECT_EQ(chosen, 1);
+  EXPECT_EQ(d.cq.size(), 5u);
+}
+
+TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(9), describe(env), options_in(fresh_dir("bad")));
+  LockStepDriver driver(env, 1000);
+  driver.run(agent, 30);
+  const auto steps = agent.agent_steps();
+
+  auto in = driver.next_input();
+  auto wrong = in;
+  wrong.state.pop_back();
+  auto d = agent.on_observation(wrong);
+  EXPECT_TRUE(d.answer);  // answered, so a lock-step simulator does not stall
+  EXPECT_NE(d.problem.find("state has"), std::string::npos) << d.problem;
+  EXPECT_EQ(agent.agent_steps(), steps);  // nothing stored
+
+  auto old = in;
+  old.seq = 3;
+  d = agent.on_observation(old);
+  EXPECT_FALSE(d.answer);
+  EXPECT_NE(d.problem.find("out of order"), std::string::npos) << d.problem;
+
+  auto nan_reward = driver.next_input();
+  nan_reward.reward = NAN;
+  d = agent.on_observation(nan_reward);
+  EXPECT_TRUE(d.answer);
+  EXPECT_NE(d.problem.find("reward"), std::string::npos);
+  EXPECT_EQ(agent.agent_steps(), steps);  // the transition was dropped
+  driver.answer(d);
+
+  d = agent.on_observation(driver.next_input());  // continues the new segment
+  EXPECT_TRUE(d.answer);
+  EXPECT_TRUE(d.problem.empty()) << d.problem;
+  EXPECT_EQ(agent.agent_steps(), steps + 1);
+  driver.answer(d);
+
+  // The simulator restarts: seq goes back, a new first observation without a `last` before.
+  sim::Environment env2(state_env());
+  LockStepDriver restarted(env2, 1000);
+  d = agent.on_observation(restarted.next_input());
+  EXPECT_TRUE(d.answer);
+  EXPECT_NE(d.problem.find("restarted"), std::string::npos) << d.problem;
+  restarted.answer(d);
+  restarted.run(agent, 5);
+  EXPECT_EQ(agent.agent_steps(), steps + 1 + 5);
+}
+
+TEST(AgentRuntime, EvaluationEpisodesNeitherLearnNorStore) {
+  auto config = small_config(4);
+  RuntimeOptions o = options_in(fresh_dir("eval"));
+  o.eval_every_env_steps = 80;  // 40 agent steps (action repeat 2): after episode 2
+  o.eval_episodes = 1;
+  sim::Environment env(state_env());
+  AgentRuntime agent(config, describe(env), o);
+  LockStepDriver driver(env, 20);
+  int evaluation = 0;
+  uint64_t steps_at_eval = 0, updates_at_eval = 0;
+  for (int i = 0; i < 100; ++i) {
+    auto d = agent.on_observation(driver.next_input());
+    if (d.evaluation) {
+      if (evaluation == 0) {
+        steps_at_eval = agent.agent_steps();
+        updates_at_eval = agent.updates();
+      }
+      ++evaluation;
+      EXPECT_EQ(agent.agent_steps(), steps_at_eval);
+      EXPECT_EQ(agent.updates(), updates_at_eval);
+    }
+    driver.answer(d);
+  }
+  EXPECT_EQ(evaluation, 21);  // one episode: steps 0..20
+  ASSERT_EQ(agent.evaluation_returns().size(), 1u);
+  auto r = agent.report(0, true);
+  EXPECT_TRUE(std::isfinite(r.eval_return));
+  EXPECT_TRUE(fs::exists(fs::path(agent.run_dir()) / "training_stats.csv"));
+}
+
+TEST(AgentRuntime, AsynchronousModeLearnsAndLoadsWhileRunning) {
+  const auto dir = fresh_dir("async");
+  RuntimeOptions o = options_in(dir);
+  o.mode = LearnerMode::kAsynchronous;
+  o.sync_every_updates = 5;
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(6), describe(env), o);
+  LockStepDriver driver(env, 40);
+  driver.run(agent, 80);
+  auto saved = agent.save_checkpoint(dir + "/mid", false);
+  ASSERT_TRUE(saved.success) << saved.message;
+  driver.run(agent, 40);
+  EXPECT_GT(agent.updates(), 0u);
+  auto loaded = agent.load_checkpoint(dir + "/mid");
+  ASSERT_TRUE(loaded.success) << loaded.message;
+  EXPECT_EQ(loaded.agent_steps, 80u - 2u);  // 80 observations, 2 episode starts
+  driver.run(agent, 40);
+  agent.shutdown();
+  auto d = agent.on_observation(driver.next_input());
+  EXPECT_FALSE(d.answer);
+}
+
+}  // namespace
+}  // namespace prospec::agent
