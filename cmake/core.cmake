@@ -36,6 +36,16 @@ target_compile_options(prospec_core PRIVATE ${PROSPEC_WARNINGS})
 target_compile_definitions(prospec_core PRIVATE ${PROSPEC_CORE_DEFINITIONS})
 set_target_properties(prospec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+prospec_add_gtest(prospec_core_test
+  SOURCES test/core/networks_test.cpp test/core/replay_buffer_test.cpp
+          test/core/config_test.cpp
+          test/core/checkpoint_test.cpp
+  LIBS prospec_core)
+prospec_add_gtest(prospec_core_learning_test
+  SOURCES test/core/learning_test.cpp
+  LIBS prospec_core prospec_sim)
+
+
 install(TARGETS prospec_core
   ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
   LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION}

@@ -83,10 +83,9 @@ ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
 
 void ActingModel::sync_from(const Learner& learner) {
   std::lock_guard<std::mutex> lock(learner.weights_mutex());
-  auto& l = const_cast<Learner&>(learner);  // read-only use of the online modules
-  copy_parameters(*l.encoder(), *encoder_);
-  copy_parameters(*l.actor(), *actor_);
-  copy_parameters(*l.critic(), *critic_);
+  copy_parameters(*learner.encoder(), *encoder_);
+  copy_parameters(*learner.actor(), *actor_);
+  copy_parameters(*learner.critic(), *critic_);
   if (dynamics_ && learner.dynamics()) {
     copy_parameters(static_cast<const torch::nn::Module&>(*learner.dynamics()), *dynamics_);
   }

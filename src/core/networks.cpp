@@ -129,7 +129,7 @@ torch::Tensor CriticImpl::min_q(const torch::Tensor& z, const torch::Tensor& a) 
 
 void init_weights(torch::nn::Module& module) {
   torch::NoGradGuard no_grad;
-  for (auto& child : module.modules(/*include_self=*/true)) {
+  for (auto& child : module.modules(/*include_self=*/false)) {
     if (auto* linear = child->as<torch::nn::Linear>()) {
       torch::nn::init::orthogonal_(linear->weight);
       if (linear->bias.defined()) linear->bias.zero_();

@@ -77,7 +77,16 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
   if (!config.pixels() && spec.state_dim < 1) {
     throw std::invalid_argument("Learner: state observations need spec.state_dim >= 1");
   }
-  torch::manual_seed(config.system.seed);  // initial weights (init uses the global generator)
+  // Initial weights come from the global generator (torch::nn::init has no generator
+  // argument): seed it for this construction only and give the caller its stream back.
+  auto& global = at::detail::getDefaultCPUGenerator();
+  const auto caller_state = generator_state(global);
+  torch::manual_seed(config.system.seed);
+  struct RestoreGlobal {
+    at::Generator& gen;
+    torch::Tensor state;
+    ~RestoreGlobal() { set_generator_state(gen, state); }
+  } restore{const_cast<at::Generator&>(global), caller_state};
   const auto shape = observation_shape(config, spec);
   encoder_ = Encoder(config.network, shape);
   target_encoder_ = Encoder(config.network, shape);
@@ -201,27 +210,37 @@ void Learner::update_critic(const Batch& batch, std::map<std::string, double>& s
   stats["q_mean"] = q1.detach().mean().item<double>();
 }
 
+ActorLosses actor_and_alpha_losses(ActorImpl& actor, CriticImpl& critic, const torch::Tensor& z,
+                                   const torch::Tensor& log_alpha, double target_entropy,
+                                   at::Generator& gen) {
+  auto latent = z.detach();
+  auto policy = actor.sample(latent, gen);
+  auto alpha = log_alpha.exp();
+  ActorLosses losses;
+  losses.actor = (alpha.detach() * policy.log_prob - critic.min_q(latent, policy.action)).mean();
+  losses.alpha = (alpha * (-policy.log_prob - target_entropy).detach()).mean();
+  losses.log_prob = policy.log_prob.detach();
+  return losses;
+}
+
 void Learner::update_actor_and_alpha(const Batch& batch, std::map<std::string, double>& stats) {
   torch::Tensor z;
   {
-    // The actor loss does not train the encoder (CURL): it sees the updated encoder, detached.
+    // The actor sees the encoder as just updated by the critic step, without gradient.
     torch::NoGradGuard no_grad;
     z = encode(encoder_, batch.obs);
   }
-  auto policy = actor_->sample(z, policy_generator_);
-  auto alpha = log_alpha_.exp();
-  auto actor_loss =
-      (alpha.detach() * policy.log_prob - critic_->min_q(z, policy.action)).mean();
+  auto losses = actor_and_alpha_losses(*actor_, *critic_, z, log_alpha_, target_entropy_,
+                                       policy_generator_);
   actor_optimizer_->zero_grad();
-  actor_loss.backward();
+  losses.actor.backward();
   actor_optimizer_->step();
-  auto alpha_loss = (alpha * (-policy.log_prob - target_entropy_).detach()).mean();
   alpha_optimizer_->zero_grad();
-  alpha_loss.backward();
+  losses.alpha.backward();
   alpha_optimizer_->step();
-  stats["actor_loss"] = actor_loss.item<double>();
-  stats["alpha_loss"] = alpha_loss.item<double>();
-  stats["entropy"] = -policy.log_prob.detach().mean().item<double>();
+  stats["actor_loss"] = losses.actor.item<double>();
+  stats["alpha_loss"] = losses.alpha.item<double>();
+  stats["entropy"] = -losses.log_prob.mean().item<double>();
 }
 
 void Learner::update_targets() {

@@ -41,6 +41,16 @@ ReplayLayout replay_layout(const Config& config, const AgentSpec& spec);
 // Throws std::invalid_argument naming the problem for bounds that are not [-1, 1].
 void check_spec(const AgentSpec& spec);
 
+struct ActorLosses {
+  torch::Tensor actor, alpha;  // scalars
+  torch::Tensor log_prob;      // [B, 1]
+};
+// The SAC actor and temperature losses on latents `z` that are detached here, so the actor
+// loss never trains the encoder (CURL). alpha = exp(log_alpha).
+ActorLosses actor_and_alpha_losses(ActorImpl& actor, CriticImpl& critic, const torch::Tensor& z,
+                                   const torch::Tensor& log_alpha, double target_entropy,
+                                   at::Generator& gen);
+
 class Learner {
  public:
   // Builds networks (targets start as copies), optimizers and the replay buffer; the generators
@@ -67,6 +77,9 @@ class Learner {
 
   // The online networks (what an acting copy syncs from) and the targets.
   Encoder& encoder() { return encoder_; }
+  const Encoder& encoder() const { return encoder_; }
+  const Actor& actor() const { return actor_; }
+  const Critic& critic() const { return critic_; }
   Actor& actor() { return actor_; }
   Critic& critic() { return critic_; }
   Encoder& target_encoder() { return target_encoder_; }

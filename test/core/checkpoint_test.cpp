@@ -1,0 +1,183 @@
+// Checkpoints: round trip, exact resume, and every bad checkpoint refused with the agent
+// untouched.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "prospec/core/agent.h"
+
+namespace prospec::core {
+namespace {
+namespace fs = std::filesystem;
+
+// A small deterministic stand-in for a task: s' = 0.9 s + 0.1 f(a), reward -|s|, 10 steps.
+struct ToyTask {
+  std::vector<float> s{0.5f, -0.2f, 0.1f};
+  int t = 0;
+  AgentObservation observation() const { return {{}, s, {}}; }
+  double step(const std::vector<double>& a) {
+    s = {0.9f * s[0] + 0.1f * float(a[0]), 0.9f * s[1] + 0.1f * float(a[1]),
+         0.9f * s[2] + 0.1f * float(a[0] * a[1])};
+    ++t;
+    return -std::abs(s[0]) - std::abs(s[1]);
+  }
+  bool last() const { return t % 10 == 0; }
+};
+
+Config toy_config(const std::string& task = "cartpole_swingup") {
+  Config c = parse_config("");
+  apply_overrides(c, {"env.task=" + task, "env.observation=state", "sac.batch_size=16",
+                      "sac.initial_random_steps=20", "network.hidden_dim=32",
+                      "network.state_hidden_dim=32", "replay.capacity=1000",
+                      "prospec.planner_enabled=false", "prospec.prediction_loss=false",
+                      "prospec.cycle_loss=false", "system.seed=7"});
+  return c;
+}
+
+AgentSpec toy_spec() {
+  AgentSpec s;
+  s.task = "toy";
+  s.state_dim = 3;
+  s.action_dim = 2;
+  s.action_low = {-1, -1};
+  s.action_high = {1, 1};
+  return s;
+}
+
+// Runs `steps` agent steps of training (act, step, observe, update, sync).
+void train(Agent& agent, ToyTask& task, int steps) {
+  for (int i = 0; i < steps; ++i) {
+    if (task.t % 10 == 0) agent.begin_episode(task.observation());
+    auto action = agent.act(false).action;
+    const double reward = task.step(action);
+    agent.observe(action, reward, 1.0, task.observation(), task.last());
+    agent.update();
+    agent.sync();
+  }
+}
+
+std::vector<torch::Tensor> snapshot(Agent& agent) { return agent.learner().state_tensors(); }
+
+bool same(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!torch::equal(a[i], b[i])) return false;
+  }
+  return true;
+}
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("prospec_ckpt_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(CheckpointTest, ResumeGivesIdenticalParameters) {
+  Agent uninterrupted(toy_config(), toy_spec());
+  ToyTask task;
+  train(uninterrupted, task, 60);  // 6 episodes; 40 updates after the random steps
+  uninterrupted.save_checkpoint(path("at60"), /*with_replay=*/true);
+  ToyTask task_at_save = task;
+  train(uninterrupted, task, 40);
+  const auto expected = snapshot(uninterrupted);
+
+  Agent resumed(toy_config(), toy_spec());
+  resumed.load_checkpoint(path("at60"));
+  EXPECT_EQ(resumed.progress().agent_steps, 60);
+  EXPECT_EQ(resumed.learner().update_count(), 41);
+  train(resumed, task_at_save, 40);
+  EXPECT_TRUE(same(snapshot(resumed), expected));
+  EXPECT_EQ(resumed.learner().update_count(), uninterrupted.learner().update_count());
+  EXPECT_DOUBLE_EQ(resumed.learner().alpha(), uninterrupted.learner().alpha());
+}
+
+TEST_F(CheckpointTest, RoundTripRestoresEverythingAndOverwritesAtomically) {
+  Agent agent(toy_config(), toy_spec());
+  ToyTask task;
+  train(agent, task, 30);
+  agent.save_checkpoint(path("c"), false);
+  agent.save_checkpoint(path("c"), true);  // replaces the previous one
+  EXPECT_TRUE(fs::exists(path("c") + "/state.pt"));
+  EXPECT_TRUE(fs::exists(path("c") + "/replay.pt"));
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename(), "c") << "temporary left behind";
+  }
+  Agent copy(toy_config(), toy_spec());
+  copy.load_checkpoint(path("c"));
+  EXPECT_TRUE(same(snapshot(copy), snapshot(agent)));
+  EXPECT_EQ(copy.learner().replay().total_steps_added(), agent.learner().replay().total_steps_added());
+  EXPECT_EQ(read_checkpoint_config(path("c")).system.seed, 7u);
+}
+
+// Each bad checkpoint: CheckpointError, and the agent's state is exactly what it was.
+class BadCheckpointTest : public CheckpointTest {
+ protected:
+  void expect_refused(const std::string& dir, const std::string& message_part) {
+    Agent agent(toy_config(), toy_spec());
+    ToyTask task;
+    train(agent, task, 30);
+    const auto before = snapshot(agent);
+    const auto steps = agent.progress().agent_steps;
+    try {
+      agent.load_checkpoint(dir);
+      FAIL() << "loaded a bad checkpoint";
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(message_part), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(same(snapshot(agent), before));
+    EXPECT_EQ(agent.progress().agent_steps, steps);
+    train(agent, task, 1);  // still usable
+  }
+  std::string good_checkpoint(const Config& config = toy_config(), AgentSpec spec = toy_spec()) {
+    Agent other(config, spec);
+    ToyTask task;
+    train(other, task, 25);
+    other.save_checkpoint(path("good"), false);
+    return path("good");
+  }
+};
+
+TEST_F(BadCheckpointTest, Missing) { expect_refused(path("nothing_here"), "no such checkpoint"); }
+
+TEST_F(BadCheckpointTest, Truncated) {
+  const auto dir = good_checkpoint();
+  const auto file = dir + "/state.pt";
+  fs::resize_file(file, fs::file_size(file) / 2);
+  expect_refused(dir, "truncated or corrupt");
+}
+
+TEST_F(BadCheckpointTest, RandomBytes) {
+  const auto dir = good_checkpoint();
+  std::mt19937 rng(1);
+  std::ofstream out(dir + "/state.pt", std::ios::binary | std::ios::trunc);
+  for (int i = 0; i < 100000; ++i) out.put(static_cast<char>(rng() & 0xff));
+  out.close();
+  expect_refused(dir, "truncated or corrupt");
+}
+
+TEST_F(BadCheckpointTest, OtherTask) {
+  expect_refused(good_checkpoint(toy_config("walker_walk")), "task 'walker_walk'");
+}
+
+TEST_F(BadCheckpointTest, OtherNetworkShape) {
+  Config wide = toy_config();
+  apply_overrides(wide, {"network.hidden_dim=48"});
+  expect_refused(good_checkpoint(wide), "has shape");
+}
+
+TEST_F(BadCheckpointTest, MissingStateFileInDirectory) {
+  fs::create_directories(path("empty"));
+  expect_refused(path("empty"), "state.pt is missing");
+}
+
+}  // namespace
+}  // namespace prospec::core

@@ -1,0 +1,210 @@
+// Networks: shapes, gradients, initialisation, the tanh-Gaussian log-probability, parameter
+// copies; and the image augmentation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "prospec/core/augmentation.h"
+#include "prospec/core/generators.h"
+#include "prospec/core/networks.h"
+#include "prospec/core/sac_learner.h"
+
+namespace prospec::core {
+namespace {
+
+NetworkConfig small_network() {
+  NetworkConfig n;
+  n.num_filters = 8;
+  n.hidden_dim = 32;
+  return n;
+}
+
+ObservationShape pixel_shape() { return {true, 9, 84, 84, 0}; }
+
+TEST(EncoderTest, PixelShapesRangeAndGradients) {
+  Encoder encoder(small_network(), pixel_shape());
+  auto obs = torch::randint(0, 256, {4, 9, 84, 84}, torch::kUInt8);
+  auto z = encoder->forward(obs);
+  ASSERT_EQ(z.sizes(), (std::vector<int64_t>{4, 50}));
+  EXPECT_LE(z.abs().max().item<double>(), 1.0);  // tanh
+  // uint8 and float 0..255 inputs mean the same thing.
+  EXPECT_TRUE(torch::allclose(z, encoder->forward(obs.to(torch::kFloat32))));
+  z.sum().backward();
+  for (const auto& p : encoder->parameters()) {
+    ASSERT_TRUE(p.grad().defined());
+  }
+  // The first conv is [F, 9, 3, 3] with stride 2: 84 -> 41 -> 39 -> 37 -> 35.
+  EXPECT_EQ(encoder->named_parameters()["fc.weight"].size(1), 8 * 35 * 35);
+}
+
+TEST(EncoderTest, StateEncoderAndBadShapes) {
+  ObservationShape state{false, 0, 0, 0, 5};
+  Encoder encoder(small_network(), state);
+  auto z = encoder->forward(torch::randn({3, 5}));
+  EXPECT_EQ(z.sizes(), (std::vector<int64_t>{3, 50}));
+  EXPECT_THROW(encoder->forward(torch::randn({3, 6})), std::invalid_argument);
+  Encoder pixels(small_network(), pixel_shape());
+  EXPECT_THROW(pixels->forward(torch::zeros({1, 9, 100, 100})), std::invalid_argument);
+}
+
+TEST(InitTest, DeltaOrthogonalConvAndOrthogonalLinear) {
+  Encoder encoder(small_network(), pixel_shape());
+  auto w = encoder->named_parameters()["body.0.weight"];  // [8, 9, 3, 3]
+  auto centre = w.select(3, 1).select(2, 1);
+  EXPECT_NEAR((w.abs().sum() - centre.abs().sum()).item<double>(), 0.0, 1e-6);
+  // 8 x 9: rows orthogonal with the ReLU gain sqrt(2).
+  EXPECT_TRUE(torch::allclose(centre.mm(centre.t()), 2.0 * torch::eye(8), 1e-4, 1e-4));
+  Critic critic(50, 6, small_network());
+  auto l = critic->named_parameters()["q1.0.weight"];  // [32, 56]
+  EXPECT_TRUE(torch::allclose(l.mm(l.t()), torch::eye(32), 1e-4, 1e-4));
+}
+
+TEST(ActorTest, ShapesBoundsAndDeterminism) {
+  Actor actor(50, 6, small_network());
+  auto z = torch::randn({7, 50});
+  auto [mu, log_std] = actor->forward(z);
+  EXPECT_EQ(mu.sizes(), (std::vector<int64_t>{7, 6}));
+  EXPECT_GE(log_std.min().item<double>(), -10.0);
+  EXPECT_LE(log_std.max().item<double>(), 2.0);
+  auto g1 = make_generator(3, GeneratorRole::kActing);
+  auto g2 = make_generator(3, GeneratorRole::kActing);
+  auto s1 = actor->sample(z, g1);
+  auto s2 = actor->sample(z, g2);
+  EXPECT_TRUE(torch::equal(s1.action, s2.action));
+  EXPECT_EQ(s1.log_prob.sizes(), (std::vector<int64_t>{7, 1}));
+  EXPECT_LE(s1.action.abs().max().item<double>(), 1.0);  // tanh (saturates in float)
+  EXPECT_TRUE(torch::allclose(actor->mean_action(z), torch::tanh(mu)));
+}
+
+double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+// The density of a = tanh(u), u ~ N(mu, std), measured numerically as the probability of a
+// small interval around a (from the Gaussian CDF) over its width, against exp(log_prob).
+TEST(ActorTest, TanhGaussianLogProbMatchesNumericalDensity) {
+  torch::manual_seed(0);
+  Actor actor(4, 1, small_network());
+  auto gen = make_generator(11, GeneratorRole::kActing);
+  auto z = torch::randn({64, 4});
+  auto sample = actor->sample(z, gen);
+  auto [mu, log_std] = actor->forward(z);
+  int checked = 0;
+  for (int64_t i = 0; i < 64; ++i) {
+    const double a = sample.action[i][0].item<double>();
+    if (std::abs(a) > 0.999) continue;  // the interval would leave (-1, 1)
+    const double m = mu[i][0].item<double>(), s = std::exp(log_std[i][0].item<double>());
+    const double h = 1e-4 * (1 - std::abs(a));
+    const double p = normal_cdf((std::atanh(a + h) - m) / s) - normal_cdf((std::atanh(a - h) - m) / s);
+    const double numerical = std::log(p / (2 * h));
+    EXPECT_NEAR(sample.log_prob[i][0].item<double>(), numerical, 2e-3) << "sample " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 40);
+}
+
+TEST(ActorTest, ActorLossLeavesEncoderUntouched) {
+  Encoder encoder(small_network(), pixel_shape());
+  Actor actor(50, 6, small_network());
+  Critic critic(50, 6, small_network());
+  auto log_alpha = torch::zeros({1}, torch::requires_grad());
+  auto gen = make_generator(1, GeneratorRole::kLearnerPolicy);
+  auto z = encoder->forward(torch::randint(0, 256, {4, 9, 84, 84}, torch::kUInt8));
+  auto losses = actor_and_alpha_losses(*actor, *critic, z, log_alpha, -6.0, gen);
+  losses.actor.backward();
+  for (const auto& p : encoder->parameters()) EXPECT_FALSE(p.grad().defined());
+  for (const auto& p : actor->parameters()) EXPECT_TRUE(p.grad().defined());
+  EXPECT_FALSE(log_alpha.grad().defined());  // alpha is detached in the actor loss
+  losses.alpha.backward();
+  EXPECT_TRUE(log_alpha.grad().defined());
+}
+
+TEST(CriticTest, TwinQShapesAndMin) {
+  Critic critic(50, 6, small_network());
+  auto z = torch::randn({5, 50}, torch::requires_grad());
+  auto a = torch::rand({5, 6}) * 2 - 1;
+  auto [q1, q2] = critic->forward(z, a);
+  EXPECT_EQ(q1.sizes(), (std::vector<int64_t>{5, 1}));
+  EXPECT_FALSE(torch::equal(q1, q2));  // independent heads
+  EXPECT_TRUE(torch::equal(critic->min_q(z, a), torch::min(q1, q2)));
+  critic->min_q(z, a).sum().backward();
+  EXPECT_TRUE(z.grad().defined());
+}
+
+TEST(ParameterTest, CopyAndSoftUpdate) {
+  Critic a(50, 6, small_network()), b(50, 6, small_network());
+  copy_parameters(*a, *b);
+  for (size_t i = 0; i < a->parameters().size(); ++i) {
+    EXPECT_TRUE(torch::equal(a->parameters()[i], b->parameters()[i]));
+  }
+  Critic c(50, 6, small_network());
+  auto before = c->parameters()[0].clone();
+  soft_update(*a, *c, 0.25);
+  EXPECT_TRUE(torch::allclose(c->parameters()[0], 0.25 * a->parameters()[0] + 0.75 * before));
+  Critic other(50, 5, small_network());  // other action size
+  auto untouched = other->parameters()[0].clone();
+  EXPECT_THROW(copy_parameters(*a, *other), std::invalid_argument);
+  EXPECT_TRUE(torch::equal(other->parameters()[0], untouched));
+  EXPECT_THROW(soft_update(*a, *c, 1.5), std::invalid_argument);
+}
+
+AugmentationConfig crop_only() {
+  AugmentationConfig c;
+  c.intensity = false;
+  return c;
+}
+
+TEST(AugmentationTest, CropOffsetsCoverZeroToSixteenInclusive) {
+  Augmenter aug(crop_only(), 100, 84);
+  // Pixel value = column index (and row index in channel 1): the crop's first value is its offset.
+  auto cols = torch::arange(100, torch::kUInt8).view({1, 1, 1, 100}).expand({1, 1, 100, 100});
+  auto rows = torch::arange(100, torch::kUInt8).view({1, 1, 100, 1}).expand({1, 1, 100, 100});
+  auto frame = torch::cat({cols, rows, cols}, 1).expand({2000, 3, 100, 100}).contiguous();
+  auto gen = make_generator(5, GeneratorRole::kAugmentation);
+  auto out = aug.augment(frame, gen);
+  ASSERT_EQ(out.sizes(), (std::vector<int64_t>{2000, 3, 84, 84}));
+  auto left = out.select(1, 0).select(1, 0).select(1, 0);
+  auto top = out.select(1, 1).select(1, 0).select(1, 0);
+  EXPECT_EQ(left.min().item<int>(), 0);
+  EXPECT_EQ(left.max().item<int>(), 16);
+  EXPECT_EQ(top.min().item<int>(), 0);
+  EXPECT_EQ(top.max().item<int>(), 16);
+  // Each crop is a contiguous window: values rise by exactly 1 per column.
+  auto diff = out.select(1, 0).narrow(2, 1, 83) - out.select(1, 0).narrow(2, 0, 83);
+  EXPECT_TRUE(torch::all(diff == 1).item<bool>());
+}
+
+TEST(AugmentationTest, IntensityKeepsShapeAndBoundedRange) {
+  AugmentationConfig config;  // crop + intensity, scale 0.05
+  Augmenter aug(config, 100, 84);
+  auto frames = torch::full({64, 2, 9, 100, 100}, 200, torch::kUInt8);  // [N, U, C, H, W]
+  auto gen = make_generator(6, GeneratorRole::kAugmentation);
+  auto out = aug.augment(frames, gen);
+  ASSERT_EQ(out.sizes(), (std::vector<int64_t>{64, 2, 9, 84, 84}));
+  EXPECT_EQ(out.scalar_type(), torch::kFloat32);
+  // Factors lie in [1 - 2*0.05, 1 + 2*0.05] and are constant within each image.
+  EXPECT_GE(out.min().item<double>(), 200 * 0.9 - 1e-3);
+  EXPECT_LE(out.max().item<double>(), 200 * 1.1 + 1e-3);
+  auto flat = out.view({128, -1});
+  EXPECT_TRUE(torch::allclose(flat.amin(1), flat.amax(1)));
+  EXPECT_GT(flat.amin(1).std().item<double>(), 1.0);  // but differ between images
+}
+
+TEST(AugmentationTest, ShiftModeAndCentreView) {
+  AugmentationConfig shift = crop_only();
+  shift.mode = "shift";
+  Augmenter aug(shift, 84, 84);
+  auto frames = torch::randint(0, 256, {8, 9, 84, 84}, torch::kUInt8);
+  auto gen = make_generator(7, GeneratorRole::kAugmentation);
+  auto out = aug.augment(frames, gen);
+  EXPECT_EQ(out.sizes(), frames.sizes());
+  EXPECT_GE(out.min().item<double>(), 0);
+  EXPECT_LE(out.max().item<double>(), 255);
+  EXPECT_THROW(Augmenter(shift, 100, 84), std::invalid_argument);
+  Augmenter crop(crop_only(), 100, 84);
+  auto big = torch::randint(0, 256, {2, 9, 100, 100}, torch::kUInt8);
+  EXPECT_TRUE(torch::equal(crop.centre(big),
+                           big.narrow(2, 8, 84).narrow(3, 8, 84).to(torch::kFloat32)));
+  EXPECT_THROW(crop.augment(torch::zeros({2, 9, 84, 84}), gen), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace prospec::core
