@@ -28,3 +28,22 @@ prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
   LIBS prospec_agent_runtime)
 prospec_add_gtest(test_agent_runtime SOURCES test/agent/test_agent_runtime.cpp
   LIBS prospec_agent_runtime prospec_sim)
+
+# The prospec_agent node: ROS plumbing over the runtime (no torch in these TUs).
+add_library(prospec_ros_agent STATIC
+  src/ros/agent_conversions.cpp
+  src/ros/agent_node.cpp)
+target_include_directories(prospec_ros_agent PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(prospec_ros_agent SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(prospec_ros_agent PUBLIC prospec_agent_runtime prospec_core
+  ${catkin_LIBRARIES})
+target_compile_options(prospec_ros_agent PRIVATE ${PROSPEC_WARNINGS})
+add_dependencies(prospec_ros_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+add_executable(prospec_agent src/nodes/prospec_agent_main.cpp)
+target_link_libraries(prospec_agent prospec_ros_agent ${catkin_LIBRARIES})
+target_compile_options(prospec_agent PRIVATE ${PROSPEC_WARNINGS})
+add_dependencies(prospec_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS prospec_agent RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})

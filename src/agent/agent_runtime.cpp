@@ -367,24 +367,28 @@ struct AgentRuntime::Impl {
     return d;
   }
 
+  Decision refusal(uint64_t seq, const std::string& problem) {
+    // Not stored, and the step chain is broken: the next good observation starts a new
+    // segment. A newer one is still answered (neutral action) so a lock-step simulator never
+    // waits for an answer that will not come.
+    Decision refused;
+    refused.seq = seq;
+    segment_open = false;
+    refused.problem = "refused observation " + std::to_string(seq) + ": " + problem;
+    if (!have_seq || seq > last_seq) {
+      have_seq = true;
+      last_seq = seq;
+      refused.answer = true;
+      refused.action = neutral_action();
+    }
+    return refused;
+  }
+
   Decision observe(const AgentInput& in) {
     const auto start = Clock::now();
     Decision refused;
     refused.seq = in.seq;
-    if (auto problem = check_input(in, task, config.pixels())) {
-      // Not stored, and the step chain is broken: the next good observation starts a new
-      // segment. A newer one is still answered (neutral action) so a lock-step simulator
-      // never waits for an answer that will not come.
-      segment_open = false;
-      refused.problem = "refused observation " + std::to_string(in.seq) + ": " + *problem;
-      if (!have_seq || in.seq > last_seq) {
-        have_seq = true;
-        last_seq = in.seq;
-        refused.answer = true;
-        refused.action = neutral_action();
-      }
-      return refused;
-    }
+    if (auto problem = check_input(in, task, config.pixels())) return refusal(in.seq, *problem);
     std::string note;
     if (have_seq && in.seq <= last_seq) {
       if (!in.first) {
@@ -490,6 +494,11 @@ Decision AgentRuntime::on_observation(const AgentInput& input) {
     return d;
   }
   return impl_->observe(input);
+}
+
+Decision AgentRuntime::refuse(uint64_t seq, const std::string& problem) {
+  std::lock_guard<std::mutex> lock(impl_->acting_mutex);
+  return impl_->refusal(seq, problem);
 }
 
 ServiceResult AgentRuntime::save_checkpoint(const std::string& path, bool include_replay) {

@@ -94,6 +94,9 @@ class AgentRuntime {
   AgentRuntime& operator=(const AgentRuntime&) = delete;
 
   Decision on_observation(const AgentInput& input);
+  // An observation that could not even be converted (e.g. a wrong image encoding): refused
+  // like a bad one (answered with a neutral action when newer, the episode segment broken).
+  Decision refuse(uint64_t seq, const std::string& problem);
 
   ServiceResult save_checkpoint(const std::string& path, bool include_replay);
   ServiceResult load_checkpoint(const std::string& path);

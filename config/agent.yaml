@@ -1,0 +1,30 @@
+# Node-level settings of prospec_agent (the learning config is config/<task>.yaml). Loaded by
+# launch/agent.launch into the node's private namespace; each key can be overridden there.
+mode: reproducible          # reproducible: observation n waits for the updates due by then and
+                            # the acting copy syncs at fixed update counts (same seed, same run);
+                            # async: the learner runs free and pushes weights itself
+sync_every_updates: 1       # acting copy takes the learner's weights every n updates
+async_max_update_ratio: 0   # async only: cap updates per agent step (0 = none)
+run_dir: runs/walker        # training_stats.csv, checkpoint/, autosave/, final/
+autosave_every_env_steps: 10000   # 0 = off
+autosave_replay: true       # a real resume needs the replay (pixels: ~3 GB at 100k steps)
+save_on_shutdown: true      # one more autosave when the node stops (needs autosave on)
+max_planner_candidates: 32  # set_planner_params refuses more (the core allows 256)
+max_planner_horizon: 32     # (the core allows 64)
+probe: true                 # probe head for the imagined trajectories in rviz
+probe_hidden: 128
+probe_lr: 0.001
+probe_batch: 64
+probe_every_updates: 1
+probe_body: torso
+eval_every_env_steps: -1    # -1: the config's train.eval_every_env_steps
+eval_episodes: -1           # -1: the config's train.eval_episodes
+describe_service: /mujoco_sim/describe
+describe_timeout: 60.0
+stats_period: 1.0           # s between ~training_stats messages / CSV rows
+progress_period: 10.0       # s between terminal progress lines
+markers_every: 1
+world_frame: world
+marker_width: 0.01
+chosen_marker_width: 0.03
+exit_when_done: true        # stop after train.total_env_steps with run_dir/final

@@ -1,0 +1,44 @@
+// Message <-> runtime conversions of the prospec_agent node: observations in (with the checks
+// only a message can fail: encoding, row stride), the task description, imagined-trajectory
+// markers and training statistics out. No torch here.
+#pragma once
+
+#include <ros/time.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "prospec/DescribeTask.h"
+#include "prospec/Observation.h"
+#include "prospec/TrainingStats.h"
+#include "prospec/agent/agent_input.h"
+#include "prospec/agent/candidate_trajectories.h"
+#include "prospec/agent/training_stats.h"
+
+namespace prospec::ros_bridge {
+
+// Fills `out` from `msg`. Returns a problem (and leaves `out` partly filled) when the image is
+// not rgb8 or its data does not match its own width, height and step; rows are copied without
+// their padding when step > 3 * width.
+std::optional<std::string> to_agent_input(const prospec::Observation& msg, agent::AgentInput& out);
+
+agent::TaskDescription to_task_description(const prospec::DescribeTask::Response& res);
+
+struct MarkerStyle {
+  std::string frame = "world";
+  double width = 0.01;         // line width of the other candidates (m)
+  double chosen_width = 0.03;  // of the executed candidate
+};
+
+// DELETEALL first, then one LINE_STRIP per candidate (namespace "candidates", id = candidate
+// index; the chosen one in namespace "chosen"), coloured by CQ rank, pose.orientation.w = 1.
+visualization_msgs::MarkerArray to_marker_array(
+    const std::vector<agent::CandidateTrajectory>& candidates, const ros::Time& stamp,
+    const MarkerStyle& style);
+
+prospec::TrainingStats to_stats_message(const agent::TrainingStatsRecord& record,
+                                        const ros::Time& stamp);
+
+}  // namespace prospec::ros_bridge

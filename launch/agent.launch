@@ -1,0 +1,38 @@
+<launch>
+  <!-- The prospec_agent node alone (expects a running mujoco_sim). Node settings: config/agent.yaml;
+       learning config: config/<task>.yaml (arg config), with the conveniences below applied as
+       overrides (empty / -1 = keep the config's value) and then arg overrides (a YAML list). -->
+  <arg name="task" default="walker_walk"/>
+  <arg name="obs" default=""/>
+  <arg name="device" default=""/>
+  <arg name="seed" default="-1"/>
+  <arg name="k" default="-1"/>
+  <arg name="t" default="-1"/>
+  <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
+  <arg name="overrides" default="[]"/>
+  <arg name="resume" default=""/>
+  <arg name="mode" default="reproducible"/>
+  <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)"/>
+  <arg name="sim" default="mujoco_sim"/>
+  <arg name="output" default="screen"/>
+  <arg name="required" default="true"/>
+
+  <node pkg="prospec" type="prospec_agent" name="prospec" output="$(arg output)"
+        required="$(arg required)">
+    <rosparam command="load" file="$(find prospec)/config/agent.yaml"/>
+    <param name="config" value="$(arg config)"/>
+    <param name="task" value="$(arg task)"/>
+    <param name="obs" value="$(arg obs)"/>
+    <param name="device" value="$(arg device)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="k" value="$(arg k)"/>
+    <param name="t" value="$(arg t)"/>
+    <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
+    <param name="resume" value="$(arg resume)"/>
+    <param name="mode" value="$(arg mode)"/>
+    <param name="run_dir" value="$(arg run_dir)"/>
+    <param name="describe_service" value="/$(arg sim)/describe"/>
+    <remap from="observation" to="/$(arg sim)/observation"/>
+    <remap from="action" to="/$(arg sim)/action"/>
+  </node>
+</launch>

@@ -1,0 +1,131 @@
+#include "prospec/ros/agent_conversions.h"
+
+#include <sensor_msgs/image_encodings.h>
+
+namespace prospec::ros_bridge {
+
+std::optional<std::string> to_agent_input(const prospec::Observation& msg, agent::AgentInput& out) {
+  out.seq = msg.seq;
+  out.episode = msg.episode;
+  out.step = msg.step;
+  out.first = msg.first;
+  out.last = msg.last;
+  out.terminal = msg.terminal;
+  out.reward = msg.reward;
+  out.discount = msg.discount;
+  out.state = msg.state;
+  out.body_positions.clear();
+  out.body_positions.reserve(msg.body_positions.size());
+  for (const auto& p : msg.body_positions) out.body_positions.push_back({p.x, p.y, p.z});
+  out.image_width = static_cast<int>(msg.image.width);
+  out.image_height = static_cast<int>(msg.image.height);
+  out.image.clear();
+  if (msg.image.data.empty() && msg.image.width == 0) return std::nullopt;  // state only
+  if (msg.image.encoding != sensor_msgs::image_encodings::RGB8) {
+    return "image encoding is '" + msg.image.encoding + "', expected rgb8";
+  }
+  const size_t row = static_cast<size_t>(msg.image.width) * 3;
+  if (msg.image.step < row ||
+      msg.image.data.size() != static_cast<size_t>(msg.image.step) * msg.image.height) {
+    return "image data (" + std::to_string(msg.image.data.size()) + " bytes, step " +
+           std::to_string(msg.image.step) + ") does not match its " +
+           std::to_string(msg.image.width) + "x" + std::to_string(msg.image.height) + " rgb8 size";
+  }
+  if (msg.image.step == row) {
+    out.image = msg.image.data;
+  } else {
+    out.image.resize(row * msg.image.height);
+    for (uint32_t y = 0; y < msg.image.height; ++y) {
+      std::copy_n(msg.image.data.begin() + static_cast<size_t>(y) * msg.image.step, row,
+                  out.image.begin() + y * row);
+    }
+  }
+  return std::nullopt;
+}
+
+agent::TaskDescription to_task_description(const prospec::DescribeTask::Response& res) {
+  agent::TaskDescription t;
+  t.task = res.task;
+  t.image_width = static_cast<int>(res.image_width);
+  t.image_height = static_cast<int>(res.image_height);
+  t.state_dim = static_cast<int>(res.state_dim);
+  t.action_dim = static_cast<int>(res.action_dim);
+  t.action_low.assign(res.action_low.begin(), res.action_low.end());
+  t.action_high.assign(res.action_high.begin(), res.action_high.end());
+  t.control_timestep = res.control_timestep;
+  t.action_repeat = static_cast<int>(res.action_repeat);
+  t.episode_length = static_cast<int>(res.episode_length);
+  t.body_names = res.body_names;
+  return t;
+}
+
+namespace {
+
+visualization_msgs::Marker strip(const agent::CandidateTrajectory& c, int count,
+                                 const ros::Time& stamp, const MarkerStyle& style) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = style.frame;
+  m.header.stamp = stamp;
+  m.ns = c.chosen ? "chosen" : "candidates";
+  m.id = c.index;
+  m.type = visualization_msgs::Marker::LINE_STRIP;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;  // rviz rejects a zero quaternion
+  m.scale.x = c.chosen ? style.chosen_width : style.width;
+  const auto colour = agent::rank_colour(c.rank, count);
+  m.color.r = colour.r;
+  m.color.g = colour.g;
+  m.color.b = colour.b;
+  m.color.a = colour.a;
+  m.points.reserve(c.points.size());
+  for (const auto& p : c.points) {
+    geometry_msgs::Point q;
+    q.x = p[0];
+    q.y = p[1];
+    q.z = p[2];
+    m.points.push_back(q);
+  }
+  return m;
+}
+
+}  // namespace
+
+visualization_msgs::MarkerArray to_marker_array(
+    const std::vector<agent::CandidateTrajectory>& candidates, const ros::Time& stamp,
+    const MarkerStyle& style) {
+  visualization_msgs::MarkerArray array;
+  visualization_msgs::Marker clear;
+  clear.header.frame_id = style.frame;
+  clear.header.stamp = stamp;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  clear.pose.orientation.w = 1.0;
+  array.markers.push_back(clear);
+  const int count = static_cast<int>(candidates.size());
+  for (const auto& c : candidates) array.markers.push_back(strip(c, count, stamp, style));
+  return array;
+}
+
+prospec::TrainingStats to_stats_message(const agent::TrainingStatsRecord& r,
+                                        const ros::Time& stamp) {
+  prospec::TrainingStats msg;
+  msg.header.stamp = stamp;
+  msg.env_steps = r.env_steps;
+  msg.agent_steps = r.agent_steps;
+  msg.updates = r.updates;
+  msg.episode = r.episode;
+  msg.episode_return = r.episode_return;
+  msg.eval_return = r.eval_return;
+  msg.critic_loss = r.critic_loss;
+  msg.actor_loss = r.actor_loss;
+  msg.alpha_loss = r.alpha_loss;
+  msg.prediction_loss = r.prediction_loss;
+  msg.cycle_loss = r.cycle_loss;
+  msg.temperature = r.temperature;
+  msg.updates_per_second = r.updates_per_second;
+  msg.agent_steps_per_second = r.agent_steps_per_second;
+  msg.planner_latency_ms = r.planner_latency_ms;
+  msg.candidate_cq = r.candidate_cq;
+  return msg;
+}
+
+}  // namespace prospec::ros_bridge

@@ -1,0 +1,322 @@
+#include "prospec/ros/agent_node.h"
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "prospec/Action.h"
+#include "prospec/DescribeTask.h"
+
+namespace prospec::ros_bridge {
+namespace {
+
+template <typename T>
+T checked_param(const ros::NodeHandle& nh, const std::string& name, T fallback, T min) {
+  T value = fallback;
+  nh.param(name, value, fallback);
+  if (value < min) {
+    throw std::invalid_argument("parameter ~" + name + " must be >= " + std::to_string(min));
+  }
+  return value;
+}
+
+// Launch-file conveniences (task, obs, seed, device, k, t) become config overrides, applied
+// after the config file and before ~overrides.
+std::vector<std::string> convenience_overrides(const ros::NodeHandle& nh) {
+  std::vector<std::string> out;
+  auto text = [&](const char* param, const char* key) {
+    std::string value;
+    if (nh.getParam(param, value) && !value.empty()) out.push_back(std::string(key) + "=" + value);
+  };
+  auto number = [&](const char* param, const char* key) {
+    int value = -1;
+    if (nh.getParam(param, value) && value >= 0) {
+      out.push_back(std::string(key) + "=" + std::to_string(value));
+    }
+  };
+  text("task", "env.task");
+  text("obs", "env.observation");
+  text("device", "system.device");
+  number("seed", "system.seed");
+  number("k", "prospec.planner_candidates");
+  number("t", "prospec.planner_horizon");
+  return out;
+}
+
+agent::RuntimeOptions read_runtime_options(const ros::NodeHandle& nh) {
+  agent::RuntimeOptions o;
+  std::string mode = "reproducible";
+  nh.param<std::string>("mode", mode, mode);
+  o.mode = agent::parse_learner_mode(mode);
+  o.sync_every_updates = checked_param(nh, "sync_every_updates", o.sync_every_updates, 1);
+  o.async_max_update_ratio =
+      checked_param(nh, "async_max_update_ratio", o.async_max_update_ratio, 0.0);
+  nh.param<std::string>("run_dir", o.run_dir, o.run_dir);
+  if (o.run_dir.empty()) throw std::invalid_argument("parameter ~run_dir must not be empty");
+  o.autosave_every_env_steps = checked_param(nh, "autosave_every_env_steps",
+                                             static_cast<int>(o.autosave_every_env_steps), 0);
+  nh.param("autosave_replay", o.autosave_replay, o.autosave_replay);
+  nh.param("save_on_shutdown", o.save_on_shutdown, o.save_on_shutdown);
+  o.max_planner_candidates =
+      checked_param(nh, "max_planner_candidates", o.max_planner_candidates, 1);
+  o.max_planner_horizon = checked_param(nh, "max_planner_horizon", o.max_planner_horizon, 1);
+  nh.param("probe", o.probe, o.probe);
+  o.probe_hidden = checked_param(nh, "probe_hidden", o.probe_hidden, 1);
+  o.probe_lr = checked_param(nh, "probe_lr", o.probe_lr, 0.0);
+  o.probe_batch = checked_param(nh, "probe_batch", o.probe_batch, 1);
+  o.probe_every_updates = checked_param(nh, "probe_every_updates", o.probe_every_updates, 1);
+  nh.param<std::string>("probe_body", o.probe_body, o.probe_body);
+  o.eval_every_env_steps = checked_param(nh, "eval_every_env_steps", -1, -1);
+  o.eval_episodes = checked_param(nh, "eval_episodes", -1, -1);
+  return o;
+}
+
+}  // namespace
+
+AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
+  AgentNodeOptions o;
+  std::string config_path;
+  nh.param<std::string>("config", config_path, "");
+  o.config = config_path.empty() ? core::Config{} : core::load_config_file(config_path);
+  auto overrides = convenience_overrides(nh);
+  std::vector<std::string> extra;
+  if (nh.getParam("overrides", extra))
+    overrides.insert(overrides.end(), extra.begin(), extra.end());
+  core::apply_overrides(o.config, overrides);  // validates
+  o.runtime = read_runtime_options(nh);
+  nh.param<std::string>("resume", o.resume, "");
+  nh.param<std::string>("describe_service", o.describe_service, o.describe_service);
+  o.describe_timeout = checked_param(nh, "describe_timeout", o.describe_timeout, 0.0);
+  o.stats_period = checked_param(nh, "stats_period", o.stats_period, 0.01);
+  o.progress_period = checked_param(nh, "progress_period", o.progress_period, 0.1);
+  o.markers_every = checked_param(nh, "markers_every", o.markers_every, 1);
+  nh.param<std::string>("world_frame", o.markers.frame, o.markers.frame);
+  o.markers.width = checked_param(nh, "marker_width", o.markers.width, 0.0);
+  o.markers.chosen_width = checked_param(nh, "chosen_marker_width", o.markers.chosen_width, 0.0);
+  nh.param("exit_when_done", o.exit_when_done, o.exit_when_done);
+  return o;
+}
+
+namespace {
+
+agent::TaskDescription describe_task(ros::NodeHandle& nh, const std::string& service,
+                                     double timeout) {
+  auto client = nh.serviceClient<prospec::DescribeTask>(service);
+  ROS_INFO("prospec_agent: waiting for the simulator's %s service",
+           nh.resolveName(service).c_str());
+  if (!client.waitForExistence(ros::Duration(timeout))) {
+    throw std::runtime_error("no simulator: service " + nh.resolveName(service) +
+                             " did not appear within " + std::to_string(timeout) + " s");
+  }
+  prospec::DescribeTask srv;
+  if (!client.call(srv)) throw std::runtime_error("the describe service call failed");
+  return to_task_description(srv.response);
+}
+
+std::string resolve_resume(const std::string& resume, const std::string& run_dir) {
+  if (resume != "latest") return resume;
+  const auto autosave = std::filesystem::path(run_dir) / "autosave";
+  if (std::filesystem::exists(autosave / "state.pt")) return autosave.string();
+  ROS_INFO("prospec_agent: resume:=latest but %s holds no autosave: starting fresh",
+           autosave.c_str());
+  return "";
+}
+
+}  // namespace
+
+AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOptions options)
+    : options_(std::move(options)), nh_(nh), private_nh_(private_nh), service_nh_(private_nh) {
+  service_nh_.setCallbackQueue(&service_queue_);
+  task_ = describe_task(nh_, options_.describe_service, options_.describe_timeout);
+  const auto resume = resolve_resume(options_.resume, options_.runtime.run_dir);
+  runtime_ =
+      std::make_unique<agent::AgentRuntime>(options_.config, task_, options_.runtime, resume);
+  if (!resume.empty()) {
+    ROS_INFO("prospec_agent: resumed from %s at %lu agent steps, %lu updates", resume.c_str(),
+             static_cast<unsigned long>(runtime_->agent_steps()),
+             static_cast<unsigned long>(runtime_->updates()));
+  }
+  const auto p = runtime_->planner_params();
+  ROS_INFO("prospec_agent: %s from %s, %s learner, planner %s (k=%d, t=%d), run dir %s",
+           task_.task.c_str(), options_.config.env.observation.c_str(),
+           options_.runtime.mode == agent::LearnerMode::kReproducible ? "reproducible" : "async",
+           p.enabled ? "on" : "off", p.k, p.t, runtime_->run_dir().c_str());
+  action_pub_ = nh_.advertise<prospec::Action>("action", 10);
+  marker_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("imagined_trajectories", 2);
+  stats_pub_ = private_nh_.advertise<prospec::TrainingStats>("training_stats", 10);
+  save_srv_ = service_nh_.advertiseService("save_checkpoint", &AgentNode::on_save, this);
+  load_srv_ = service_nh_.advertiseService("load_checkpoint", &AgentNode::on_load, this);
+  set_planner_srv_ =
+      service_nh_.advertiseService("set_planner_params", &AgentNode::on_set_planner, this);
+  get_planner_srv_ =
+      service_nh_.advertiseService("get_planner_params", &AgentNode::on_get_planner, this);
+  stats_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.stats_period),
+                                             &AgentNode::on_stats_timer, this);
+  progress_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.progress_period),
+                                                &AgentNode::on_progress_timer, this);
+  start_time_ = ros::WallTime::now();
+  start_env_steps_ = runtime_->agent_steps() * task_.action_repeat;
+  // Subscribed last: the simulator's latched observation may arrive at once.
+  observation_sub_ = nh_.subscribe("observation", 100, &AgentNode::on_observation, this,
+                                   ros::TransportHints().tcpNoDelay());
+}
+
+AgentNode::~AgentNode() {
+  observation_sub_.shutdown();
+  if (runtime_) runtime_->shutdown();
+}
+
+void AgentNode::spin() {
+  // Two service threads: a long load or save does not hold up get_planner_params.
+  ros::AsyncSpinner service_spinner(2, &service_queue_);
+  service_spinner.start();
+  ros::spin();  // observations: this is the acting thread
+  service_spinner.stop();
+  observation_sub_.shutdown();
+  ROS_INFO("prospec_agent: shutting down%s",
+           options_.runtime.save_on_shutdown && options_.runtime.autosave_every_env_steps > 0
+               ? " (autosaving)"
+               : "");
+  runtime_->shutdown();
+}
+
+void AgentNode::report_problem(const std::string& problem) {
+  ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", problem.c_str());
+}
+
+void AgentNode::answer(const prospec::Observation& msg, const std::vector<double>& action) {
+  prospec::Action out;
+  out.header.stamp = msg.header.stamp;
+  out.seq = msg.seq;
+  out.values.assign(action.begin(), action.end());
+  action_pub_.publish(out);
+}
+
+void AgentNode::neutral_answer(const prospec::Observation& msg) {
+  std::vector<double> action(task_.action_dim);
+  for (int i = 0; i < task_.action_dim; ++i) {
+    action[i] = 0.5 * (task_.action_low[i] + task_.action_high[i]);
+  }
+  answer(msg, action);
+}
+
+void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
+  agent::AgentInput input;
+  if (auto problem = to_agent_input(*msg, input)) {
+    if (options_.config.pixels()) {
+      // Unusable as data, but a lock-step simulator waits for an answer: the runtime breaks
+      // the episode segment and answers with a neutral action.
+      auto d = runtime_->refuse(msg->seq, *problem);
+      report_problem(d.problem);
+      if (d.answer) answer(*msg, d.action);
+      return;
+    }
+    input.image.clear();  // state mode: the image is not used
+  }
+  agent::Decision d;
+  try {
+    d = runtime_->on_observation(input);
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(2.0, "prospec_agent: observation %lu failed: %s",
+                       static_cast<unsigned long>(msg->seq), e.what());
+    neutral_answer(*msg);
+    return;
+  }
+  if (!d.problem.empty()) report_problem(d.problem);
+  if (d.answer) answer(*msg, d.action);
+  last_stamp_ = msg->header.stamp;
+  if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
+      marker_pub_.getNumSubscribers() > 0) {
+    marker_pub_.publish(to_marker_array(d.candidates, msg->header.stamp, options_.markers));
+  }
+  finish_if_done(runtime_->agent_steps() * task_.action_repeat);
+}
+
+void AgentNode::finish_if_done(uint64_t env_steps) {
+  if (finished_ || !options_.exit_when_done ||
+      env_steps < static_cast<uint64_t>(options_.config.train.total_env_steps)) {
+    return;
+  }
+  finished_ = true;
+  const auto final_dir = (std::filesystem::path(runtime_->run_dir()) / "final").string();
+  auto saved = runtime_->save_checkpoint(final_dir, false);
+  ROS_INFO("prospec_agent: training done at %lu env steps; final checkpoint: %s",
+           static_cast<unsigned long>(env_steps), saved.message.c_str());
+  ros::requestShutdown();
+}
+
+bool AgentNode::on_save(prospec::SaveCheckpoint::Request& req,
+                        prospec::SaveCheckpoint::Response& res) {
+  auto r = runtime_->save_checkpoint(req.path, req.include_replay);
+  res.success = r.success;
+  res.message = r.message;
+  res.path = r.success ? r.path : "";
+  if (r.success) {
+    ROS_INFO("prospec_agent: %s to %s", r.message.c_str(), r.path.c_str());
+  } else {
+    ROS_WARN("prospec_agent: %s", r.message.c_str());
+  }
+  return true;
+}
+
+bool AgentNode::on_load(prospec::LoadCheckpoint::Request& req,
+                        prospec::LoadCheckpoint::Response& res) {
+  auto r = runtime_->load_checkpoint(req.path);
+  res.success = r.success;
+  res.message = r.message;
+  res.agent_steps = r.agent_steps;
+  if (r.success) {
+    ROS_INFO("prospec_agent: %s from %s", r.message.c_str(), req.path.c_str());
+  } else {
+    ROS_WARN("prospec_agent: %s", r.message.c_str());
+  }
+  return true;
+}
+
+bool AgentNode::on_set_planner(prospec::SetPlannerParams::Request& req,
+                               prospec::SetPlannerParams::Response& res) {
+  auto r = runtime_->set_planner_params(req.k, req.t);
+  res.success = r.success;
+  res.message = r.message;
+  res.k = r.params.k;
+  res.t = r.params.t;
+  if (r.success) {
+    ROS_INFO("prospec_agent: planner %s", r.message.c_str());
+  } else {
+    ROS_WARN("prospec_agent: set_planner_params %s", r.message.c_str());
+  }
+  return true;
+}
+
+bool AgentNode::on_get_planner(prospec::GetPlannerParams::Request&,
+                               prospec::GetPlannerParams::Response& res) {
+  const auto p = runtime_->planner_params();
+  res.k = p.k;
+  res.t = p.t;
+  res.enabled = p.enabled;
+  return true;
+}
+
+void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {
+  auto record = runtime_->report(last_stamp_.toSec(), true);
+  stats_pub_.publish(to_stats_message(record, last_stamp_));
+}
+
+void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {
+  const auto steps = runtime_->agent_steps();
+  const uint64_t env_steps = steps * task_.action_repeat;
+  const double seconds = (ros::WallTime::now() - start_time_).toSec();
+  const double rate = seconds > 0 ? (env_steps - start_env_steps_) / seconds : 0;
+  const auto total = static_cast<uint64_t>(options_.config.train.total_env_steps);
+  const double eta_min = rate > 0 && total > env_steps ? (total - env_steps) / rate / 60 : 0;
+  const auto returns = runtime_->episode_returns();
+  const auto evals = runtime_->evaluation_returns();
+  ROS_INFO(
+      "prospec_agent: env steps %lu/%lu | episodes %zu, last return %.1f | last eval %.1f | "
+      "%lu updates | %.1f env steps/s | ETA %.0f min",
+      static_cast<unsigned long>(env_steps), static_cast<unsigned long>(total), returns.size(),
+      returns.empty() ? NAN : returns.back(), evals.empty() ? NAN : evals.back(),
+      static_cast<unsigned long>(runtime_->updates()), rate, eta_min);
+}
+
+}  // namespace prospec::ros_bridge
