@@ -13,18 +13,15 @@ set(PROSPEC_CORE_SOURCES
 )
 
 # ---- PROSPEC block (flow dynamics, planner, ProSpec losses; owned by PROSPEC) ----
-# Placeholder written by CORE so the library links before PROSPEC fills it: every PROSPEC
-# source that exists is built; without the factory, ProSpec features refuse to start.
-foreach(prospec_src latent_dynamics flow_dynamics mlp_dynamics prospective_planner
-                    prospec_objective prospec_config prospec_factory)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/${prospec_src}.cpp)
-    list(APPEND PROSPEC_CORE_SOURCES src/core/${prospec_src}.cpp)
-  endif()
-endforeach()
+# The library sources; the tests and the benchmark are in the block at the end of this file.
+list(APPEND PROSPEC_CORE_SOURCES
+  src/core/prospec_config.cpp       # ProSpecConfig <-> YAML (no torch)
+  src/core/latent_dynamics.cpp      # FlowDynamics (FDM), MlpDynamics
+  src/core/prospective_planner.cpp  # Algorithm 1
+  src/core/prospec_objective.cpp    # prediction + cycle-consistency losses
+  src/core/prospec_factory.cpp      # make_latent_dynamics / make_prospec_objective / planner
+)
 set(PROSPEC_CORE_DEFINITIONS "")
-if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/prospec_factory.cpp)
-  set(PROSPEC_CORE_DEFINITIONS PROSPEC_CORE_NO_FACTORY)
-endif()
 set(PROSPEC_CORE_TESTS "")
 # ---- end PROSPEC block ----
 
@@ -36,6 +33,16 @@ target_compile_options(prospec_core PRIVATE ${PROSPEC_WARNINGS})
 target_compile_definitions(prospec_core PRIVATE ${PROSPEC_CORE_DEFINITIONS})
 set_target_properties(prospec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Headless trainer: core + sim, no ROS.
+add_executable(prospec_train src/tools/train_main.cpp)
+target_link_libraries(prospec_train prospec_core prospec_sim)
+target_compile_options(prospec_train PRIVATE ${PROSPEC_WARNINGS})
+
+add_executable(prospec_core_benchmark bench/core_benchmark.cpp)
+target_link_libraries(prospec_core_benchmark prospec_core)
+target_compile_options(prospec_core_benchmark PRIVATE ${PROSPEC_WARNINGS})
+
+
 prospec_add_gtest(prospec_core_test
   SOURCES test/core/networks_test.cpp test/core/replay_buffer_test.cpp
           test/core/config_test.cpp
@@ -46,7 +53,21 @@ prospec_add_gtest(prospec_core_learning_test
   LIBS prospec_core prospec_sim)
 
 
-install(TARGETS prospec_core
+install(TARGETS prospec_core prospec_train
   ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
   LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION}
   RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
+
+# --- ProSpec components (owned by PROSPEC) ---
+prospec_add_gtest(flow_dynamics_test SOURCES test/core/flow_dynamics_test.cpp LIBS prospec_core)
+prospec_add_gtest(mlp_dynamics_test SOURCES test/core/mlp_dynamics_test.cpp LIBS prospec_core)
+prospec_add_gtest(prospective_planner_test
+  SOURCES test/core/prospective_planner_test.cpp LIBS prospec_core)
+prospec_add_gtest(prospec_objective_test
+  SOURCES test/core/prospec_objective_test.cpp LIBS prospec_core)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/prospec_benchmark.cpp)
+  add_executable(prospec_benchmark bench/prospec_benchmark.cpp)
+  target_link_libraries(prospec_benchmark prospec_core)
+  target_compile_options(prospec_benchmark PRIVATE ${PROSPEC_WARNINGS})
+endif()
+# --- end ProSpec components ---

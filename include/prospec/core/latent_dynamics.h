@@ -25,6 +25,16 @@ class LatentDynamics : public torch::nn::Module {
     throw std::logic_error("LatentDynamics::inverse: this dynamics model is not invertible");
   }
 
+  // Imagined trajectory: z0 [B, D], actions [B, T, A] -> latents [B, T+1, D] (z0 first).
+  // Overridden where per-call work can be shared across the T steps (FlowDynamics' W).
+  virtual torch::Tensor rollout(const torch::Tensor& z0, const torch::Tensor& actions);
+
+  // Backward chain (eq. 7, Algorithm 2): from z_T [B, D] apply h^{-1} `steps` times.
+  // Returns latents [B, steps+1, D] (z_0 .. z_T, z_T given) and the recovered actions
+  // [B, steps, A] (a_0 .. a_{T-1}). Throws std::logic_error when not invertible.
+  virtual std::pair<torch::Tensor, torch::Tensor> inverse_rollout(const torch::Tensor& z_last,
+                                                                  int64_t steps);
+
   virtual int64_t latent_dim() const = 0;
   virtual int64_t action_dim() const = 0;
 };

@@ -1,0 +1,82 @@
+#pragma once
+// The ProSpec auxiliary objective (eq. 11 without J_theta):
+//   lambda_pred * L_pred + lambda_c(step) * L_c
+// L_pred (eq. 4, SPR-style): from the online latent of o_0, the dynamics imagines U steps with
+//   the replayed actions; the online projection g and prediction head q of each imagined latent
+//   are compared by cosine with the target projection g_m of the EMA target encoder's latent of
+//   the real o_u; steps outside o_0's episode are masked out.
+// L_c (eqs. 7-10, Algorithm 2): from `cycle_batch` start latents, M virtual trajectories of
+//   random actions (uniform in [-1, 1]) go t steps forward through h and t steps back through
+//   h^{-1}; d is the mean squared distance of the forward and backward latents plus
+//   cycle_action_weight times that of the sampled and recovered actions.
+// lambda_c(step) ramps up as exp(-5 (1 - step / cycle_rampup_end)^2) (Laine & Aila 2017).
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "prospec/core/auxiliary_objective.h"
+#include "prospec/core/latent_dynamics.h"
+#include "prospec/core/prospec_config.h"
+
+namespace prospec::core {
+
+// Online projection g, prediction head q and the EMA target projection g_m (C.1: two FC layers
+// with a ReLU between, 512 hidden units).
+class PredictionHeadsImpl : public torch::nn::Module {
+ public:
+  PredictionHeadsImpl(int64_t latent_dim, int64_t hidden, int64_t projection_dim);
+  torch::Tensor online(const torch::Tensor& z);       // q(g(z))
+  torch::Tensor target(const torch::Tensor& z);       // g_m(z), no grad
+  std::vector<torch::Tensor> trainable_parameters();  // g and q
+  void update_target(double tau);                     // g_m <- tau g + (1 - tau) g_m
+
+ private:
+  torch::nn::Sequential projection_{nullptr}, prediction_{nullptr}, target_projection_{nullptr};
+};
+TORCH_MODULE(PredictionHeads);
+
+class ProSpecObjective : public AuxiliaryObjective {
+ public:
+  // `dynamics` must match latent_dim / action_dim and be invertible when cycle_loss is on
+  // (std::invalid_argument otherwise). The random actions of the cycle loss come from a CPU
+  // generator seeded from the global torch generator here (so torch::manual_seed makes a run
+  // reproducible) and saved with the objective.
+  ProSpecObjective(const ProSpecConfig& config, std::shared_ptr<LatentDynamics> dynamics,
+                   int64_t latent_dim, int64_t action_dim);
+
+  // stats: prospec/pred_loss, prospec/cycle_loss, prospec/cycle_latent_mse,
+  // prospec/cycle_action_mse, prospec/lambda_c, prospec/aux_loss (those that apply).
+  torch::Tensor loss(const torch::Tensor& z_online, const SequenceBatch& batch,
+                     EncoderImpl& target_encoder, int64_t update_step,
+                     std::map<std::string, double>& stats) override;
+  std::vector<torch::Tensor> parameters() override;  // dynamics + g + q
+  void update_targets() override;                    // g_m EMA at projection_target_tau
+  void save(torch::serialize::OutputArchive& archive) const override;
+  void load(torch::serialize::InputArchive& archive) override;
+  void to(torch::Device device) override;
+
+  // The parts of loss(), unweighted, for tests and analysis.
+  torch::Tensor prediction_loss(const torch::Tensor& z_online, const SequenceBatch& batch,
+                                EncoderImpl& target_encoder, std::map<std::string, double>& stats);
+  torch::Tensor cycle_loss(const torch::Tensor& z_online, std::map<std::string, double>& stats);
+  double cycle_weight(int64_t update_step) const;  // lambda_c with the Gaussian ramp-up
+
+  LatentDynamics& dynamics() { return *dynamics_; }
+  PredictionHeadsImpl& heads() { return *heads_; }
+
+ private:
+  void check_batch(const torch::Tensor& z_online, const SequenceBatch& batch) const;
+
+  ProSpecConfig config_;
+  std::shared_ptr<LatentDynamics> dynamics_;
+  PredictionHeads heads_{nullptr};
+  int64_t latent_dim_, action_dim_;
+  mutable at::Generator cycle_generator_;  // mutable: save() locks it and reads its state
+};
+
+}  // namespace prospec::core

@@ -1,0 +1,224 @@
+// ProSpecObjective: the prediction and cycle-consistency losses (eqs. 4, 7-11).
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "prospec/core/networks.h"
+#include "prospec/core/prospec_objective.h"
+
+namespace prospec::core {
+namespace {
+
+namespace F = torch::nn::functional;
+
+torch::nn::Sequential two_layer_head(int64_t in, int64_t hidden, int64_t out) {
+  return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
+                               torch::nn::Linear(hidden, out));
+}
+
+uint64_t seed_from_global_generator() {
+  return static_cast<uint64_t>(
+      torch::randint(0, std::numeric_limits<int32_t>::max(), {1}, torch::kLong).item<int64_t>());
+}
+
+void require(bool condition, const std::string& message) {
+  if (!condition) throw std::invalid_argument("ProSpecObjective: " + message);
+}
+
+}  // namespace
+
+// ----- PredictionHeads -----
+
+PredictionHeadsImpl::PredictionHeadsImpl(int64_t latent_dim, int64_t hidden,
+                                         int64_t projection_dim) {
+  projection_ = register_module("projection", two_layer_head(latent_dim, hidden, projection_dim));
+  prediction_ =
+      register_module("prediction", two_layer_head(projection_dim, hidden, projection_dim));
+  target_projection_ =
+      register_module("target_projection", two_layer_head(latent_dim, hidden, projection_dim));
+  copy_parameters(*projection_, *target_projection_);
+  for (auto& p : target_projection_->parameters()) p.set_requires_grad(false);
+}
+
+torch::Tensor PredictionHeadsImpl::online(const torch::Tensor& z) {
+  return prediction_->forward(projection_->forward(z));
+}
+
+torch::Tensor PredictionHeadsImpl::target(const torch::Tensor& z) {
+  torch::NoGradGuard no_grad;
+  return target_projection_->forward(z);
+}
+
+std::vector<torch::Tensor> PredictionHeadsImpl::trainable_parameters() {
+  auto params = projection_->parameters();
+  for (auto& p : prediction_->parameters()) params.push_back(p);
+  return params;
+}
+
+void PredictionHeadsImpl::update_target(double tau) {
+  soft_update(*projection_, *target_projection_, tau);
+}
+
+// ----- ProSpecObjective -----
+
+ProSpecObjective::ProSpecObjective(const ProSpecConfig& config,
+                                   std::shared_ptr<LatentDynamics> dynamics, int64_t latent_dim,
+                                   int64_t action_dim)
+    : config_(config),
+      dynamics_(std::move(dynamics)),
+      latent_dim_(latent_dim),
+      action_dim_(action_dim),
+      cycle_generator_(at::make_generator<at::CPUGeneratorImpl>(seed_from_global_generator())) {
+  validate(config_);
+  require(dynamics_ != nullptr, "dynamics is null");
+  require(dynamics_->latent_dim() == latent_dim && dynamics_->action_dim() == action_dim,
+          "dynamics sizes (" + std::to_string(dynamics_->latent_dim()) + ", " +
+              std::to_string(dynamics_->action_dim()) + ") differ from latent_dim " +
+              std::to_string(latent_dim) + ", action_dim " + std::to_string(action_dim));
+  require(!config_.cycle_loss || dynamics_->invertible(),
+          "cycle_loss needs an invertible dynamics model");
+  heads_ = PredictionHeads(latent_dim, config_.projection_hidden, config_.projection_dim);
+}
+
+void ProSpecObjective::check_batch(const torch::Tensor& z_online,
+                                   const SequenceBatch& batch) const {
+  require(z_online.defined() && z_online.dim() == 2 && z_online.size(1) == latent_dim_,
+          "z_online must be [B, " + std::to_string(latent_dim_) + "]");
+  const int64_t b = z_online.size(0);
+  const int64_t u = config_.prediction_steps;
+  require(batch.actions.defined() && batch.actions.dim() == 3 && batch.actions.size(0) == b &&
+              batch.actions.size(1) >= u && batch.actions.size(2) == action_dim_,
+          "batch.actions must be [B, >= " + std::to_string(u) + ", " + std::to_string(action_dim_) +
+              "]");
+  require(batch.future_obs.defined() && batch.future_obs.dim() >= 3 &&
+              batch.future_obs.size(0) == b && batch.future_obs.size(1) >= u,
+          "batch.future_obs must be [B, >= " + std::to_string(u) + ", ...]");
+  require(batch.valid.defined() && batch.valid.dim() == 2 && batch.valid.size(0) == b &&
+              batch.valid.size(1) >= u,
+          "batch.valid must be [B, >= " + std::to_string(u) + "]");
+}
+
+torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
+                                                const SequenceBatch& batch,
+                                                EncoderImpl& target_encoder,
+                                                std::map<std::string, double>& stats) {
+  check_batch(z_online, batch);
+  const int64_t b = z_online.size(0);
+  const int64_t u = config_.prediction_steps;
+  // Imagined z_1..z_U from the online latent and the replayed actions (eq. 2).
+  const auto imagined = dynamics_->rollout(z_online, batch.actions.narrow(1, 0, u)).narrow(1, 1, u);
+  const auto predicted = F::normalize(heads_->online(imagined.reshape({b * u, latent_dim_})),
+                                      F::NormalizeFuncOptions().dim(1))
+                             .reshape({b, u, -1});
+  // Targets: EMA encoder + EMA projection of the real o_1..o_U, one SAC-sized batch per step so
+  // the memory stays that of one encoder pass.
+  std::vector<torch::Tensor> targets;
+  {
+    torch::NoGradGuard no_grad;
+    for (int64_t step = 0; step < u; ++step) {
+      const auto z_target = target_encoder.forward(batch.future_obs.select(1, step));
+      targets.push_back(F::normalize(heads_->target(z_target), F::NormalizeFuncOptions().dim(1)));
+    }
+  }
+  const auto cosine = (predicted * torch::stack(targets, 1)).sum(2);  // [B, U]
+  const auto valid = batch.valid.narrow(1, 0, u).to(cosine.dtype());
+  // Eq. 4 up to a constant: sum over steps of (1 - cos), mean over the batch.
+  const auto loss = ((1 - cosine) * valid).sum(1).mean();
+  stats["prospec/pred_loss"] = loss.item<double>();
+  stats["prospec/pred_cosine"] = ((cosine * valid).sum() / valid.sum().clamp_min(1)).item<double>();
+  return loss;
+}
+
+torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
+                                           std::map<std::string, double>& stats) {
+  require(z_online.defined() && z_online.dim() == 2 && z_online.size(1) == latent_dim_,
+          "z_online must be [B, " + std::to_string(latent_dim_) + "]");
+  // The SAC batch is already a uniform sample of the replay: its first rows are a random subset.
+  const int64_t starts = std::min<int64_t>(config_.cycle_batch, z_online.size(0));
+  const int64_t m = config_.virtual_trajectories;
+  const int64_t t = config_.cycle_horizon;
+  const auto z0 = z_online.narrow(0, 0, starts).repeat({m, 1});  // [M * n, D]
+  // torch::rand locks the generator itself. Drawn on the CPU: same actions on every device.
+  const auto actions =
+      (torch::rand({m * starts, t, action_dim_}, cycle_generator_, torch::kFloat) * 2 - 1)
+          .to(z0.device(), z0.scalar_type());            // uniform over [-1, 1]^A
+  const auto forward = dynamics_->rollout(z0, actions);  // z_0 .. z_t
+  auto [backward, recovered] = dynamics_->inverse_rollout(forward.select(1, t), t);
+  // d of eq. 10 over the t pairs that differ (z_t is shared by construction).
+  const auto latent_mse = (backward.narrow(1, 0, t) - forward.narrow(1, 0, t)).pow(2).mean();
+  const auto action_mse = (recovered - actions).pow(2).mean();
+  const auto loss = latent_mse + config_.cycle_action_weight * action_mse;
+  stats["prospec/cycle_loss"] = loss.item<double>();
+  stats["prospec/cycle_latent_mse"] = latent_mse.item<double>();
+  stats["prospec/cycle_action_mse"] = action_mse.item<double>();
+  return loss;
+}
+
+double ProSpecObjective::cycle_weight(int64_t update_step) const {
+  if (config_.cycle_rampup_end <= 0) return config_.lambda_c;
+  const double x = std::clamp(
+      static_cast<double>(update_step) / static_cast<double>(config_.cycle_rampup_end), 0.0, 1.0);
+  return config_.lambda_c * std::exp(-5.0 * (1.0 - x) * (1.0 - x));
+}
+
+torch::Tensor ProSpecObjective::loss(const torch::Tensor& z_online, const SequenceBatch& batch,
+                                     EncoderImpl& target_encoder, int64_t update_step,
+                                     std::map<std::string, double>& stats) {
+  auto total = torch::zeros({}, z_online.options());
+  if (config_.prediction_loss) {
+    total = total + config_.lambda_pred * prediction_loss(z_online, batch, target_encoder, stats);
+  }
+  if (config_.cycle_loss) {
+    const double weight = cycle_weight(update_step);
+    stats["prospec/lambda_c"] = weight;
+    total = total + weight * cycle_loss(z_online, stats);
+  }
+  stats["prospec/aux_loss"] = total.item<double>();
+  return total;
+}
+
+std::vector<torch::Tensor> ProSpecObjective::parameters() {
+  auto params = dynamics_->parameters();
+  for (auto& p : heads_->trainable_parameters()) params.push_back(p);
+  return params;
+}
+
+void ProSpecObjective::update_targets() { heads_->update_target(config_.projection_target_tau); }
+
+void ProSpecObjective::save(torch::serialize::OutputArchive& archive) const {
+  torch::serialize::OutputArchive dynamics_archive, heads_archive;
+  dynamics_->save(dynamics_archive);
+  heads_->save(heads_archive);
+  archive.write("dynamics", dynamics_archive);
+  archive.write("heads", heads_archive);
+  torch::Tensor state;
+  {
+    std::lock_guard<std::mutex> lock(cycle_generator_.mutex());
+    state = cycle_generator_.get_state();
+  }
+  archive.write("cycle_generator_state", state);
+}
+
+void ProSpecObjective::load(torch::serialize::InputArchive& archive) {
+  torch::serialize::InputArchive dynamics_archive, heads_archive;
+  archive.read("dynamics", dynamics_archive);
+  archive.read("heads", heads_archive);
+  torch::Tensor state;
+  archive.read("cycle_generator_state", state);
+  dynamics_->load(dynamics_archive);
+  heads_->load(heads_archive);
+  std::lock_guard<std::mutex> lock(cycle_generator_.mutex());
+  cycle_generator_.set_state(state);
+}
+
+void ProSpecObjective::to(torch::Device device) {
+  dynamics_->to(device);
+  heads_->to(device);
+}
+
+}  // namespace prospec::core

@@ -1,0 +1,371 @@
+// ProSpecObjective (prediction + cycle losses) and ProSpecConfig: which parameters each loss
+// trains, masking, the ramp-up, serialization, config parsing and validation.
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "prospec/core/flow_dynamics.h"
+#include "prospec/core/networks.h"
+#include "prospec/core/prospec_factory.h"
+#include "prospec/core/prospec_objective.h"
+
+namespace prospec::core {
+namespace {
+
+constexpr int64_t kLatent = 50;
+constexpr int64_t kAction = 6;
+constexpr int64_t kState = 12;
+constexpr int64_t kBatch = 16;
+constexpr int64_t kSteps = 5;
+
+NetworkConfig small_networks() {
+  NetworkConfig config;
+  config.hidden_dim = 32;
+  config.state_hidden_dim = 32;
+  return config;
+}
+
+ObservationShape state_shape() {
+  ObservationShape shape;
+  shape.pixels = false;
+  shape.state_dim = kState;
+  return shape;
+}
+
+ProSpecConfig small_config() {
+  ProSpecConfig config;
+  config.projection_hidden = 64;
+  config.projection_dim = 32;
+  config.dynamics_hidden = 32;
+  config.cycle_batch = 8;
+  config.virtual_trajectories = 3;
+  config.cycle_rampup_end = 0;  // full weight from the first update
+  return config;
+}
+
+SequenceBatch random_batch() {
+  SequenceBatch batch;
+  batch.future_obs = torch::randn({kBatch, kSteps + 1, kState});
+  batch.actions = torch::rand({kBatch, kSteps + 1, kAction}) * 2 - 1;
+  batch.rewards = torch::zeros({kBatch, kSteps + 1});
+  batch.valid = torch::ones({kBatch, kSteps + 1});
+  return batch;
+}
+
+// Everything a learner has around the objective: online/target encoder, actor, critic.
+struct Fixture {
+  Encoder encoder{small_networks(), state_shape()};
+  Encoder target_encoder{small_networks(), state_shape()};
+  Actor actor{kLatent, kAction, small_networks()};
+  Critic critic{kLatent, kAction, small_networks()};
+  std::shared_ptr<LatentDynamics> dynamics;
+  std::unique_ptr<AuxiliaryObjective> objective;
+  torch::Tensor obs = torch::randn({kBatch, kState});
+
+  explicit Fixture(const ProSpecConfig& config) {
+    copy_parameters(*encoder, *target_encoder);
+    dynamics = make_latent_dynamics(config, kLatent, kAction);
+    objective = make_prospec_objective(config, dynamics, kLatent, kAction);
+  }
+  ProSpecObjective& prospec() { return dynamic_cast<ProSpecObjective&>(*objective); }
+};
+
+bool has_gradient(torch::nn::Module& module) {
+  bool any = false;
+  for (const auto& p : module.parameters()) {
+    if (p.grad().defined() && p.grad().abs().sum().item<double>() > 0) any = true;
+  }
+  return any;
+}
+
+bool all_parameters_have_gradient(torch::nn::Module& module) {
+  for (const auto& p : module.parameters()) {
+    if (!p.grad().defined() || p.grad().abs().sum().item<double>() == 0) return false;
+  }
+  return true;
+}
+
+// The flow's coupling nets start with a zero output layer (identity coupling), so their first
+// layers get a zero gradient on the very first update: W's V, the bias and the output layers
+// are what must receive one.
+bool flow_has_gradient(torch::nn::Module& flow) {
+  auto params = flow.named_parameters();
+  for (const char* name : {"v", "bias", "action_coupling.2.weight", "latent_coupling.2.weight"}) {
+    const auto grad = params[name].grad();
+    if (!grad.defined() || grad.abs().sum().item<double>() == 0) return false;
+  }
+  return true;
+}
+
+std::map<std::string, double> backward_once(Fixture& f, const SequenceBatch& batch) {
+  std::map<std::string, double> stats;
+  f.objective->loss(f.encoder->forward(f.obs), batch, *f.target_encoder, 1000, stats).backward();
+  return stats;
+}
+
+TEST(ProSpecObjectiveTest, FullLossTrainsEncoderDynamicsAndHeadsOnly) {
+  torch::manual_seed(1);
+  Fixture f(small_config());
+  auto stats = backward_once(f, random_batch());
+  EXPECT_TRUE(all_parameters_have_gradient(*f.encoder));
+  EXPECT_TRUE(flow_has_gradient(*f.dynamics));
+  // g and q train; g_m (the EMA target) and the target encoder do not; SAC nets untouched.
+  for (auto& p : f.prospec().heads().trainable_parameters()) {
+    ASSERT_TRUE(p.grad().defined());
+    EXPECT_GT(p.grad().abs().sum().item<double>(), 0);
+  }
+  for (const auto& p : f.prospec().heads().named_parameters()) {
+    if (p.key().rfind("target_projection", 0) == 0) {
+      EXPECT_FALSE(p.value().grad().defined()) << p.key();
+    }
+  }
+  EXPECT_FALSE(has_gradient(*f.target_encoder));
+  EXPECT_FALSE(has_gradient(*f.actor));
+  EXPECT_FALSE(has_gradient(*f.critic));
+  EXPECT_GT(stats.at("prospec/pred_loss"), 0);
+  EXPECT_GT(stats.at("prospec/cycle_loss"), 0);
+  EXPECT_NEAR(stats.at("prospec/aux_loss"),
+              stats.at("prospec/pred_loss") + stats.at("prospec/cycle_loss"), 1e-4);
+}
+
+TEST(ProSpecObjectiveTest, CycleLossAloneTrainsEncoderAndDynamicsNotHeads) {
+  torch::manual_seed(2);
+  auto config = small_config();
+  config.prediction_loss = false;
+  config.planner_enabled = false;  // a planner needs a prediction-trained model
+  Fixture f(config);
+  auto stats = backward_once(f, random_batch());
+  EXPECT_EQ(stats.count("prospec/pred_loss"), 0u);
+  EXPECT_TRUE(has_gradient(*f.encoder));
+  EXPECT_TRUE(has_gradient(*f.dynamics));
+  EXPECT_TRUE(flow_has_gradient(*f.dynamics));
+  EXPECT_FALSE(has_gradient(f.prospec().heads()));
+  EXPECT_FALSE(has_gradient(*f.target_encoder));
+}
+
+TEST(ProSpecObjectiveTest, PredictionLossAloneTrainsEncoderDynamicsAndHeads) {
+  torch::manual_seed(3);
+  auto config = small_config();
+  config.cycle_loss = false;  // ProSpec-NC
+  Fixture f(config);
+  auto stats = backward_once(f, random_batch());
+  EXPECT_EQ(stats.count("prospec/cycle_loss"), 0u);
+  EXPECT_TRUE(all_parameters_have_gradient(*f.encoder));
+  EXPECT_TRUE(flow_has_gradient(*f.dynamics));
+  EXPECT_TRUE(has_gradient(f.prospec().heads()));
+  EXPECT_FALSE(has_gradient(*f.target_encoder));
+}
+
+TEST(ProSpecObjectiveTest, MlpDynamicsCarriesThePredictionLoss) {
+  torch::manual_seed(4);
+  auto config = small_config();
+  config.dynamics = "mlp";
+  config.cycle_loss = false;  // ProSpec-MLP
+  Fixture f(config);
+  backward_once(f, random_batch());
+  EXPECT_TRUE(all_parameters_have_gradient(*f.dynamics));
+  EXPECT_TRUE(has_gradient(*f.encoder));
+}
+
+TEST(ProSpecObjectiveTest, InvalidStepsAreMaskedOut) {
+  torch::manual_seed(5);
+  auto config = small_config();
+  config.cycle_loss = false;
+  Fixture f(config);
+  auto batch = random_batch();
+  batch.valid.narrow(1, 2, kSteps - 1).zero_();  // only o_1, o_2 in o_0's episode
+  std::map<std::string, double> stats;
+  const auto z = f.encoder->forward(f.obs).detach();
+  const double masked =
+      f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>();
+  auto changed = batch;
+  changed.future_obs = batch.future_obs.clone();
+  changed.future_obs.narrow(1, 2, kSteps - 1).normal_();  // other data after the episode end
+  const double after =
+      f.prospec().prediction_loss(z, changed, *f.target_encoder, stats).item<double>();
+  EXPECT_NEAR(masked, after, 1e-6);
+  changed.future_obs.narrow(1, 0, 1).normal_();  // a valid step does count
+  EXPECT_GT(
+      std::abs(f.prospec().prediction_loss(z, changed, *f.target_encoder, stats).item<double>() -
+               masked),
+      1e-6);
+  batch.valid.zero_();
+  EXPECT_EQ(f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>(), 0.0);
+}
+
+TEST(ProSpecObjectiveTest, PredictionLossIsOneMinusCosineSummedOverSteps) {
+  torch::manual_seed(6);
+  auto config = small_config();
+  config.cycle_loss = false;
+  Fixture f(config);
+  std::map<std::string, double> stats;
+  const auto z = f.encoder->forward(f.obs).detach();
+  const double loss =
+      f.prospec().prediction_loss(z, random_batch(), *f.target_encoder, stats).item<double>();
+  EXPECT_GE(loss, 0.0);
+  EXPECT_LE(loss, 2.0 * kSteps);
+  EXPECT_NEAR(loss, kSteps * (1 - stats.at("prospec/pred_cosine")), 1e-4);
+}
+
+TEST(ProSpecObjectiveTest, CycleLossCanBeDrivenDown) {
+  torch::manual_seed(7);
+  auto config = small_config();
+  config.prediction_loss = false;
+  config.planner_enabled = false;
+  Fixture f(config);
+  torch::optim::Adam adam(f.objective->parameters(), torch::optim::AdamOptions(3e-3));
+  const auto z = torch::tanh(torch::randn({kBatch, kLatent}));
+  std::map<std::string, double> stats;
+  const double start = f.prospec().cycle_loss(z, stats).item<double>();
+  for (int step = 0; step < 150; ++step) {
+    adam.zero_grad();
+    f.prospec().cycle_loss(z, stats).backward();
+    adam.step();
+  }
+  EXPECT_LT(f.prospec().cycle_loss(z, stats).item<double>(), 0.5 * start);
+}
+
+TEST(ProSpecObjectiveTest, GaussianRampUpOfLambdaC) {
+  auto config = small_config();
+  config.lambda_c = 2.0;
+  config.cycle_rampup_end = 50000;
+  Fixture f(config);
+  EXPECT_NEAR(f.prospec().cycle_weight(0), 2.0 * std::exp(-5.0), 1e-12);
+  EXPECT_NEAR(f.prospec().cycle_weight(25000), 2.0 * std::exp(-1.25), 1e-12);
+  EXPECT_DOUBLE_EQ(f.prospec().cycle_weight(50000), 2.0);
+  EXPECT_DOUBLE_EQ(f.prospec().cycle_weight(1000000), 2.0);
+}
+
+TEST(ProSpecObjectiveTest, TargetProjectionFollowsByEma) {
+  torch::manual_seed(8);
+  auto config = small_config();
+  config.projection_target_tau = 0.25;
+  Fixture f(config);
+  auto params = f.prospec().heads().named_parameters();
+  {
+    torch::NoGradGuard no_grad;
+    params["projection.0.weight"].add_(1.0);
+  }
+  const auto before = params["target_projection.0.weight"].clone();
+  f.objective->update_targets();
+  const auto expected = 0.75 * before + 0.25 * params["projection.0.weight"];
+  EXPECT_LT((params["target_projection.0.weight"] - expected).abs().max().item<double>(), 1e-6);
+}
+
+TEST(ProSpecObjectiveTest, SaveLoadRestoresWeightsAndCycleRandomness) {
+  torch::manual_seed(9);
+  Fixture a(small_config());
+  torch::manual_seed(10);
+  Fixture b(small_config());
+  std::ostringstream bytes;
+  {
+    torch::serialize::OutputArchive archive;
+    a.objective->save(archive);
+    archive.save_to(bytes);
+  }
+  {
+    std::istringstream in(bytes.str());
+    torch::serialize::InputArchive archive;
+    archive.load_from(in);
+    b.objective->load(archive);
+  }
+  const auto z = torch::tanh(torch::randn({kBatch, kLatent}));
+  const auto batch = random_batch();
+  std::map<std::string, double> sa, sb;
+  const auto la = a.objective->loss(z, batch, *a.target_encoder, 100, sa).item<double>();
+  copy_parameters(*a.target_encoder, *b.target_encoder);
+  const auto lb = b.objective->loss(z, batch, *b.target_encoder, 100, sb).item<double>();
+  EXPECT_NEAR(la, lb, 1e-6);
+  EXPECT_NEAR(sa.at("prospec/cycle_loss"), sb.at("prospec/cycle_loss"), 1e-7);
+}
+
+TEST(ProSpecObjectiveTest, RejectsBadBatchesAndDynamics) {
+  torch::manual_seed(11);
+  Fixture f(small_config());
+  auto batch = random_batch();
+  batch.actions = torch::zeros({kBatch, 2, kAction});  // fewer than U steps
+  std::map<std::string, double> stats;
+  const auto z = f.encoder->forward(f.obs);
+  EXPECT_THROW(f.objective->loss(z, batch, *f.target_encoder, 0, stats), std::invalid_argument);
+  EXPECT_THROW(f.objective->loss(z.narrow(1, 0, 10), random_batch(), *f.target_encoder, 0, stats),
+               std::invalid_argument);
+  auto config = small_config();
+  EXPECT_THROW(ProSpecObjective(config, nullptr, kLatent, kAction), std::invalid_argument);
+  EXPECT_THROW(ProSpecObjective(config, f.dynamics, kLatent, 3), std::invalid_argument);
+  config.prediction_loss = false;
+  config.cycle_loss = false;
+  config.planner_enabled = false;
+  EXPECT_EQ(make_prospec_objective(config, f.dynamics, kLatent, kAction), nullptr);
+}
+
+// ----- ProSpecConfig -----
+
+TEST(ProSpecConfigTest, DefaultsAreTable14) {
+  const auto c = parse_prospec_config(YAML::Node());
+  EXPECT_TRUE(c.planner_enabled);
+  EXPECT_EQ(c.planner_candidates, 3);
+  EXPECT_EQ(c.planner_horizon, 6);
+  EXPECT_EQ(c.virtual_trajectories, 10);
+  EXPECT_EQ(c.cycle_batch, 128);
+  EXPECT_EQ(c.cycle_rampup_end, 50000);
+  EXPECT_DOUBLE_EQ(c.lambda_pred, 1.0);
+  EXPECT_DOUBLE_EQ(c.lambda_c, 1.0);
+  EXPECT_EQ(c.dynamics, "flow");
+  EXPECT_TRUE(c.cycle_loss);
+}
+
+TEST(ProSpecConfigTest, EmitThenParseRoundTrips) {
+  ProSpecConfig c;
+  c.planner_candidates = 9;
+  c.planner_horizon = 3;
+  c.planner_rollout_policy = "mean";
+  c.lambda_pred = 0.3;
+  c.flow_scale_bound = 1.7;
+  c.cycle_rampup_end = 123456789012;
+  YAML::Emitter out;
+  emit_prospec_config(c, out);
+  const auto back = parse_prospec_config(YAML::Load(out.c_str()));
+  YAML::Emitter again;
+  emit_prospec_config(back, again);
+  EXPECT_EQ(std::string(out.c_str()), std::string(again.c_str()));
+  EXPECT_EQ(back.planner_candidates, 9);
+  EXPECT_EQ(back.planner_rollout_policy, "mean");
+  EXPECT_DOUBLE_EQ(back.lambda_pred, 0.3);
+  EXPECT_DOUBLE_EQ(back.flow_scale_bound, 1.7);
+  EXPECT_EQ(back.cycle_rampup_end, 123456789012);
+}
+
+void expect_error_naming(const std::string& yaml, const std::string& key) {
+  try {
+    parse_prospec_config(YAML::Load(yaml));
+    ADD_FAILURE() << "no error for: " << yaml;
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find(key), std::string::npos) << error.what();
+  }
+}
+
+TEST(ProSpecConfigTest, BadValuesNameTheKey) {
+  expect_error_naming("planner_candidats: 3", "planner_candidats");  // unknown key
+  expect_error_naming("planner_candidates: 0", "planner_candidates");
+  expect_error_naming("planner_candidates: three", "planner_candidates");
+  expect_error_naming("planner_horizon: -1", "planner_horizon");
+  expect_error_naming("planner_rollout_policy: best", "planner_rollout_policy");
+  expect_error_naming("dynamics: lstm", "dynamics");
+  expect_error_naming("lambda_c: -1", "lambda_c");
+  expect_error_naming("virtual_trajectories: 0", "virtual_trajectories");
+  expect_error_naming("cycle_loss: maybe", "cycle_loss");
+  expect_error_naming("dynamics: mlp", "cycle_loss");  // the MLP has no inverse
+  expect_error_naming("prediction_loss: false", "planner_enabled");
+  expect_error_naming("projection_target_tau: 1.5", "projection_target_tau");
+  EXPECT_THROW(parse_prospec_config(YAML::Load("[1, 2]")), std::invalid_argument);
+  EXPECT_NO_THROW(parse_prospec_config(YAML::Load("{dynamics: mlp, cycle_loss: false}")));
+}
+
+}  // namespace
+}  // namespace prospec::core
