@@ -16,6 +16,9 @@ class Responder {
       : steps_(steps), warmup_(warmup) {
     action_.values.assign(action_dim, 0.1f);
     pub_ = nh.advertise<prospec::Action>("action", 10);
+    // In lock-step an action sent before mujoco_sim is connected is lost, and both sides
+    // would wait for ever: connect the action link first, then take observations.
+    while (pub_.getNumSubscribers() == 0 && ros::ok()) ros::WallDuration(0.01).sleep();
     sub_ = nh.subscribe("observation", 10, &Responder::on_observation, this,
                         ros::TransportHints().tcpNoDelay());
   }

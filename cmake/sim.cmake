@@ -38,3 +38,9 @@ if(urdfdom_FOUND)
   prospec_add_gtest(test_sim_urdf SOURCES test/sim/test_urdf.cpp
     LIBS prospec_sim_urdf prospec_sim)
 endif()
+
+# Raw in-process simulator throughput (docs/BENCHMARKS.md, scripts/bench_sim.sh).
+add_executable(prospec_sim_benchmark bench/sim_benchmark.cpp)
+target_link_libraries(prospec_sim_benchmark prospec_sim)
+target_compile_options(prospec_sim_benchmark PRIVATE ${PROSPEC_WARNINGS})
+install(TARGETS prospec_sim_benchmark RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})

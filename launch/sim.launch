@@ -1,0 +1,43 @@
+<launch>
+  <!-- The MuJoCo simulator node alone. Parameters (all private to mujoco_sim):
+       task            walker_stand | walker_walk | walker_run | cartpole_swingup
+       action_repeat   0 = the task's benchmark default (walker 2, cartpole 8)
+       render          false: state only, empty images, no GL context
+       image_width/height, camera (MJCF camera id; 0 = DMC's benchmark camera)
+       seed            initial seed of the simulator's random stream (std::mt19937_64)
+       lock_step       true: step once per action answering the latest observation's seq;
+                       false: free-run at real_time_factor with the latest action
+       publish_clock   publish /clock from sim time (use_sim_time below follows it)
+       publish_tf      /tf of every body + joint_states
+       model_dir, urdf MJCF directory and URDF (robot_description) for walker tasks
+       Actions outside the bounds are clipped (throttled warning); wrong length or NaN/inf is
+       refused (throttled error), as are stale or future seqs, and nothing is stepped. -->
+  <arg name="task" default="walker_walk"/>
+  <arg name="action_repeat" default="0"/>
+  <arg name="render" default="true"/>
+  <arg name="image_width" default="84"/>
+  <arg name="image_height" default="84"/>
+  <arg name="camera" default="0"/>
+  <arg name="seed" default="0"/>
+  <arg name="lock_step" default="true"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="publish_clock" default="true"/>
+  <arg name="publish_tf" default="true"/>
+  <arg name="output" default="screen"/>
+
+  <param name="use_sim_time" value="$(arg publish_clock)"/>
+  <node pkg="prospec" type="mujoco_sim" name="mujoco_sim" output="$(arg output)" required="true">
+    <param name="task" value="$(arg task)"/>
+    <param name="action_repeat" value="$(arg action_repeat)"/>
+    <param name="render" value="$(arg render)"/>
+    <param name="image_width" value="$(arg image_width)"/>
+    <param name="image_height" value="$(arg image_height)"/>
+    <param name="camera" value="$(arg camera)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="lock_step" value="$(arg lock_step)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="publish_clock" value="$(arg publish_clock)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="model_dir" value="$(find prospec)/models"/>
+  </node>
+</launch>
