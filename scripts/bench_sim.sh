@@ -4,16 +4,18 @@
 # against a responder that answers each observation at once, with and without 84x84 images,
 # and the ratio node / raw for the same render setting.
 #   usage: scripts/bench_sim.sh            (uses build_dev; BUILD_DIR=... to change)
-#   env:   RAW_STEPS (20000) RAW_RENDER_STEPS (1000) NODE_STEPS (5000) NODE_RENDER_STEPS (1000)
+#   env:   RAW_STEPS (20000) RAW_RENDER_STEPS (500) NODE_STEPS (5000) NODE_RENDER_STEPS (500)
+#          ROUNDS (3)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # shellcheck disable=SC1091
 . scripts/env.sh
 BUILD_DIR="${BUILD_DIR:-build_dev}"
 RAW_STEPS="${RAW_STEPS:-20000}"
-RAW_RENDER_STEPS="${RAW_RENDER_STEPS:-1000}"
+RAW_RENDER_STEPS="${RAW_RENDER_STEPS:-500}"
 NODE_STEPS="${NODE_STEPS:-5000}"
-NODE_RENDER_STEPS="${NODE_RENDER_STEPS:-1000}"
+NODE_RENDER_STEPS="${NODE_RENDER_STEPS:-500}"
+ROUNDS="${ROUNDS:-3}"
 
 if [ ! -f "$BUILD_DIR/devel/setup.sh" ]; then
   echo "bench_sim.sh: $BUILD_DIR/devel/setup.sh missing: build first (targets mujoco_sim," \
@@ -26,29 +28,43 @@ set +u
 set -u
 export ROS_PACKAGE_PATH="$PWD:${ROS_PACKAGE_PATH:-}"
 
-echo "== raw, in-process (one process, one core)"
-raw="$(nice -n 10 "$BUILD_DIR/devel/lib/prospec/prospec_sim_benchmark" "$RAW_STEPS" \
-  "$RAW_RENDER_STEPS")"
-echo "$raw"
-raw_state="$(awk '/^raw_state_only_agent_steps_per_s/ {print $2}' <<<"$raw")"
-raw_render="$(awk '/^raw_render84_agent_steps_per_s/ {print $2}' <<<"$raw")"
-
 # A private master port: other people's roscore on 11311 must not see (or disturb) this.
 port=$((12000 + RANDOM % 2000))
 export ROS_MASTER_URI="http://localhost:$port"
-node_rate() {  # $1 = render true|false, $2 = steps
-  nice -n 10 roslaunch -p "$port" prospec sim_benchmark.launch render:="$1" steps:="$2" \
-    2>&1 | awk '/^node lock-step:/ {print; found = 1} END {exit !found}'
+node_rate() {  # $1 = render true|false, $2 = steps; prints agent-steps/s
+  nice -n 10 roslaunch -p "$port" prospec sim_benchmark.launch render:="$1" steps:="$2" 2>&1 |
+    awk '/^node lock-step:/ {sub(/.*= /, ""); print $1; found = 1} END {exit !found}'
 }
+raw_field() { awk -v k="$1" '$1 == k {print $2}' <<<"$2"; }
 
-echo "== mujoco_sim node, lock-step over ROS (TCP, localhost) vs a responder node"
-line_state="$(node_rate false "$NODE_STEPS")"
-echo "state only: $line_state"
-line_render="$(node_rate true "$NODE_RENDER_STEPS")"
-echo "84x84 rgb:  $line_render"
-node_state="$(sed -E 's/.*= ([0-9.]+) agent-steps.*/\1/' <<<"$line_state")"
-node_render="$(sed -E 's/.*= ([0-9.]+) agent-steps.*/\1/' <<<"$line_render")"
-awk -v ns="$node_state" -v rs="$raw_state" -v nr="$node_render" -v rr="$raw_render" 'BEGIN {
-  printf "ratio node/raw, state only: %.1f / %.1f = %.1f%%\n", ns, rs, 100 * ns / rs
-  printf "ratio node/raw, 84x84 rgb:  %.1f / %.1f = %.1f%%\n", nr, rr, 100 * nr / rr
-}'
+# Raw and node runs alternate, ROUNDS times, so that the load of the (shared) machine hits both
+# alike; the medians are reported.
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)  cores: $(nproc)"
+printf "%-6s %12s %12s %12s %12s %12s\n" round raw_state node_state raw_render84 node_render84 \
+  render_fps
+results=()
+for round in $(seq 1 "$ROUNDS"); do
+  raw="$(nice -n 10 "$BUILD_DIR/devel/lib/prospec/prospec_sim_benchmark" "$RAW_STEPS" \
+    "$RAW_RENDER_STEPS")"
+  rs="$(raw_field raw_state_only_agent_steps_per_s "$raw")"
+  rr="$(raw_field raw_render84_agent_steps_per_s "$raw")"
+  fps="$(raw_field raw_render84_frames_per_s "$raw")"
+  ns="$(node_rate false "$NODE_STEPS")"
+  nr="$(node_rate true "$NODE_RENDER_STEPS")"
+  printf "%-6s %12s %12s %12s %12s %12s\n" "$round" "$rs" "$ns" "$rr" "$nr" "$fps"
+  results+=("$rs $ns $rr $nr $fps")
+done
+printf "%s\n" "${results[@]}" | awk '
+  function median(col,   i, n, v, t, j) {
+    n = 0; for (i = 1; i <= NR; i++) v[++n] = row[i, col]
+    for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (v[j] < v[i]) { t = v[i]; v[i] = v[j]; v[j] = t }
+    return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
+  }
+  { for (c = 1; c <= 5; c++) row[NR, c] = $c }
+  END {
+    rs = median(1); ns = median(2); rr = median(3); nr = median(4); fps = median(5)
+    printf "median raw walker_walk agent-steps/s: state only %.1f, 84x84 rgb %.1f; render+readback %.1f frames/s\n", rs, rr, fps
+    printf "median node lock-step agent-steps/s:  state only %.1f, 84x84 rgb %.1f\n", ns, nr
+    printf "ratio node/raw: state only %.1f%%, 84x84 rgb %.1f%%\n", 100 * ns / rs, 100 * nr / rr
+  }'
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
