@@ -1,0 +1,295 @@
+// prospec_train: headless training of SAC / ProSpec on a prospec::sim task, in-process (no ROS).
+//   prospec_train --config config/walker_walk.yaml --out runs/ww_1 [--seed 1] [--obs state]
+//                 [--set sac.batch_size=128 ...]
+//   prospec_train --resume runs/ww_1/checkpoint [--set train.total_env_steps=200000]
+// Writes <out>/config.yaml, <out>/train.csv (one row per episode), <out>/eval.csv (one row per
+// evaluation) and <out>/checkpoint (replaced atomically). Episodes are seeded from the run seed
+// and their index, so a resumed run sees the same episodes as an uninterrupted one.
+#include <CLI/CLI.hpp>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numeric>
+
+#include "prospec/core/agent.h"
+#include "prospec/core/config.h"
+#include "prospec/sim/environment.h"
+
+namespace {
+
+using prospec::core::Agent;
+using prospec::core::AgentObservation;
+using prospec::core::AgentSpec;
+using prospec::core::Config;
+namespace fs = std::filesystem;
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct Options {
+  std::string config_path, out_dir, resume, obs;
+  std::vector<std::string> overrides;
+  int64_t seed = -1;
+};
+
+Config build_config(const Options& o) {
+  Config config;
+  if (!o.resume.empty()) {
+    config = prospec::core::read_checkpoint_config(o.resume);
+    if (o.seed >= 0 || !o.obs.empty() || !o.config_path.empty()) {
+      throw std::invalid_argument("--resume takes the run's own config: use --set for changes");
+    }
+  } else {
+    if (o.config_path.empty()) throw std::invalid_argument("--config or --resume is required");
+    config = prospec::core::load_config_file(o.config_path);
+    if (!o.obs.empty()) prospec::core::apply_overrides(config, {"env.observation=" + o.obs});
+    if (o.seed >= 0) {
+      prospec::core::apply_overrides(config, {"system.seed=" + std::to_string(o.seed)});
+    }
+  }
+  prospec::core::apply_overrides(config, o.overrides);
+  return config;
+}
+
+AgentSpec agent_spec(const prospec::sim::EnvironmentSpec& s, const Config& config) {
+  AgentSpec spec;
+  spec.task = s.task;
+  spec.state_dim = s.state_dim;
+  spec.action_dim = s.action_dim;
+  spec.action_low = s.action_low;
+  spec.action_high = s.action_high;
+  spec.extras_dim = config.replay.store_body_positions ? 3 * int64_t(s.body_names.size()) : 0;
+  return spec;
+}
+
+AgentObservation observation(const prospec::sim::TimeStep& ts, bool extras) {
+  AgentObservation obs{ts.image, ts.state, {}};
+  if (extras) {
+    for (const auto& p : ts.body_positions) obs.extras.insert(obs.extras.end(), p.begin(), p.end());
+  }
+  return obs;
+}
+
+// Episode seeds: a function of the run seed and the episode index only.
+uint64_t episode_seed(const Config& c, int64_t episode) { return c.system.seed * 1000003ULL + episode; }
+uint64_t eval_seed(const Config& c, int64_t round, int k) {
+  return c.system.seed * 1000003ULL + 500000000ULL + round * 1000ULL + k;
+}
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const auto s = static_cast<int64_t>(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%lldh%02lldm%02llds", static_cast<long long>(s / 3600),
+                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
+  return buf;
+}
+
+class Trainer {
+ public:
+  Trainer(const Config& config, const std::string& out_dir)
+      : config_(config), out_(out_dir), env_(environment_options(config)),
+        agent_(config, agent_spec(env_.spec(), config)) {}
+
+  void resume(const std::string& checkpoint) {
+    agent_.load_checkpoint(checkpoint);
+    std::printf("resumed from %s at %lld env steps (%lld episodes)\n", checkpoint.c_str(),
+                static_cast<long long>(agent_.progress().env_steps),
+                static_cast<long long>(agent_.progress().episodes));
+  }
+
+  void run() {
+    fs::create_directories(out_);
+    std::ofstream(out_ / "config.yaml") << prospec::core::to_yaml(config_);
+    open_csv();
+    const auto& t = config_.train;
+    next_eval_ = (agent_.progress().env_steps / t.eval_every_env_steps) * t.eval_every_env_steps;
+    if (agent_.progress().env_steps > 0) next_eval_ += t.eval_every_env_steps;
+    next_checkpoint_ = next_multiple(agent_.progress().env_steps, t.checkpoint_every_env_steps);
+    start_ = std::chrono::steady_clock::now();
+    start_steps_ = agent_.progress().env_steps;
+    while (agent_.progress().env_steps < t.total_env_steps && !g_stop) {
+      if (agent_.progress().env_steps >= next_eval_) {
+        evaluate();
+        next_eval_ += t.eval_every_env_steps;
+      }
+      train_episode();
+      if (t.checkpoint_every_env_steps > 0 && agent_.progress().env_steps >= next_checkpoint_) {
+        save(config_.train.checkpoint_replay);
+        next_checkpoint_ = next_multiple(agent_.progress().env_steps, t.checkpoint_every_env_steps);
+      }
+    }
+    if (!g_stop) evaluate();
+    save(config_.train.checkpoint_replay);
+    std::printf("%s at %lld env steps; checkpoint in %s\n", g_stop ? "stopped" : "done",
+                static_cast<long long>(agent_.progress().env_steps),
+                (out_ / "checkpoint").c_str());
+  }
+
+ private:
+  static prospec::sim::EnvironmentOptions environment_options(const Config& c) {
+    prospec::sim::EnvironmentOptions o;
+    o.task = c.env.task;
+    o.action_repeat = c.env.action_repeat;
+    o.render = c.pixels();
+    o.image_width = o.image_height = c.env.render_size;
+    o.camera = c.env.camera;
+    o.seed = c.system.seed;
+    return o;
+  }
+
+  static int64_t next_multiple(int64_t value, int64_t period) {
+    return period <= 0 ? INT64_MAX : (value / period + 1) * period;
+  }
+
+  void open_csv() {
+    const bool train_exists = fs::exists(out_ / "train.csv");
+    train_csv_.open(out_ / "train.csv", std::ios::app);
+    if (!train_exists) {
+      train_csv_ << "episode,env_steps,return,agent_steps_per_s,critic_loss,actor_loss,alpha,"
+                    "entropy,q_mean,aux_loss,wall_s\n";
+    }
+    const bool eval_exists = fs::exists(out_ / "eval.csv");
+    eval_csv_.open(out_ / "eval.csv", std::ios::app);
+    if (!eval_exists) eval_csv_ << "env_steps,mean_return,std_return,min_return,max_return,episodes\n";
+  }
+
+  // Acting runs with its own thread count (batch 1 is fastest on one thread).
+  std::vector<double> act(bool deterministic) {
+    torch::set_num_threads(config_.system.acting_threads);
+    auto action = agent_.act(deterministic).action;
+    torch::set_num_threads(config_.system.learner_threads);
+    return action;
+  }
+
+  void train_episode() {
+    const bool extras = config_.replay.store_body_positions;
+    auto ts = env_.reset(episode_seed(config_, agent_.progress().episodes));
+    agent_.begin_episode(observation(ts, extras));
+    double episode_return = 0;
+    std::map<std::string, double> stats;
+    const auto episode_start = std::chrono::steady_clock::now();
+    int64_t steps = 0;
+    while (!ts.last) {
+      auto action = act(false);
+      ts = env_.step(action);
+      episode_return += ts.reward;
+      agent_.observe(action, ts.reward, ts.discount, observation(ts, extras), ts.last);
+      auto s = agent_.update();
+      if (!s.empty()) stats = s;
+      agent_.sync();  // reproducible mode: the acting copy follows every update
+      ++steps;
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - episode_start).count();
+    log_episode(episode_return, steps / std::max(seconds, 1e-9), stats);
+  }
+
+  void log_episode(double episode_return, double steps_per_s,
+                   const std::map<std::string, double>& stats) {
+    const auto p = agent_.progress();
+    auto stat = [&stats](const char* key) {
+      auto it = stats.find(key);
+      return it == stats.end() ? std::nan("") : it->second;
+    };
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    train_csv_ << p.episodes << ',' << p.env_steps << ',' << episode_return << ',' << steps_per_s
+               << ',' << stat("critic_loss") << ',' << stat("actor_loss") << ',' << stat("alpha")
+               << ',' << stat("entropy") << ',' << stat("q_mean") << ',' << stat("aux_loss") << ','
+               << wall << '\n';
+    train_csv_.flush();
+    if (p.episodes % config_.train.log_every_episodes != 0) return;
+    const double env_rate = (p.env_steps - start_steps_) / std::max(wall, 1e-9);
+    const double eta = (config_.train.total_env_steps - p.env_steps) / std::max(env_rate, 1e-9);
+    std::printf("[%s] env %lld/%lld (%.1f%%) ep %lld return %.1f | last eval %.1f | %.1f agent "
+                "steps/s | alpha %.3f | ETA %s\n",
+                config_.env.task.c_str(), static_cast<long long>(p.env_steps),
+                static_cast<long long>(config_.train.total_env_steps),
+                100.0 * p.env_steps / config_.train.total_env_steps,
+                static_cast<long long>(p.episodes), episode_return, last_eval_, steps_per_s,
+                stat("alpha"), format_duration(eta).c_str());
+    std::fflush(stdout);
+  }
+
+  void evaluate() {
+    const int n = config_.train.eval_episodes;
+    if (n == 0) return;
+    const bool extras = config_.replay.store_body_positions;
+    std::vector<double> returns;
+    for (int k = 0; k < n; ++k) {
+      auto ts = env_.reset(eval_seed(config_, eval_round_, k));
+      agent_.begin_evaluation_episode(observation(ts, extras));
+      double total = 0;
+      while (!ts.last) {
+        ts = env_.step(act(true));
+        total += ts.reward;
+        agent_.observe_evaluation(observation(ts, extras));
+      }
+      returns.push_back(total);
+    }
+    ++eval_round_;
+    const double mean = std::accumulate(returns.begin(), returns.end(), 0.0) / n;
+    double var = 0;
+    for (double r : returns) var += (r - mean) * (r - mean);
+    const double sd = std::sqrt(var / n);
+    const auto [lo, hi] = std::minmax_element(returns.begin(), returns.end());
+    eval_csv_ << agent_.progress().env_steps << ',' << mean << ',' << sd << ',' << *lo << ','
+              << *hi << ',' << n << '\n';
+    eval_csv_.flush();
+    last_eval_ = mean;
+    std::printf("[%s] eval at %lld env steps: %.1f +- %.1f over %d episodes\n",
+                config_.env.task.c_str(), static_cast<long long>(agent_.progress().env_steps),
+                mean, sd, n);
+    std::fflush(stdout);
+  }
+
+  void save(bool with_replay) { agent_.save_checkpoint((out_ / "checkpoint").string(), with_replay); }
+
+  Config config_;
+  fs::path out_;
+  prospec::sim::Environment env_;
+  Agent agent_;
+  std::ofstream train_csv_, eval_csv_;
+  int64_t next_eval_ = 0, next_checkpoint_ = 0, eval_round_ = 0, start_steps_ = 0;
+  double last_eval_ = std::nan("");
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"prospec_train: headless SAC / ProSpec training on the prospec MuJoCo tasks"};
+  Options o;
+  app.add_option("--config", o.config_path, "YAML config (config/walker_walk.yaml, ...)");
+  app.add_option("--set", o.overrides, "override: section.key=value (repeatable)");
+  app.add_option("--seed", o.seed, "run seed (system.seed)");
+  app.add_option("--out", o.out_dir, "output directory (default runs/<task>_s<seed>)");
+  app.add_option("--resume", o.resume, "checkpoint directory to resume from");
+  app.add_option("--obs", o.obs, "observation override")->check(CLI::IsMember({"pixels", "state"}));
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const Config config = build_config(o);
+    if (o.out_dir.empty()) {
+      o.out_dir = !o.resume.empty() ? fs::path(o.resume).parent_path().string()
+                                    : "runs/" + config.env.task + "_s" +
+                                          std::to_string(config.system.seed);
+    }
+    torch::set_num_threads(config.system.learner_threads);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    Trainer trainer(config, o.out_dir);
+    if (!o.resume.empty()) trainer.resume(o.resume);
+    trainer.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "prospec_train: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
