@@ -1,6 +1,11 @@
 // A DeepMind-Control-style task (walker stand/walk/run, cartpole swingup) on MuJoCo, with
 // optional OSMesa pixel rendering. No ROS, no torch: the ROS node and the headless trainer both
-// drive this class.
+// drive this class. Not thread-safe: use one Environment from one thread at a time (several
+// Environments in one process are fine; each has its own GL context).
+// Instability: when MuJoCo flags bad qpos/qvel/qacc (it then resets mjData itself) or the state
+// turns non-finite, the agent step ends the episode with last = unstable = true (not terminal,
+// reward of the completed env steps only), the state is reset to the model's default so the
+// observation is finite, and instability_count() goes up.
 #pragma once
 
 #include <array>
@@ -70,8 +75,11 @@ class Environment {
 
   const EnvironmentSpec& spec() const;
 
-  // Starts a new episode. With a seed, the random stream restarts from it (std::mt19937_64);
-  // without, it continues. Sim time keeps running (it never goes back).
+  // Starts a new episode. With a seed, the random stream restarts from it (std::mt19937_64,
+  // seeded with EnvironmentOptions::seed at construction; draws through the standard library's
+  // uniform_real_distribution / normal_distribution, so runs repeat exactly with the same
+  // libstdc++); without, it continues. Sim time keeps running: a reset takes one physics
+  // timestep, so stamps strictly increase across episodes.
   TimeStep reset(std::optional<uint64_t> seed = std::nullopt);
 
   // Throws std::invalid_argument (and changes nothing) on wrong length or non-finite values;
