@@ -46,7 +46,7 @@ target_compile_options(prospec_core_benchmark PRIVATE ${PROSPEC_WARNINGS})
 prospec_add_gtest(prospec_core_test
   SOURCES test/core/networks_test.cpp test/core/replay_buffer_test.cpp
           test/core/config_test.cpp
-          test/core/checkpoint_test.cpp
+          test/core/checkpoint_test.cpp test/core/prospec_integration_test.cpp
   LIBS prospec_core)
 prospec_add_gtest(prospec_core_learning_test
   SOURCES test/core/learning_test.cpp
@@ -65,9 +65,7 @@ prospec_add_gtest(prospective_planner_test
   SOURCES test/core/prospective_planner_test.cpp LIBS prospec_core)
 prospec_add_gtest(prospec_objective_test
   SOURCES test/core/prospec_objective_test.cpp LIBS prospec_core)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/prospec_benchmark.cpp)
-  add_executable(prospec_benchmark bench/prospec_benchmark.cpp)
-  target_link_libraries(prospec_benchmark prospec_core)
-  target_compile_options(prospec_benchmark PRIVATE ${PROSPEC_WARNINGS})
-endif()
+add_executable(prospec_benchmark bench/prospec_benchmark.cpp)
+target_link_libraries(prospec_benchmark prospec_core)
+target_compile_options(prospec_benchmark PRIVATE ${PROSPEC_WARNINGS})
 # --- end ProSpec components ---
