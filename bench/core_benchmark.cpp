@@ -184,6 +184,7 @@ void replay_memory() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows when redirected to a file
   std::vector<int> threads = {1, 2};
   bool quick = false, skip_replay = false;
   for (int i = 1; i < argc; ++i) {

@@ -5,9 +5,7 @@
 
 #include "prospec/core/generators.h"
 #include "prospec/core/latent_dynamics.h"
-#ifndef PROSPEC_CORE_NO_FACTORY
 #include "prospec/core/prospec_factory.h"
-#endif
 
 namespace prospec::core {
 
@@ -63,15 +61,11 @@ ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
   critic_->to(device_);
   encoder_->eval();
   if (config.auxiliary_enabled() || config.prospec.planner_enabled) {
-#ifdef PROSPEC_CORE_NO_FACTORY
-    throw std::invalid_argument("ActingModel: the ProSpec components are not built in");
-#else
     dynamics_ = make_latent_dynamics(config.prospec, config.network.latent_dim, spec.action_dim);
     dynamics_->to(device_);
     if (config.prospec.planner_enabled) {
       planner_.emplace(make_prospective_planner(config.prospec, config.sac.discount));
     }
-#endif
   }
   if (config.pixels()) {
     AugmentationConfig centre_only;

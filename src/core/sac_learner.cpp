@@ -8,9 +8,7 @@
 
 #include "prospec/core/generators.h"
 #include "prospec/core/latent_dynamics.h"
-#ifndef PROSPEC_CORE_NO_FACTORY
 #include "prospec/core/prospec_factory.h"
-#endif
 
 namespace prospec::core {
 
@@ -121,12 +119,6 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
       torch::optim::AdamOptions(s.alpha_lr).betas({s.alpha_beta1, s.alpha_beta2}));
 
   if (config.auxiliary_enabled() || config.prospec.planner_enabled) {
-#ifdef PROSPEC_CORE_NO_FACTORY
-    throw std::invalid_argument(
-        "Learner: prospec losses/planner are on but the ProSpec components are not built into "
-        "this prospec_core (set prospec.prediction_loss, prospec.cycle_loss and "
-        "prospec.planner_enabled to false)");
-#else
     dynamics_ = make_latent_dynamics(config.prospec, config.network.latent_dim, spec.action_dim);
     dynamics_->to(device_);
     auxiliary_ = make_prospec_objective(config.prospec, dynamics_, config.network.latent_dim,
@@ -136,7 +128,6 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
       auxiliary_optimizer_ = std::make_unique<torch::optim::Adam>(
           auxiliary_->parameters(), adam(config.aux.lr));
     }
-#endif
   }
   replay_ = std::make_unique<ReplayBuffer>(replay_layout(config, spec));
   if (config.pixels()) {

@@ -1,0 +1,112 @@
+// The ProSpec components plugged into the learning core: the auxiliary objective trains the
+// latent dynamics jointly with the critic, the acting copy plans with it, and checkpoints carry
+// the objective's state (exact resume with ProSpec on).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "prospec/core/agent.h"
+#include "prospec/core/latent_dynamics.h"
+
+namespace prospec::core {
+namespace {
+namespace fs = std::filesystem;
+
+Config prospec_config() {
+  Config c = parse_config("");  // ProSpec on: planner, prediction and cycle losses
+  apply_overrides(c, {"env.render_size=20", "env.image_size=16", "network.num_filters=4",
+                      "network.hidden_dim=32", "sac.batch_size=8",
+                      "sac.initial_random_steps=10", "replay.capacity=500",
+                      "prospec.dynamics_hidden=32", "prospec.projection_hidden=16",
+                      "prospec.projection_dim=16", "prospec.cycle_batch=4",
+                      "prospec.virtual_trajectories=2", "prospec.cycle_rampup_end=0",
+                      "system.seed=5"});
+  return c;
+}
+
+AgentSpec spec() {
+  AgentSpec s;
+  s.task = "toy";
+  s.action_dim = 2;
+  s.action_low = {-1, -1};
+  s.action_high = {1, 1};
+  return s;
+}
+
+// Frames whose brightness follows a simple action-driven state: deterministic given actions.
+struct ToyPixels {
+  double x = 0.3;
+  int t = 0;
+  AgentObservation observation() const {
+    AgentObservation o;
+    o.image.assign(20 * 20 * 3, static_cast<uint8_t>(128 + 100 * x));
+    for (size_t i = 0; i < o.image.size(); i += 7) o.image[i] = static_cast<uint8_t>(i + t);
+    return o;
+  }
+  double step(const std::vector<double>& a) {
+    x = 0.8 * x + 0.2 * a[0] * a[1];
+    ++t;
+    return x;
+  }
+  bool last() const { return t % 8 == 0; }
+};
+
+std::map<std::string, double> train(Agent& agent, ToyPixels& env, int steps) {
+  std::map<std::string, double> stats;
+  for (int i = 0; i < steps; ++i) {
+    if (env.t % 8 == 0) agent.begin_episode(env.observation());
+    auto action = agent.act(false).action;
+    const double r = env.step(action);
+    agent.observe(action, r, 1.0, env.observation(), env.last());
+    auto s = agent.update();
+    if (!s.empty()) stats = s;
+    agent.sync();
+  }
+  return stats;
+}
+
+TEST(ProSpecIntegrationTest, AuxiliaryLossTrainsDynamicsAndPlannerActs) {
+  Agent agent(prospec_config(), spec());
+  ASSERT_NE(agent.learner().auxiliary(), nullptr);
+  ASSERT_TRUE(agent.acting().planner_enabled());
+  auto dynamics = agent.learner().dynamics();
+  std::vector<torch::Tensor> before;
+  for (const auto& p : static_cast<torch::nn::Module&>(*dynamics).parameters()) {
+    before.push_back(p.detach().clone());
+  }
+  ToyPixels env;
+  auto stats = train(agent, env, 24);
+  EXPECT_TRUE(stats.count("aux_loss"));
+  EXPECT_TRUE(stats.count("prospec/pred_loss"));
+  EXPECT_TRUE(std::isfinite(stats["critic_loss"]));
+  bool changed = false;
+  auto after = static_cast<torch::nn::Module&>(*dynamics).parameters();
+  for (size_t i = 0; i < before.size(); ++i) changed |= !torch::equal(before[i], after[i]);
+  EXPECT_TRUE(changed) << "the auxiliary objective did not train the dynamics";
+  agent.begin_evaluation_episode(env.observation());
+  auto result = agent.act(true);
+  ASSERT_TRUE(result.plan.has_value());
+  EXPECT_EQ(result.plan->latents.sizes(), (std::vector<int64_t>{3, 7, 50}));  // k=3, t=6
+  EXPECT_EQ(result.action.size(), 2u);
+}
+
+TEST(ProSpecIntegrationTest, ResumeIsExactWithTheAuxiliaryObjective) {
+  const auto dir = (fs::temp_directory_path() / ("prospec_aux_ckpt_" + std::to_string(::getpid())))
+                       .string();
+  Agent a(prospec_config(), spec());
+  ToyPixels env;
+  train(a, env, 24);  // 3 episodes
+  a.save_checkpoint(dir, true);
+  ToyPixels env_at_save = env;
+  train(a, env, 16);
+  Agent b(prospec_config(), spec());
+  b.load_checkpoint(dir);
+  train(b, env_at_save, 16);
+  auto ta = a.learner().state_tensors(), tb = b.learner().state_tensors();
+  ASSERT_EQ(ta.size(), tb.size());
+  for (size_t i = 0; i < ta.size(); ++i) EXPECT_TRUE(torch::equal(ta[i], tb[i])) << "tensor " << i;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace prospec::core
