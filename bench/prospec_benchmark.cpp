@@ -13,7 +13,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,29 +80,47 @@ torch::Tensor observation(const Config& config, const AgentSpec& spec) {
   return torch::randn({spec.state_dim});
 }
 
+// Median of per-round times; the variants run interleaved (one call each per round), so a
+// change of machine load (2 shared cores) hits all of them alike.
+std::vector<double> interleaved_medians(const std::vector<std::function<void()>>& calls,
+                                        int warmup, int reps) {
+  std::vector<std::vector<double>> ms(calls.size());
+  for (int round = 0; round < warmup + reps; ++round) {
+    for (size_t i = 0; i < calls.size(); ++i) {
+      const auto start = Clock::now();
+      calls[i]();
+      const double took = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      if (round >= warmup) ms[i].push_back(took);
+    }
+  }
+  std::vector<double> medians;
+  for (auto& m : ms) {
+    std::nth_element(m.begin(), m.begin() + m.size() / 2, m.end());
+    medians.push_back(m[m.size() / 2]);
+  }
+  return medians;
+}
+
 void acting_benchmark(bool pixels, int reps) {
   const auto spec = walker_spec();
-  struct Variant {
-    const char* name;
-    std::vector<std::string> overrides;
-  };
-  const std::vector<Variant> variants = {
+  const std::vector<std::pair<const char*, std::vector<std::string>>> variants = {
       {"plain policy", {"prospec.planner_enabled=false"}},
       {"planner k=3 t=6", {"prospec.planner_candidates=3", "prospec.planner_horizon=6"}},
       {"planner k=9 t=3", {"prospec.planner_candidates=9", "prospec.planner_horizon=3"}},
   };
-  double plain_ms = 0;
+  std::vector<std::unique_ptr<ActingModel>> models;
+  std::vector<std::function<void()>> calls;
+  const auto obs = observation(make_config(pixels, {}), spec);
   for (const auto& variant : variants) {
-    const auto config = make_config(pixels, variant.overrides);
-    ActingModel model(config, spec);
-    const auto obs = observation(config, spec);
-    const auto act = time_ms([&] { (void)model.act(obs, false); }, 5, reps);
-    if (!model.planner_enabled()) plain_ms = act.median_ms;
-    std::printf("act %-6s %-16s median %7.3f ms  mean %7.3f ms", pixels ? "pixels" : "state",
-                variant.name, act.median_ms, act.mean_ms);
-    if (model.planner_enabled()) {
-      std::printf("  (+%.3f ms over plain)", act.median_ms - plain_ms);
-    }
+    models.push_back(std::make_unique<ActingModel>(make_config(pixels, variant.second), spec));
+    auto* model = models.back().get();
+    calls.emplace_back([model, &obs] { (void)model->act(obs, false); });
+  }
+  const auto medians = interleaved_medians(calls, 5, reps);
+  for (size_t i = 0; i < variants.size(); ++i) {
+    std::printf("act %-6s %-16s median %7.3f ms", pixels ? "pixels" : "state", variants[i].first,
+                medians[i]);
+    if (i > 0) std::printf("  (+%.3f ms over plain)", medians[i] - medians[0]);
     std::printf("\n");
   }
 }
@@ -114,15 +134,27 @@ void planner_only_benchmark(int reps) {
   auto gen = at::make_generator<at::CPUGeneratorImpl>(1);
   const auto z = torch::tanh(torch::randn({1, 50}));
   torch::NoGradGuard no_grad;
-  const auto policy = time_ms([&] { (void)actor->sample(z, gen); }, 5, reps);
-  std::printf("policy sample alone (latent -> action)      median %7.3f ms\n", policy.median_ms);
-  for (auto [k, t] : std::vector<std::pair<int, int>>{{3, 6}, {9, 3}, {1, 6}}) {
-    ProspectivePlanner planner(k, t, 0.99);
-    const auto plan =
-        time_ms([&] { (void)planner.plan(z, *actor, *critic, *dynamics, false, gen); }, 5, reps);
-    std::printf("plan() alone k=%d t=%d (latent -> action)    median %7.3f ms\n", k, t,
-                plan.median_ms);
-  }
+  // The planner's parts at the k = 3, t = 6 sizes: t+1 actor calls on [k, D], t dynamics steps
+  // on [k, D], one critic call on [k (t+1), D + A]; and plan() itself, all interleaved.
+  const auto zk = z.expand({3, 50});
+  const auto ak = torch::rand({3, 6}) * 2 - 1;
+  const auto z21 = torch::tanh(torch::randn({21, 50}));
+  const auto a21 = torch::rand({21, 6}) * 2 - 1;
+  ProspectivePlanner p36(3, 6, 0.99), p93(9, 3, 0.99), p16(1, 6, 0.99);
+  const auto m = interleaved_medians(
+      {[&] { (void)actor->sample(z, gen); }, [&] { (void)actor->sample(zk, gen); },
+       [&] { (void)dynamics->forward(zk, ak); }, [&] { (void)critic->min_q(z21, a21); },
+       [&] { (void)p36.plan(z, *actor, *critic, *dynamics, false, gen); },
+       [&] { (void)p93.plan(z, *actor, *critic, *dynamics, false, gen); },
+       [&] { (void)p16.plan(z, *actor, *critic, *dynamics, false, gen); }},
+      5, reps);
+  std::printf("policy sample [1, D] (latent -> action):  median %7.3f ms\n", m[0]);
+  std::printf("  parts: actor.sample [3, D] %.3f ms, dynamics.forward [3, D] %.3f ms, "
+              "critic.min_q [21, D+A] %.3f ms -> 7 actor + 6 dynamics + 1 critic = %.3f ms\n",
+              m[1], m[2], m[3], 7 * m[1] + 6 * m[2] + m[3]);
+  std::printf("plan() k=3 t=6 (latent -> action):        median %7.3f ms\n", m[4]);
+  std::printf("plan() k=9 t=3 (latent -> action):        median %7.3f ms\n", m[5]);
+  std::printf("plan() k=1 t=6 (latent -> action):        median %7.3f ms\n", m[6]);
 }
 
 // ----- 2. updates -----
