@@ -263,6 +263,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line, also into a file or a pipe
   torch::set_num_threads(threads);
   torch::manual_seed(1);
   std::printf("threads %d\n", threads);
