@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "prospec/core/augmentation.h"
 #include "prospec/core/generators.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/replay_buffer.h"
@@ -73,8 +74,10 @@ double update_flops_per_sample(const Config& c, double enc) {
 
 Config bench_config(bool pixels, int batch, int micro) {
   Config c = parse_config("");
-  std::vector<std::string> o = {"prospec.planner_enabled=false", "prospec.prediction_loss=false",
-                                "prospec.cycle_loss=false", "replay.capacity=4000",
+  std::vector<std::string> o = {"prospec.planner_enabled=false",
+                                "prospec.prediction_loss=false",
+                                "prospec.cycle_loss=false",
+                                "replay.capacity=4000",
                                 "sac.batch_size=" + std::to_string(batch),
                                 "sac.encoder_micro_batch=" + std::to_string(micro)};
   if (!pixels) o.push_back("env.observation=state");
@@ -123,10 +126,11 @@ void update_benchmark(bool pixels, int batch, int micro, int reps, double gemm) 
   const double s = time_it([&] { learner.update(); }, reps);
   const double enc = pixels ? encoder_flops(c.network, 9, 84) : 2.0 * (24 * 256 + 256 * 50);
   const double flops = update_flops_per_sample(c, enc) * batch;
-  std::printf("update %-6s batch %3d micro %3d: %8.3f s  %7.1f GFLOP/update  %6.1f GFLOP/s  "
-              "%5.1f%% of GEMM\n",
-              pixels ? "pixels" : "state", batch, micro, s, flops / 1e9, flops / s / 1e9,
-              100.0 * flops / s / 1e9 / gemm);
+  std::printf(
+      "update %-6s batch %3d micro %3d: %8.3f s  %7.1f GFLOP/update  %6.1f GFLOP/s  "
+      "%5.1f%% of GEMM\n",
+      pixels ? "pixels" : "state", batch, micro, s, flops / 1e9, flops / s / 1e9,
+      100.0 * flops / s / 1e9 / gemm);
 }
 
 // Encoder forward + backward + Adam step alone, at one batch size, optionally micro-batched.
@@ -157,6 +161,26 @@ void encoder_scaling(int batch, int micro, bool channels_last, double gemm) {
               100.0 * flops / s / 1e9 / gemm);
 }
 
+// The input side of an update alone: replay sampling (uint8 gather of the frame stacks) and the
+// augmentation of obs and next_obs.
+void sampling_benchmark(int batch) {
+  Config c = bench_config(true, batch, 0);
+  Learner learner(c, walker_spec());
+  fill_random(learner.replay(), 1200, 500);
+  auto gen = make_generator(2, GeneratorRole::kReplay);
+  Augmenter aug(c.augmentation, c.env.render_size, c.env.image_size);
+  ReplayBatch raw;
+  const double sample = time_it([&] { raw = learner.replay().sample(batch, 0, gen); }, 3);
+  const double augment = time_it(
+      [&] {
+        (void)aug.augment(raw.obs, gen);
+        (void)aug.augment(raw.next_obs, gen);
+      },
+      3);
+  std::printf("input batch %3d: replay sample %.3f s, augment obs+next_obs %.3f s\n", batch, sample,
+              augment);
+}
+
 int64_t rss_bytes() {
   std::ifstream status("/proc/self/status");
   std::string line;
@@ -175,10 +199,11 @@ void replay_memory() {
   ReplayBuffer replay(l);
   fill_random(replay, 100000, 500);
   const int64_t after = rss_bytes();
-  std::printf("replay 100k steps of 84x84x3: %.2f GiB resident (%.0f bytes/step measured, "
-              "%lld bytes/step by layout)\n",
-              (after - before) / double(1 << 30), (after - before) / 1e5,
-              static_cast<long long>(replay.bytes_per_step()));
+  std::printf(
+      "replay 100k steps of 84x84x3: %.2f GiB resident (%.0f bytes/step measured, "
+      "%lld bytes/step by layout)\n",
+      (after - before) / double(1 << 30), (after - before) / 1e5,
+      static_cast<long long>(replay.bytes_per_step()));
 }
 
 }  // namespace
@@ -186,10 +211,11 @@ void replay_memory() {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows when redirected to a file
   std::vector<int> threads = {1, 2};
-  bool quick = false, skip_replay = false;
+  bool quick = false, skip_replay = false, updates_only = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     if (!std::strcmp(argv[i], "--no-replay")) skip_replay = true;
+    if (!std::strcmp(argv[i], "--updates-only")) updates_only = true;
     if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
       threads.clear();
       std::stringstream ss(argv[++i]);
@@ -202,11 +228,16 @@ int main(int argc, char** argv) {
     torch::set_num_threads(t);
     const double gemm = gemm_gflops(2048);
     std::printf("\n== %d thread(s): GEMM 2048x2048 %.1f GFLOP/s\n", t, gemm);
-    for (int b : {64, 128, 256, 512}) encoder_scaling(b, 0, false, gemm);
-    encoder_scaling(512, 0, true, gemm);
-    encoder_scaling(512, 64, false, gemm);
-    encoder_scaling(512, 128, false, gemm);
+    if (!updates_only) {
+      for (int b : {64, 128, 256, 512}) encoder_scaling(b, 0, false, gemm);
+      encoder_scaling(512, 0, true, gemm);
+      encoder_scaling(512, 64, false, gemm);
+      encoder_scaling(512, 128, false, gemm);
+    }
+    sampling_benchmark(128);
+    sampling_benchmark(512);
     update_benchmark(true, 128, 0, quick ? 1 : 3, gemm);
+    update_benchmark(true, 512, 64, quick ? 1 : 2, gemm);
     update_benchmark(true, 512, 128, quick ? 1 : 2, gemm);
     if (!quick) update_benchmark(true, 512, 0, 1, gemm);
     update_benchmark(false, 512, 0, 20, gemm);

@@ -30,6 +30,7 @@ sac:
   actor_update_freq: 2    # CURL (the paper: "critic target update freq 2")
   target_update_freq: 2   # Table 14
   initial_random_steps: 1000  # Table 14
+  encoder_micro_batch: 64  # ours, CPU speed only (same gradients); 0 on CUDA
 replay:
   capacity: 100000        # Table 14
 train:

@@ -22,8 +22,7 @@ torch::Tensor FrameStack::frame_tensor(const std::vector<uint8_t>& hwc_rgb) cons
     throw std::invalid_argument("FrameStack: frame has " + std::to_string(hwc_rgb.size()) +
                                 " bytes, expected " + std::to_string(3 * height_ * width_));
   }
-  return torch::from_blob(const_cast<uint8_t*>(hwc_rgb.data()), {height_, width_, 3},
-                          torch::kUInt8)
+  return torch::from_blob(const_cast<uint8_t*>(hwc_rgb.data()), {height_, width_, 3}, torch::kUInt8)
       .permute({2, 0, 1});
 }
 
@@ -111,12 +110,12 @@ ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic) {
   ActResult result;
   torch::Tensor action;
   if (planner_ && dynamics_) {
-    result.plan = planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic,
-                                 acting_generator_);
+    result.plan =
+        planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic, acting_generator_);
     action = result.plan->action;
   } else {
-    action = deterministic ? actor_->mean_action(z)[0]
-                           : actor_->sample(z, acting_generator_).action[0];
+    action =
+        deterministic ? actor_->mean_action(z)[0] : actor_->sample(z, acting_generator_).action[0];
   }
   action = action.to(torch::kCPU, torch::kFloat64).contiguous();
   result.action.assign(action.data_ptr<double>(), action.data_ptr<double>() + action.numel());
@@ -127,8 +126,8 @@ std::vector<double> ActingModel::random_action() {
   auto u = torch::rand({spec_.action_dim}, exploration_generator_, torch::kFloat64);
   std::vector<double> action(spec_.action_dim);
   for (int64_t i = 0; i < spec_.action_dim; ++i) {
-    action[i] = spec_.action_low[i] + (spec_.action_high[i] - spec_.action_low[i]) *
-                                          u[i].item<double>();
+    action[i] =
+        spec_.action_low[i] + (spec_.action_high[i] - spec_.action_low[i]) * u[i].item<double>();
   }
   return action;
 }

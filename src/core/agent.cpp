@@ -168,9 +168,9 @@ void Agent::save_checkpoint(const std::string& dir, bool with_replay) const {
     acting_->save(acting);
     archive.write("learner", learner);
     archive.write("acting", acting);
-    archive.write("progress", torch::tensor({progress_.agent_steps, progress_.env_steps,
-                                             progress_.episodes},
-                                            torch::kInt64));
+    archive.write("progress",
+                  torch::tensor({progress_.agent_steps, progress_.env_steps, progress_.episodes},
+                                torch::kInt64));
     archive.save_to(tmp + "/" + kCheckpointStateFile);
     if (with_replay) {
       torch::serialize::OutputArchive replay;
@@ -188,7 +188,8 @@ void Agent::load_checkpoint(const std::string& dir) {
   TrainingProgress progress;
   try {
     torch::serialize::InputArchive learner_archive, acting_archive;
-    if (!archive.try_read("learner", learner_archive) || !archive.try_read("acting", acting_archive)) {
+    if (!archive.try_read("learner", learner_archive) ||
+        !archive.try_read("acting", acting_archive)) {
       throw CheckpointError("checkpoint '" + dir + "': learner or acting state missing");
     }
     learner->load(learner_archive);
@@ -214,9 +215,9 @@ void Agent::load_checkpoint(const std::string& dir) {
   progress_ = progress;
   // The frame stack belongs to the episode in progress, not to the checkpoint: a new episode
   // starts with begin_episode().
-  if (frames_) frames_ = std::make_unique<FrameStack>(config_.env.frame_stack,
-                                                      config_.env.render_size,
-                                                      config_.env.render_size);
+  if (frames_)
+    frames_ = std::make_unique<FrameStack>(config_.env.frame_stack, config_.env.render_size,
+                                           config_.env.render_size);
   state_ = torch::Tensor();
 }
 

@@ -51,10 +51,10 @@ torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen
   } else {
     auto source = images;  // crop uint8 frames before converting: 4x less memory traffic
     if (config_.mode == "shift") {
-      source = torch::nn::functional::pad(
-          source.to(torch::kFloat32), torch::nn::functional::PadFuncOptions({config_.pad, config_.pad, config_.pad,
-                                                         config_.pad})
-                      .mode(torch::kReplicate));
+      source = torch::nn::functional::pad(source.to(torch::kFloat32),
+                                          torch::nn::functional::PadFuncOptions(
+                                              {config_.pad, config_.pad, config_.pad, config_.pad})
+                                              .mode(torch::kReplicate));
     }
     const int64_t max_offset = source.size(2) - image_size_;  // inclusive upper bound
     auto top = torch::randint(0, max_offset + 1, {n}, gen, torch::kInt64);
@@ -72,8 +72,7 @@ torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen
 
 torch::Tensor Augmenter::centre(const torch::Tensor& frames) const {
   const int64_t offset = (render_size_ - image_size_) / 2;
-  return frames.narrow(-2, offset, image_size_).narrow(-1, offset, image_size_)
-      .to(torch::kFloat32);
+  return frames.narrow(-2, offset, image_size_).narrow(-1, offset, image_size_).to(torch::kFloat32);
 }
 
 }  // namespace prospec::core

@@ -15,7 +15,8 @@ void write_checkpoint_atomically(const std::string& dir,
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(parent, ec);
-  if (ec) throw CheckpointError("checkpoint: cannot create '" + parent.string() + "': " + ec.message());
+  if (ec)
+    throw CheckpointError("checkpoint: cannot create '" + parent.string() + "': " + ec.message());
   const std::string suffix = "." + std::to_string(::getpid());
   const fs::path tmp = target.string() + ".tmp" + suffix;
   const fs::path old = target.string() + ".old" + suffix;

@@ -122,8 +122,8 @@ void parse_sections(const YAML::Node& root, Config& c) {
   }
 }
 
-const std::set<std::string> kSections = {"env",   "augmentation", "network", "sac",    "replay",
-                                         "aux",   "train",        "system",  "prospec"};
+const std::set<std::string> kSections = {"env", "augmentation", "network", "sac",    "replay",
+                                         "aux", "train",        "system",  "prospec"};
 
 void require(bool ok, const std::string& key, const std::string& why) {
   if (!ok) throw ConfigError("config: '" + key + "' " + why);
@@ -238,8 +238,10 @@ void validate(const Config& c) {
   require(s.critic_lr > 0, "sac.critic_lr", "must be > 0");
   require(s.encoder_lr > 0, "sac.encoder_lr", "must be > 0");
   require(s.alpha_lr > 0, "sac.alpha_lr", "must be > 0");
-  for (auto [value, key] : {std::pair{s.beta1, "sac.beta1"}, {s.beta2, "sac.beta2"},
-                            {s.alpha_beta1, "sac.alpha_beta1"}, {s.alpha_beta2, "sac.alpha_beta2"}}) {
+  for (auto [value, key] : {std::pair{s.beta1, "sac.beta1"},
+                            {s.beta2, "sac.beta2"},
+                            {s.alpha_beta1, "sac.alpha_beta1"},
+                            {s.alpha_beta2, "sac.alpha_beta2"}}) {
     require(value >= 0 && value < 1, key, "must be in [0, 1)");
   }
   require(s.critic_tau > 0 && s.critic_tau <= 1, "sac.critic_tau", "must be in (0, 1]");
@@ -265,8 +267,8 @@ void validate(const Config& c) {
           "must be 'cpu' or 'cuda'");
   require(c.system.learner_threads >= 1 && c.system.learner_threads <= 256,
           "system.learner_threads", "must be in [1, 256]");
-  require(c.system.acting_threads >= 1 && c.system.acting_threads <= 256,
-          "system.acting_threads", "must be in [1, 256]");
+  require(c.system.acting_threads >= 1 && c.system.acting_threads <= 256, "system.acting_threads",
+          "must be in [1, 256]");
   try {
     validate(c.prospec);
   } catch (const std::invalid_argument& e) {
@@ -278,7 +280,9 @@ std::string to_yaml(const Config& c) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << YAML::BeginMap;
-  auto section = [&out](const char* name) { out << YAML::Key << name << YAML::Value << YAML::BeginMap; };
+  auto section = [&out](const char* name) {
+    out << YAML::Key << name << YAML::Value << YAML::BeginMap;
+  };
   auto end = [&out] { out << YAML::EndMap; };
   auto kv = [&out](const char* key, const auto& value) {
     out << YAML::Key << key << YAML::Value << value;

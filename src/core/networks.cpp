@@ -80,9 +80,7 @@ torch::Tensor EncoderImpl::forward(const torch::Tensor& obs) {
 }
 
 ActorImpl::ActorImpl(int64_t latent_dim, int64_t action_dim, const NetworkConfig& config)
-    : action_dim_(action_dim),
-      log_std_min_(config.log_std_min),
-      log_std_max_(config.log_std_max) {
+    : action_dim_(action_dim), log_std_min_(config.log_std_min), log_std_max_(config.log_std_max) {
   trunk_ = register_module("trunk", mlp(latent_dim, config.hidden_dim, 2 * action_dim));
   init_weights(*this);
 }
@@ -96,8 +94,8 @@ std::pair<torch::Tensor, torch::Tensor> ActorImpl::forward(const torch::Tensor& 
 
 PolicySample ActorImpl::sample(const torch::Tensor& z, c10::optional<at::Generator> gen) {
   auto [mu, log_std] = forward(z);
-  auto noise = torch::randn(mu.sizes(), gen, torch::TensorOptions().dtype(mu.dtype()))
-                   .to(mu.device());
+  auto noise =
+      torch::randn(mu.sizes(), gen, torch::TensorOptions().dtype(mu.dtype())).to(mu.device());
   auto u = mu + noise * log_std.exp();
   // log N(u; mu, std) - sum log(1 - tanh(u)^2), the latter as 2 (log 2 - u - softplus(-2u))
   // which stays finite where tanh saturates.
@@ -106,7 +104,9 @@ PolicySample ActorImpl::sample(const torch::Tensor& z, c10::optional<at::Generat
   return {torch::tanh(u), gaussian - squash, torch::tanh(mu)};
 }
 
-torch::Tensor ActorImpl::mean_action(const torch::Tensor& z) { return torch::tanh(forward(z).first); }
+torch::Tensor ActorImpl::mean_action(const torch::Tensor& z) {
+  return torch::tanh(forward(z).first);
+}
 
 CriticImpl::CriticImpl(int64_t latent_dim, int64_t action_dim, const NetworkConfig& config) {
   q1_ = register_module("q1", mlp(latent_dim + action_dim, config.hidden_dim, 1));
@@ -156,8 +156,8 @@ std::vector<std::pair<torch::Tensor, torch::Tensor>> matched_tensors(const torch
                         const char* kind) {
     if (src.size() != dst.size()) {
       std::ostringstream msg;
-      msg << "copy_parameters: " << kind << " count differs (" << src.size() << " vs "
-          << dst.size() << ")";
+      msg << "copy_parameters: " << kind << " count differs (" << src.size() << " vs " << dst.size()
+          << ")";
       throw std::invalid_argument(msg.str());
     }
     for (const auto& item : src) {

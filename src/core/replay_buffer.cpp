@@ -181,8 +181,8 @@ ReplayBatch ReplayBuffer::sample(int64_t batch_size, int64_t sequence_length,
   for (int64_t i = 0; i < batch_size; ++i) {
     int64_t last_valid = starts[i];
     for (int64_t u = 1; u <= u_len; ++u) {
-      const bool ok = last_valid == starts[i] + u - 1 && last_valid + 1 < total_ &&
-                      has_next_[slot(last_valid)];
+      const bool ok =
+          last_valid == starts[i] + u - 1 && last_valid + 1 < total_ && has_next_[slot(last_valid)];
       if (ok) last_valid = starts[i] + u;
       future[i * u_len + u - 1] = last_valid;
       acting[i * u_len + u - 1] = starts[i] + u - 1;
@@ -225,8 +225,8 @@ int64_t ReplayBuffer::total_steps_added() const {
 }
 
 int64_t ReplayBuffer::bytes_per_step() const {
-  int64_t bytes = layout_.pixels ? 3 * layout_.frame_height * layout_.frame_width
-                                 : 4 * layout_.state_dim;
+  int64_t bytes =
+      layout_.pixels ? 3 * layout_.frame_height * layout_.frame_width : 4 * layout_.state_dim;
   bytes += 4 * (layout_.action_dim + 2 + layout_.extras_dim);  // action, reward, discount, extras
   bytes += sizeof(int64_t) + sizeof(uint8_t);                  // step_in_episode, has_next
   return bytes;
@@ -236,9 +236,8 @@ void ReplayBuffer::save(torch::serialize::OutputArchive& archive) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const int64_t n = layout_.capacity;
   archive.write("layout", torch::tensor({int64_t{layout_.pixels}, layout_.frame_height,
-                                         layout_.frame_width, layout_.state_dim,
-                                         layout_.action_dim, layout_.extras_dim,
-                                         layout_.frame_stack, n},
+                                         layout_.frame_width, layout_.state_dim, layout_.action_dim,
+                                         layout_.extras_dim, layout_.frame_stack, n},
                                         torch::kInt64));
   archive.write("total", scalar_tensor(total_));
   archive.write("episode_open", scalar_tensor(episode_open_ ? 1 : 0));
@@ -254,18 +253,18 @@ void ReplayBuffer::save(torch::serialize::OutputArchive& archive) const {
                 torch::tensor(std::vector<int64_t>(step_in_episode_.begin(),
                                                    step_in_episode_.begin() + stored),
                               torch::kInt64));
-  archive.write("has_next", torch::from_blob(const_cast<uint8_t*>(has_next_.data()), {stored},
-                                             torch::kUInt8)
-                                .clone());
+  archive.write(
+      "has_next",
+      torch::from_blob(const_cast<uint8_t*>(has_next_.data()), {stored}, torch::kUInt8).clone());
 }
 
 void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
   torch::Tensor layout;
   archive.read("layout", layout);
-  auto expected = torch::tensor({int64_t{layout_.pixels}, layout_.frame_height,
-                                 layout_.frame_width, layout_.state_dim, layout_.action_dim,
-                                 layout_.extras_dim, layout_.frame_stack, layout_.capacity},
-                                torch::kInt64);
+  auto expected = torch::tensor(
+      {int64_t{layout_.pixels}, layout_.frame_height, layout_.frame_width, layout_.state_dim,
+       layout_.action_dim, layout_.extras_dim, layout_.frame_stack, layout_.capacity},
+      torch::kInt64);
   if (!layout.sizes().equals(expected.sizes()) || !torch::equal(layout, expected)) {
     throw std::runtime_error("ReplayBuffer::load: the stored replay has another layout");
   }

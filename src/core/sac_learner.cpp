@@ -93,9 +93,9 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
   target_critic_ = Critic(config.network.latent_dim, spec.action_dim, config.network);
   copy_parameters(*encoder_, *target_encoder_);
   copy_parameters(*critic_, *target_critic_);
-  for (auto* m : std::initializer_list<torch::nn::Module*>{
-           encoder_.get(), target_encoder_.get(), actor_.get(), critic_.get(),
-           target_critic_.get()}) {
+  for (auto* m : std::initializer_list<torch::nn::Module*>{encoder_.get(), target_encoder_.get(),
+                                                           actor_.get(), critic_.get(),
+                                                           target_critic_.get()}) {
     m->to(device_);
   }
   for (auto& p : target_encoder_->parameters()) p.set_requires_grad(false);
@@ -112,7 +112,8 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
                              std::make_unique<torch::optim::AdamOptions>(adam(s.critic_lr)));
   critic_groups.emplace_back(encoder_->parameters(),
                              std::make_unique<torch::optim::AdamOptions>(adam(s.encoder_lr)));
-  critic_optimizer_ = std::make_unique<torch::optim::Adam>(std::move(critic_groups), adam(s.critic_lr));
+  critic_optimizer_ =
+      std::make_unique<torch::optim::Adam>(std::move(critic_groups), adam(s.critic_lr));
   actor_optimizer_ = std::make_unique<torch::optim::Adam>(actor_->parameters(), adam(s.actor_lr));
   alpha_optimizer_ = std::make_unique<torch::optim::Adam>(
       std::vector<torch::Tensor>{log_alpha_},
@@ -125,8 +126,8 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
                                         spec.action_dim);
     if (auxiliary_) {
       auxiliary_->to(device_);
-      auxiliary_optimizer_ = std::make_unique<torch::optim::Adam>(
-          auxiliary_->parameters(), adam(config.aux.lr));
+      auxiliary_optimizer_ =
+          std::make_unique<torch::optim::Adam>(auxiliary_->parameters(), adam(config.aux.lr));
     }
   }
   replay_ = std::make_unique<ReplayBuffer>(replay_layout(config, spec));
@@ -179,8 +180,8 @@ void Learner::update_critic(const Batch& batch, std::map<std::string, double>& s
     auto next_z = encode(encoder_, batch.next_obs);
     auto next = actor_->sample(next_z, policy_generator_);
     auto next_target_z = encode(target_encoder_, batch.next_obs);
-    auto next_v = target_critic_->min_q(next_target_z, next.action) -
-                  log_alpha_.exp() * next.log_prob;
+    auto next_v =
+        target_critic_->min_q(next_target_z, next.action) - log_alpha_.exp() * next.log_prob;
     target_q = batch.reward + batch.discount * config_.sac.discount * next_v;
   }
   auto z = encode(encoder_, batch.obs);
@@ -221,8 +222,8 @@ void Learner::update_actor_and_alpha(const Batch& batch, std::map<std::string, d
     torch::NoGradGuard no_grad;
     z = encode(encoder_, batch.obs);
   }
-  auto losses = actor_and_alpha_losses(*actor_, *critic_, z, log_alpha_, target_entropy_,
-                                       policy_generator_);
+  auto losses =
+      actor_and_alpha_losses(*actor_, *critic_, z, log_alpha_, target_entropy_, policy_generator_);
   actor_optimizer_->zero_grad();
   losses.actor.backward();
   actor_optimizer_->step();

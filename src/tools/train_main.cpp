@@ -5,8 +5,8 @@
 // Writes <out>/config.yaml, <out>/train.csv (one row per episode), <out>/eval.csv (one row per
 // evaluation) and <out>/checkpoint (replaced atomically). Episodes are seeded from the run seed
 // and their index, so a resumed run sees the same episodes as an uninterrupted one.
-#include <CLI/CLI.hpp>
 #include <torch/torch.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -77,7 +77,9 @@ AgentObservation observation(const prospec::sim::TimeStep& ts, bool extras) {
 }
 
 // Episode seeds: a function of the run seed and the episode index only.
-uint64_t episode_seed(const Config& c, int64_t episode) { return c.system.seed * 1000003ULL + episode; }
+uint64_t episode_seed(const Config& c, int64_t episode) {
+  return c.system.seed * 1000003ULL + episode;
+}
 uint64_t eval_seed(const Config& c, int64_t round, int k) {
   return c.system.seed * 1000003ULL + 500000000ULL + round * 1000ULL + k;
 }
@@ -94,7 +96,9 @@ std::string format_duration(double seconds) {
 class Trainer {
  public:
   Trainer(const Config& config, const std::string& out_dir)
-      : config_(config), out_(out_dir), env_(environment_options(config)),
+      : config_(config),
+        out_(out_dir),
+        env_(environment_options(config)),
         agent_(config, agent_spec(env_.spec(), config)) {}
 
   void resume(const std::string& checkpoint) {
@@ -128,8 +132,7 @@ class Trainer {
     if (!g_stop) evaluate();
     save(config_.train.checkpoint_replay);
     std::printf("%s at %lld env steps; checkpoint in %s\n", g_stop ? "stopped" : "done",
-                static_cast<long long>(agent_.progress().env_steps),
-                (out_ / "checkpoint").c_str());
+                static_cast<long long>(agent_.progress().env_steps), (out_ / "checkpoint").c_str());
   }
 
  private:
@@ -157,7 +160,8 @@ class Trainer {
     }
     const bool eval_exists = fs::exists(out_ / "eval.csv");
     eval_csv_.open(out_ / "eval.csv", std::ios::app);
-    if (!eval_exists) eval_csv_ << "env_steps,mean_return,std_return,min_return,max_return,episodes\n";
+    if (!eval_exists)
+      eval_csv_ << "env_steps,mean_return,std_return,min_return,max_return,episodes\n";
   }
 
   // Acting runs with its own thread count (batch 1 is fastest on one thread).
@@ -208,13 +212,13 @@ class Trainer {
     if (p.episodes % config_.train.log_every_episodes != 0) return;
     const double env_rate = (p.env_steps - start_steps_) / std::max(wall, 1e-9);
     const double eta = (config_.train.total_env_steps - p.env_steps) / std::max(env_rate, 1e-9);
-    std::printf("[%s] env %lld/%lld (%.1f%%) ep %lld return %.1f | last eval %.1f | %.1f agent "
-                "steps/s | alpha %.3f | ETA %s\n",
-                config_.env.task.c_str(), static_cast<long long>(p.env_steps),
-                static_cast<long long>(config_.train.total_env_steps),
-                100.0 * p.env_steps / config_.train.total_env_steps,
-                static_cast<long long>(p.episodes), episode_return, last_eval_, steps_per_s,
-                stat("alpha"), format_duration(eta).c_str());
+    std::printf(
+        "[%s] env %lld/%lld (%.1f%%) ep %lld return %.1f | last eval %.1f | %.1f agent "
+        "steps/s | alpha %.3f | ETA %s\n",
+        config_.env.task.c_str(), static_cast<long long>(p.env_steps),
+        static_cast<long long>(config_.train.total_env_steps),
+        100.0 * p.env_steps / config_.train.total_env_steps, static_cast<long long>(p.episodes),
+        episode_return, last_eval_, steps_per_s, stat("alpha"), format_duration(eta).c_str());
     std::fflush(stdout);
   }
 
@@ -240,17 +244,19 @@ class Trainer {
     for (double r : returns) var += (r - mean) * (r - mean);
     const double sd = std::sqrt(var / n);
     const auto [lo, hi] = std::minmax_element(returns.begin(), returns.end());
-    eval_csv_ << agent_.progress().env_steps << ',' << mean << ',' << sd << ',' << *lo << ','
-              << *hi << ',' << n << '\n';
+    eval_csv_ << agent_.progress().env_steps << ',' << mean << ',' << sd << ',' << *lo << ',' << *hi
+              << ',' << n << '\n';
     eval_csv_.flush();
     last_eval_ = mean;
     std::printf("[%s] eval at %lld env steps: %.1f +- %.1f over %d episodes\n",
-                config_.env.task.c_str(), static_cast<long long>(agent_.progress().env_steps),
-                mean, sd, n);
+                config_.env.task.c_str(), static_cast<long long>(agent_.progress().env_steps), mean,
+                sd, n);
     std::fflush(stdout);
   }
 
-  void save(bool with_replay) { agent_.save_checkpoint((out_ / "checkpoint").string(), with_replay); }
+  void save(bool with_replay) {
+    agent_.save_checkpoint((out_ / "checkpoint").string(), with_replay);
+  }
 
   Config config_;
   fs::path out_;
@@ -277,9 +283,9 @@ int main(int argc, char** argv) {
   try {
     const Config config = build_config(o);
     if (o.out_dir.empty()) {
-      o.out_dir = !o.resume.empty() ? fs::path(o.resume).parent_path().string()
-                                    : "runs/" + config.env.task + "_s" +
-                                          std::to_string(config.system.seed);
+      o.out_dir = !o.resume.empty()
+                      ? fs::path(o.resume).parent_path().string()
+                      : "runs/" + config.env.task + "_s" + std::to_string(config.system.seed);
     }
     torch::set_num_threads(config.system.learner_threads);
     std::signal(SIGINT, on_signal);

@@ -28,11 +28,11 @@ struct ToyTask {
 
 Config toy_config(const std::string& task = "cartpole_swingup") {
   Config c = parse_config("");
-  apply_overrides(c, {"env.task=" + task, "env.observation=state", "sac.batch_size=16",
-                      "sac.initial_random_steps=20", "network.hidden_dim=32",
-                      "network.state_hidden_dim=32", "replay.capacity=1000",
-                      "prospec.planner_enabled=false", "prospec.prediction_loss=false",
-                      "prospec.cycle_loss=false", "system.seed=7"});
+  apply_overrides(
+      c, {"env.task=" + task, "env.observation=state", "sac.batch_size=16",
+          "sac.initial_random_steps=20", "network.hidden_dim=32", "network.state_hidden_dim=32",
+          "replay.capacity=1000", "prospec.planner_enabled=false", "prospec.prediction_loss=false",
+          "prospec.cycle_loss=false", "system.seed=7"});
   return c;
 }
 
@@ -71,8 +71,9 @@ bool same(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>&
 class CheckpointTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("prospec_ckpt_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("prospec_ckpt_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -114,7 +115,8 @@ TEST_F(CheckpointTest, RoundTripRestoresEverythingAndOverwritesAtomically) {
   Agent copy(toy_config(), toy_spec());
   copy.load_checkpoint(path("c"));
   EXPECT_TRUE(same(snapshot(copy), snapshot(agent)));
-  EXPECT_EQ(copy.learner().replay().total_steps_added(), agent.learner().replay().total_steps_added());
+  EXPECT_EQ(copy.learner().replay().total_steps_added(),
+            agent.learner().replay().total_steps_added());
   EXPECT_EQ(read_checkpoint_config(path("c")).system.seed, 7u);
 }
 

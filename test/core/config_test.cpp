@@ -40,7 +40,8 @@ TEST(ConfigTest, ErrorsNameTheKey) {
             std::string::npos);
   EXPECT_NE(error_of([] { parse_config("nonsense: {a: 1}"); }).find("nonsense"), std::string::npos);
   EXPECT_NE(error_of([] { parse_config("env: [1, 2]"); }).find("env"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_config("env: {task: [unclosed"); }).find("YAML"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_config("env: {task: [unclosed"); }).find("YAML"),
+            std::string::npos);
   EXPECT_NE(error_of([] { parse_config("env: {render_size: 80}"); }).find("env.render_size"),
             std::string::npos);
   EXPECT_NE(error_of([] { parse_config("prospec: {planner_candidates: 0}"); }).find("prospec"),

@@ -93,7 +93,8 @@ TEST(ActorTest, TanhGaussianLogProbMatchesNumericalDensity) {
     if (std::abs(a) > 0.999) continue;  // the interval would leave (-1, 1)
     const double m = mu[i][0].item<double>(), s = std::exp(log_std[i][0].item<double>());
     const double h = 1e-4 * (1 - std::abs(a));
-    const double p = normal_cdf((std::atanh(a + h) - m) / s) - normal_cdf((std::atanh(a - h) - m) / s);
+    const double p =
+        normal_cdf((std::atanh(a + h) - m) / s) - normal_cdf((std::atanh(a - h) - m) / s);
     const double numerical = std::log(p / (2 * h));
     EXPECT_NEAR(sample.log_prob[i][0].item<double>(), numerical, 2e-3) << "sample " << i;
     ++checked;
@@ -201,8 +202,8 @@ TEST(AugmentationTest, ShiftModeAndCentreView) {
   EXPECT_THROW(Augmenter(shift, 100, 84), std::invalid_argument);
   Augmenter crop(crop_only(), 100, 84);
   auto big = torch::randint(0, 256, {2, 9, 100, 100}, torch::kUInt8);
-  EXPECT_TRUE(torch::equal(crop.centre(big),
-                           big.narrow(2, 8, 84).narrow(3, 8, 84).to(torch::kFloat32)));
+  EXPECT_TRUE(
+      torch::equal(crop.centre(big), big.narrow(2, 8, 84).narrow(3, 8, 84).to(torch::kFloat32)));
   EXPECT_THROW(crop.augment(torch::zeros({2, 9, 84, 84}), gen), std::invalid_argument);
 }
 

@@ -14,13 +14,12 @@ namespace fs = std::filesystem;
 
 Config prospec_config() {
   Config c = parse_config("");  // ProSpec on: planner, prediction and cycle losses
-  apply_overrides(c, {"env.render_size=20", "env.image_size=16", "network.num_filters=4",
-                      "network.hidden_dim=32", "sac.batch_size=8",
-                      "sac.initial_random_steps=10", "replay.capacity=500",
-                      "prospec.dynamics_hidden=32", "prospec.projection_hidden=16",
-                      "prospec.projection_dim=16", "prospec.cycle_batch=4",
-                      "prospec.virtual_trajectories=2", "prospec.cycle_rampup_end=0",
-                      "system.seed=5"});
+  apply_overrides(
+      c, {"env.render_size=20", "env.image_size=16", "network.num_filters=4",
+          "network.hidden_dim=32", "sac.batch_size=8", "sac.initial_random_steps=10",
+          "replay.capacity=500", "prospec.dynamics_hidden=32", "prospec.projection_hidden=16",
+          "prospec.projection_dim=16", "prospec.cycle_batch=4", "prospec.virtual_trajectories=2",
+          "prospec.cycle_rampup_end=0", "system.seed=5"});
   return c;
 }
 
@@ -91,8 +90,8 @@ TEST(ProSpecIntegrationTest, AuxiliaryLossTrainsDynamicsAndPlannerActs) {
 }
 
 TEST(ProSpecIntegrationTest, ResumeIsExactWithTheAuxiliaryObjective) {
-  const auto dir = (fs::temp_directory_path() / ("prospec_aux_ckpt_" + std::to_string(::getpid())))
-                       .string();
+  const auto dir =
+      (fs::temp_directory_path() / ("prospec_aux_ckpt_" + std::to_string(::getpid()))).string();
   Agent a(prospec_config(), spec());
   ToyPixels env;
   train(a, env, 24);  // 3 episodes

@@ -54,7 +54,8 @@ TEST(ReplayBufferTest, StacksNeverCrossEpisodesAndRepeatTheFirstFrame) {
     for (int64_t j = 0; j < 3; ++j) {  // frame j of the stack (oldest first)
       const int64_t expected = std::max(episode_start, g - (2 - j));
       EXPECT_EQ(batch.obs[i][3 * j][0][0].item<int64_t>(), expected);
-      EXPECT_EQ(batch.next_obs[i][3 * j][0][0].item<int64_t>(), std::max(episode_start, g + 1 - (2 - j)));
+      EXPECT_EQ(batch.next_obs[i][3 * j][0][0].item<int64_t>(),
+                std::max(episode_start, g + 1 - (2 - j)));
     }
     EXPECT_EQ(batch.action[i][0].item<float>(), float(g + 1));  // a_t was added with o_{t+1}
     EXPECT_EQ(batch.reward[i][0].item<float>(), float(g + 1));
@@ -121,7 +122,7 @@ TEST(ReplayBufferTest, RingOverwriteDropsStacksWhoseFramesAreGone) {
 TEST(ReplayBufferTest, BadInputIsRefusedAndChangesNothing) {
   ReplayBuffer replay(pixel_layout());
   auto gen = make_generator(5, GeneratorRole::kReplay);
-  EXPECT_THROW(replay.sample(4, 0, gen), std::logic_error);  // empty
+  EXPECT_THROW(replay.sample(4, 0, gen), std::logic_error);                       // empty
   EXPECT_THROW(replay.add({0.f, 0.f}, 0, 1, frame(0), false), std::logic_error);  // no episode
   ReplayObservation small;
   small.image.assign(5, 0);

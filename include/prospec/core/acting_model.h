@@ -37,8 +37,8 @@ class FrameStack {
 };
 
 struct ActResult {
-  std::vector<double> action;       // what to execute, within the spec's bounds
-  std::optional<PlanResult> plan;   // the imagined trajectories when the planner chose it
+  std::vector<double> action;      // what to execute, within the spec's bounds
+  std::optional<PlanResult> plan;  // the imagined trajectories when the planner chose it
 };
 
 class ActingModel {

@@ -20,8 +20,8 @@ class ConfigError : public std::invalid_argument {
 };
 
 struct EnvConfig {
-  std::string task = "walker_walk";  // walker_stand | walker_walk | walker_run | cartpole_swingup
-  int action_repeat = 2;              // Table 14: 2 walker walk, 8 cartpole swingup, 4 otherwise
+  std::string task = "walker_walk";    // walker_stand | walker_walk | walker_run | cartpole_swingup
+  int action_repeat = 2;               // Table 14: 2 walker walk, 8 cartpole swingup, 4 otherwise
   std::string observation = "pixels";  // pixels | state
   int render_size = 100;  // rendered frame side; CURL renders 100 and crops 84 (not in Table 14)
   int image_size = 84;    // Table 14 "observation downsampling (84, 84)": the encoder's input side
@@ -40,53 +40,54 @@ struct AugmentationConfig {
 };
 
 struct NetworkConfig {
-  int num_filters = 32;     // CURL uses 32 (the ProSpec code 64: not stated in the paper)
-  int num_conv_layers = 4;  // C.1: four conv layers
-  int latent_dim = 50;      // CURL
-  int hidden_dim = 1024;    // actor and critic MLPs (CURL)
-  int state_hidden_dim = 256;     // state encoder's hidden layer (ours; not in the paper)
-  int state_hidden_layers = 1;    // state encoder's hidden layers before fc->LN->tanh
+  int num_filters = 32;         // CURL uses 32 (the ProSpec code 64: not stated in the paper)
+  int num_conv_layers = 4;      // C.1: four conv layers
+  int latent_dim = 50;          // CURL
+  int hidden_dim = 1024;        // actor and critic MLPs (CURL)
+  int state_hidden_dim = 256;   // state encoder's hidden layer (ours; not in the paper)
+  int state_hidden_layers = 1;  // state encoder's hidden layers before fc->LN->tanh
   double log_std_min = -10, log_std_max = 2;  // CURL
 };
 
 struct SacConfig {
-  int batch_size = 512;                 // Table 14
-  double discount = 0.99;               // Table 14
-  double init_temperature = 0.1;        // Table 14
-  double actor_lr = 1e-4, critic_lr = 1e-4, encoder_lr = 1e-4;  // Table 14 (encoder with critic)
+  int batch_size = 512;                                            // Table 14
+  double discount = 0.99;                                          // Table 14
+  double init_temperature = 0.1;                                   // Table 14
+  double actor_lr = 1e-4, critic_lr = 1e-4, encoder_lr = 1e-4;     // Table 14 (encoder with critic)
   double alpha_lr = 1e-4, alpha_beta1 = 0.5, alpha_beta2 = 0.999;  // Table 14
-  double beta1 = 0.9, beta2 = 0.999;    // Table 14 actor/critic/encoder Adam
-  double critic_tau = 0.01;             // Table 14 Q-function EMA
-  double encoder_tau = 0.05;            // Table 14 target network EMA (encoder)
-  int actor_update_freq = 2;            // CURL: actor every 2 updates
-  int target_update_freq = 2;           // Table 14 critic target update freq
-  int initial_random_steps = 1000;      // Table 14 (agent steps with uniform random actions)
-  int updates_per_step = 1;             // one update per agent step
-  double target_entropy = 0;            // 0 = automatic, -|A|
-  // Rows per encoder forward/backward chunk in the critic update (0 = whole batch at once). The
-  // gradients are accumulated, so the result equals the full batch up to float rounding; it
-  // exists because CPU conv backward is super-linear in batch size (docs/BENCHMARKS.md).
-  int encoder_micro_batch = 0;
+  double beta1 = 0.9, beta2 = 0.999;  // Table 14 actor/critic/encoder Adam
+  double critic_tau = 0.01;           // Table 14 Q-function EMA
+  double encoder_tau = 0.05;          // Table 14 target network EMA (encoder)
+  int actor_update_freq = 2;          // CURL: actor every 2 updates
+  int target_update_freq = 2;         // Table 14 critic target update freq
+  int initial_random_steps = 1000;    // Table 14 (agent steps with uniform random actions)
+  int updates_per_step = 1;           // one update per agent step
+  double target_entropy = 0;          // 0 = automatic, -|A|
+  // Rows per encoder forward/backward chunk in every encoder pass of an update (0 = the whole
+  // batch at once). Each chunk is its own conv node in the autograd graph, so the result is the
+  // full-batch gradient up to float summation order. 64 because CPU conv backward here is
+  // super-linear above batch 128 (5.4x faster at 512, docs/BENCHMARKS.md); use 0 on CUDA.
+  int encoder_micro_batch = 64;
 };
 
 struct ReplayConfig {
-  int capacity = 100000;                // Table 14
-  bool store_body_positions = false;    // per-step float vector for a probe head (visualisation)
+  int capacity = 100000;              // Table 14
+  bool store_body_positions = false;  // per-step float vector for a probe head (visualisation)
 };
 
 // Sequences sampled with the SAC batch for an AuxiliaryObjective (the ProSpec losses).
 struct AuxiliaryConfig {
   // U future observations after o_0; 0 = prospec.prediction_steps (when a ProSpec loss is on).
   int sequence_length = 0;
-  double lr = 1e-4;         // Adam lr of the objective's own parameters (Table 14)
+  double lr = 1e-4;  // Adam lr of the objective's own parameters (Table 14)
 };
 
 struct TrainConfig {
-  int64_t total_env_steps = 100000;  // Table 14 "training steps 100K", env steps incl. repeat
+  int64_t total_env_steps = 100000;      // Table 14 "training steps 100K", env steps incl. repeat
   int64_t eval_every_env_steps = 10000;  // ours (CURL evaluates every 10k env steps)
   int eval_episodes = 10;                // Table 14
   int64_t checkpoint_every_env_steps = 50000;  // ours
-  bool checkpoint_replay = false;        // also save the replay buffer in periodic checkpoints
+  bool checkpoint_replay = false;  // also save the replay buffer in periodic checkpoints
   int log_every_episodes = 1;
 };
 
@@ -122,7 +123,7 @@ Config parse_config(const std::string& yaml_text);
 Config load_config_file(const std::string& path);  // also ConfigError when the file is missing
 // Applies "a.b=value" overrides in order (value parsed as YAML), then validates.
 void apply_overrides(Config& config, const std::vector<std::string>& assignments);
-void validate(const Config& config);  // ConfigError naming the key
+void validate(const Config& config);        // ConfigError naming the key
 std::string to_yaml(const Config& config);  // parse_config(to_yaml(c)) reproduces c
 
 }  // namespace prospec::core

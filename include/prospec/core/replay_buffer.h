@@ -16,7 +16,7 @@ namespace prospec::core {
 struct ReplayLayout {
   bool pixels = true;
   int64_t frame_height = 100, frame_width = 100;  // rendered frames (before cropping)
-  int64_t state_dim = 0;   // only for !pixels
+  int64_t state_dim = 0;                          // only for !pixels
   int64_t action_dim = 1;
   int64_t extras_dim = 0;  // optional per-step float vector (e.g. body positions), 0 = none
   int64_t frame_stack = 3;
@@ -39,7 +39,7 @@ struct ReplayBatch {
   torch::Tensor extras;    // [B, E] of obs, undefined when extras_dim == 0
   // Filled when sequence_length U > 0: o_1..o_U, a_0..a_{U-1}, r_1..r_U, valid (float).
   torch::Tensor future_obs, future_actions, future_rewards, future_valid;
-  torch::Tensor indices;   // [B] int64 global step index of o_0 (for tests and debugging)
+  torch::Tensor indices;  // [B] int64 global step index of o_0 (for tests and debugging)
 };
 
 class ReplayBuffer {
@@ -81,15 +81,15 @@ class ReplayBuffer {
   torch::Tensor gather_observations(const std::vector<int64_t>& globals) const;
 
   ReplayLayout layout_;
-  torch::Tensor frames_;    // uint8 [capacity, 3, H, W] (pixels)
-  torch::Tensor states_;    // float [capacity, S] (state)
-  torch::Tensor actions_;   // float [capacity, A]: action taken at that step
-  torch::Tensor rewards_;   // float [capacity]: reward received after it
-  torch::Tensor discounts_; // float [capacity]
-  torch::Tensor extras_;    // float [capacity, E]
+  torch::Tensor frames_;     // uint8 [capacity, 3, H, W] (pixels)
+  torch::Tensor states_;     // float [capacity, S] (state)
+  torch::Tensor actions_;    // float [capacity, A]: action taken at that step
+  torch::Tensor rewards_;    // float [capacity]: reward received after it
+  torch::Tensor discounts_;  // float [capacity]
+  torch::Tensor extras_;     // float [capacity, E]
   std::vector<int64_t> step_in_episode_;
   std::vector<uint8_t> has_next_;
-  int64_t total_ = 0;       // steps ever written; the newest is total_ - 1
+  int64_t total_ = 0;  // steps ever written; the newest is total_ - 1
   bool episode_open_ = false;
   mutable std::mutex mutex_;
 };
