@@ -16,6 +16,7 @@ PACKAGES=(
   colcon python3-colcon-ros python3-colcon-cmake
   libgtest-dev libbenchmark-dev catkin-lint
   rviz xvfb imagemagick xauth
+  gnuplot-nox
 )
 
 SUDO=""
