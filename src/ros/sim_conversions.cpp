@@ -8,10 +8,11 @@ namespace prospec::ros_bridge {
 
 prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
                                            const sim::EnvironmentSpec& spec,
+                                           const std::string& world_frame,
                                            const std::string& camera_frame) {
   auto msg = boost::make_shared<prospec::Observation>();
   msg->header.stamp = ros::Time(ts.sim_time);
-  msg->header.frame_id = camera_frame;
+  msg->header.frame_id = world_frame;
   msg->seq = seq;
   msg->episode = static_cast<uint32_t>(ts.episode);
   msg->step = static_cast<uint32_t>(ts.step);
@@ -21,7 +22,8 @@ prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
   msg->reward = static_cast<float>(ts.reward);
   msg->discount = static_cast<float>(ts.discount);
   if (!ts.image.empty()) {
-    msg->image.header = msg->header;
+    msg->image.header.stamp = msg->header.stamp;
+    msg->image.header.frame_id = camera_frame;
     msg->image.height = static_cast<uint32_t>(spec.image_height);
     msg->image.width = static_cast<uint32_t>(spec.image_width);
     msg->image.encoding = sensor_msgs::image_encodings::RGB8;

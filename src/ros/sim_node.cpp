@@ -70,6 +70,7 @@ MujocoSimNode::MujocoSimNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Sim
     nh_.setParam("robot_description", read_file(options_.urdf_path));
   }
   latest_action_.assign(env_.spec().action_dim, 0.0f);
+  if (options_.environment.render) camera_frame_ = env_.camera_pose().name;
   observation_pub_ = private_nh_.advertise<prospec::Observation>("observation", 10, true);
   instability_pub_ = private_nh_.advertise<std_msgs::UInt64>("instabilities", 1, true);
   if (options_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -165,7 +166,8 @@ void MujocoSimNode::publish(sim::TimeStep&& ts) {
   if (options_.publish_tf) publish_transforms(stamp);
   const uint64_t seq = next_seq_++;
   gate_.observation_published(seq, ts.last);
-  observation_pub_.publish(to_observation_msg(std::move(ts), seq, env_.spec(), "camera"));
+  observation_pub_.publish(
+      to_observation_msg(std::move(ts), seq, env_.spec(), options_.world_frame, camera_frame_));
 }
 
 void MujocoSimNode::publish_transforms(const ros::Time& stamp) {
@@ -189,6 +191,10 @@ void MujocoSimNode::publish_transforms(const ros::Time& stamp) {
   for (const auto& body : env_.body_poses()) {
     add(body.name, body.position, body.quaternion);
     bodies.insert(body.name);
+  }
+  if (options_.environment.render) {  // the frame of the observation's image
+    const sim::BodyPose camera = env_.camera_pose();
+    add(camera.name, camera.position, camera.quaternion);
   }
   sensor_msgs::JointState joints;
   joints.header.stamp = stamp;

@@ -229,6 +229,19 @@ std::vector<BodyPose> Environment::body_poses() const {
   return poses;
 }
 
+BodyPose Environment::camera_pose() const {
+  const mjModel* m = impl_->model;
+  const mjData* d = impl_->data;
+  const int c = impl_->options.camera;
+  if (c < 0 || c >= m->ncam) throw std::logic_error("camera_pose(): no such camera");
+  BodyPose p;
+  const char* name = mj_id2name(m, mjOBJ_CAMERA, c);
+  p.name = name ? name : "camera" + std::to_string(c);
+  for (int i = 0; i < 3; ++i) p.position[i] = d->cam_xpos[3 * c + i];
+  mju_mat2Quat(p.quaternion.data(), d->cam_xmat + 9 * c);
+  return p;
+}
+
 std::vector<JointReading> Environment::joint_readings() const {
   const mjModel* m = impl_->model;
   const mjData* d = impl_->data;

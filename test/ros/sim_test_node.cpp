@@ -227,6 +227,9 @@ TEST(MujocoSimNode, ClockTfAndRobotDescription) {
   ASSERT_TRUE(buffer.canTransform("world", "right_foot", ros::Time(0)));
   EXPECT_TRUE(buffer.canTransform("world", "left_knee_pivot", ros::Time(0)));
   EXPECT_TRUE(buffer.canTransform("world", "base_x", ros::Time(0)));
+  EXPECT_TRUE(buffer.canTransform("world", latest->image.header.frame_id, ros::Time(0)));
+  EXPECT_EQ(latest->image.header.frame_id, "side");
+  EXPECT_EQ(latest->header.frame_id, "world");
   const auto torso = buffer.lookupTransform("world", "torso", ros::Time(0));
   // The last body_positions reported and tf agree (same MuJoCo state, maybe a step apart).
   EXPECT_NEAR(torso.transform.translation.y, 0.0, 1e-9);  // planar walker: y stays 0

@@ -241,6 +241,12 @@ TEST(Environment, BodyPosesAndJoints) {
   ASSERT_EQ(joints.size(), 9u);
   EXPECT_EQ(joints[3].name, "right_hip");
   EXPECT_THROW(env.set_physics_state({1, 2}), std::invalid_argument);
+  // The side camera tracks the walker from y = -2, pitched by euler (60 0 0) degrees.
+  const BodyPose camera = env.camera_pose();
+  EXPECT_EQ(camera.name, "side");
+  EXPECT_NEAR(camera.position[1], -2.0, 1e-6);
+  EXPECT_NEAR(camera.quaternion[0], std::cos(M_PI / 6), 1e-6);  // 60 deg about x
+  EXPECT_NEAR(camera.quaternion[1], std::sin(M_PI / 6), 1e-6);
 }
 
 }  // namespace

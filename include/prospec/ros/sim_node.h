@@ -5,8 +5,11 @@
 //                 lock-step still gets the observation it must answer)
 //   ~action       prospec/Action (subscribed, TCP_NODELAY)
 //   /clock        rosgraph_msgs/Clock from sim time (param publish_clock)
-//   joint_states  sensor_msgs/JointState; /tf world -> every body (MuJoCo xpos/xquat) and
-//                 world -> the URDF's dummy links (its own forward kinematics)
+//   joint_states  sensor_msgs/JointState; /tf world -> every body (MuJoCo xpos/xquat),
+//                 world -> the URDF's dummy links (its own forward kinematics) and, when
+//                 rendering, world -> the camera (MJCF name, MuJoCo convention: x right, y up,
+//                 looking along -z). Observation header frame: world (body_positions);
+//                 image header frame: the camera.
 //   ~instabilities std_msgs/UInt64, latched: episodes ended because MuJoCo went unstable
 // Services: ~reset (prospec/ResetEpisode), ~describe (prospec/DescribeTask).
 // Parameter robot_description: models/walker.urdf (walker tasks), checked with urdfdom first.
@@ -74,6 +77,7 @@ class MujocoSimNode {
   LockStepGate gate_;
   uint64_t next_seq_ = 0;
   std::vector<float> latest_action_;  // free-running: the action applied at each tick
+  std::string camera_frame_;          // MJCF name of the rendering camera (its tf frame)
 
   ros::Publisher observation_pub_, clock_pub_, joint_state_pub_, instability_pub_;
   ros::Subscriber action_sub_;

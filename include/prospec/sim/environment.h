@@ -96,6 +96,9 @@ class Environment {
   // World poses of every body except the world body, and every 1-dof joint, of the current state.
   std::vector<BodyPose> body_poses() const;
   std::vector<JointReading> joint_readings() const;
+  // World pose of the rendering camera (options.camera), named as in the MJCF ("side" for the
+  // walker). MuJoCo's camera frame: x right, y up, looking along -z.
+  BodyPose camera_pose() const;
 
   // Physics state for tests: qpos then qvel. set_physics_state() runs mj_forward and throws
   // std::invalid_argument on a wrong length.
