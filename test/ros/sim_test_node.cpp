@@ -62,7 +62,26 @@ class SimClient {
   ros::ServiceClient reset_, describe_;
 
  private:
-  void on_observation(const prospec::Observation::ConstPtr& obs) { received_.push_back(obs); }
+  // roscpp may deliver a latched message twice when a subscriber connects while the publisher
+  // registers (both the registration reply and the master's update open a link): a lock-step
+  // client drops observations whose seq it has seen. Only the latched first one may repeat.
+  void on_observation(const prospec::Observation::ConstPtr& obs) {
+    if (any_ && obs->seq <= newest_seq_) {
+      if (obs->seq != first_seq_) ++repeated_after_start;
+      return;
+    }
+    if (!any_) first_seq_ = obs->seq;
+    any_ = true;
+    newest_seq_ = obs->seq;
+    received_.push_back(obs);
+  }
+  bool any_ = false;
+  uint64_t first_seq_ = 0, newest_seq_ = 0;
+
+ public:
+  int repeated_after_start = 0;
+
+ private:
   void on_clock(const rosgraph_msgs::Clock::ConstPtr& c) {
     ++clock_messages;
     last_clock = c->clock;
@@ -132,6 +151,7 @@ TEST(MujocoSimNode, LockStepDeliversEveryObservationOnceInOrder) {
   ros::WallDuration(0.2).sleep();
   ros::spinOnce();
   EXPECT_EQ(client->queued(), 0u) << "unasked observations arrived";
+  EXPECT_EQ(client->repeated_after_start, 0) << "an observation was published twice";
 }
 
 // Sends something the node must refuse and checks nothing is stepped.
