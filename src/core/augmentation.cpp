@@ -18,19 +18,20 @@ Augmenter::Augmenter(const AugmentationConfig& config, int64_t render_size, int6
   }
 }
 
-// out[n, c, i, j] = images[n, c, top[n] + i, left[n] + j], by two gathers (one kernel each,
-// whatever the batch size, instead of one copy per image).
+// out[n] = images[n, :, top[n] : top[n] + image, left[n] : left[n] + image], one strided copy per
+// image. (A gather formulation with an expanded int64 index was 53x slower at batch 512 than at
+// 128 here: memory-bound on the index; see docs/BENCHMARKS.md.)
 torch::Tensor Augmenter::crop(const torch::Tensor& images, const torch::Tensor& top,
                               const torch::Tensor& left) const {
-  const int64_t n = images.size(0), c = images.size(1), w = images.size(3);
-  const auto dev = images.device();
-  auto span = torch::arange(image_size_, torch::TensorOptions().dtype(torch::kInt64).device(dev));
-  auto rows = (top.to(dev).view({n, 1, 1, 1}) + span.view({1, 1, image_size_, 1}))
-                  .expand({n, c, image_size_, w});
-  auto cut_rows = images.gather(2, rows);
-  auto cols = (left.to(dev).view({n, 1, 1, 1}) + span.view({1, 1, 1, image_size_}))
-                  .expand({n, c, image_size_, image_size_});
-  return cut_rows.gather(3, cols);
+  const int64_t n = images.size(0);
+  auto out = torch::empty({n, images.size(1), image_size_, image_size_}, images.options());
+  auto t = top.to(torch::kCPU).contiguous(), l = left.to(torch::kCPU).contiguous();
+  const int64_t* tp = t.data_ptr<int64_t>();
+  const int64_t* lp = l.data_ptr<int64_t>();
+  for (int64_t i = 0; i < n; ++i) {
+    out[i].copy_(images[i].narrow(1, tp[i], image_size_).narrow(2, lp[i], image_size_));
+  }
+  return out;
 }
 
 torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen) const {
