@@ -34,7 +34,7 @@ find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 set(PROSPEC_HAVE_ROS OFF)
 if(PROSPEC_WITH_ROS)
   find_package(catkin QUIET COMPONENTS
-    roscpp std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
+    roscpp std_msgs rosgraph_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
     tf2 tf2_ros message_generation rostest)
   if(catkin_FOUND)
     set(PROSPEC_HAVE_ROS ON)
@@ -49,7 +49,7 @@ if(PROSPEC_HAVE_ROS)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES prospec_sim prospec_core
-    CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
+    CATKIN_DEPENDS roscpp std_msgs rosgraph_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
       tf2 tf2_ros message_runtime)
   include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
   set(PROSPEC_BIN_DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -17,6 +17,7 @@
 
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
@@ -27,7 +28,6 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
 
-  <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>roslaunch</exec_depend>
 

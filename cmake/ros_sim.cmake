@@ -27,7 +27,7 @@ install(TARGETS mujoco_sim prospec_sim_responder RUNTIME DESTINATION ${PROSPEC_B
 # Tests.
 prospec_add_gtest(sim_test_lock_step SOURCES test/ros/sim_test_lock_step.cpp LIBS prospec_ros_sim)
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
+  # rostest comes with the catkin components found in CMakeLists.txt
   add_rostest_gtest(sim_test_node test/ros/sim_node.test test/ros/sim_test_node.cpp)
   target_link_libraries(sim_test_node prospec_ros_sim gtest_main)
   target_compile_options(sim_test_node PRIVATE ${PROSPEC_WARNINGS})
