@@ -47,3 +47,23 @@ target_compile_options(prospec_agent PRIVATE ${PROSPEC_WARNINGS})
 add_dependencies(prospec_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS prospec_agent RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
+
+# rostest: simulator + agent over ROS (state observations, the tiny test config).
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(agent_test_node test/ros/agent_node.test test/ros/agent_test_node.cpp)
+  if(TARGET agent_test_node)
+    target_link_libraries(agent_test_node ${catkin_LIBRARIES})
+    target_compile_options(agent_test_node PRIVATE ${PROSPEC_WARNINGS})
+    add_dependencies(agent_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim prospec_agent)
+  endif()
+endif()
+
+# Benchmark helper: observation -> action latency and step rate of a running pair
+# (scripts/bench_agent.sh, docs/BENCHMARKS.md "Agent node").
+add_executable(prospec_agent_latency bench/agent_latency.cpp)
+target_include_directories(prospec_agent_latency SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(prospec_agent_latency ${catkin_LIBRARIES})
+target_compile_options(prospec_agent_latency PRIVATE ${PROSPEC_WARNINGS})
+add_dependencies(prospec_agent_latency ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+install(TARGETS prospec_agent_latency RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})

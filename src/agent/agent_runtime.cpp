@@ -351,7 +351,9 @@ struct AgentRuntime::Impl {
       }
       apply_planner_params();
       d.random = !evaluating && agent->progress().agent_steps < config.sac.initial_random_steps;
+      const auto act_start = Clock::now();
       auto result = agent->act(evaluating);
+      d.act_ms = ms_since(act_start);
       d.action = result.action;
       if (result.plan) {
         auto cq = result.plan->cq.to(torch::kCPU, torch::kFloat64).contiguous();
@@ -363,7 +365,7 @@ struct AgentRuntime::Impl {
     d.latency_ms = ms_since(start);
     std::lock_guard<std::mutex> lock(stats_mutex);
     if (!d.cq.empty()) last_cq = d.cq;
-    if (!in.last) last_latency_ms = d.latency_ms;
+    if (!in.last && !d.random) last_latency_ms = d.act_ms;
     return d;
   }
 
@@ -375,9 +377,8 @@ struct AgentRuntime::Impl {
     refused.seq = seq;
     segment_open = false;
     refused.problem = "refused observation " + std::to_string(seq) + ": " + problem;
+    // last_seq stays: a bogus message must not make the real stream look out of order.
     if (!have_seq || seq > last_seq) {
-      have_seq = true;
-      last_seq = seq;
       refused.answer = true;
       refused.action = neutral_action();
     }
@@ -553,6 +554,7 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
     result.message = std::string("load failed, nothing changed: ") + e.what();
     return result;
   }
+  const bool probe_restored = probe != nullptr;
   if (probe) {
     m.training_probe = std::move(probe);
     std::lock_guard<std::mutex> probe_lock(m.probe_mutex);
@@ -571,7 +573,7 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
   result.agent_steps = progress.agent_steps;
   result.message = "loaded " + std::to_string(progress.agent_steps) + " agent steps, " +
                    std::to_string(m.agent->learner().update_count()) + " updates" +
-                   (probe ? "" : " (no probe state: probe starts fresh)");
+                   (probe_restored ? "" : " (no probe state: probe starts fresh)");
   return result;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 
 #include "prospec/Action.h"
@@ -94,6 +95,7 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
   o.markers.width = checked_param(nh, "marker_width", o.markers.width, 0.0);
   o.markers.chosen_width = checked_param(nh, "chosen_marker_width", o.markers.chosen_width, 0.0);
   nh.param("exit_when_done", o.exit_when_done, o.exit_when_done);
+  o.resend_after = checked_param(nh, "resend_after", o.resend_after, 0.1);
   return o;
 }
 
@@ -144,6 +146,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   action_pub_ = nh_.advertise<prospec::Action>("action", 10);
   marker_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("imagined_trajectories", 2);
   stats_pub_ = private_nh_.advertise<prospec::TrainingStats>("training_stats", 10);
+  camera_pub_ = private_nh_.advertise<sensor_msgs::Image>("camera", 2);
   save_srv_ = service_nh_.advertiseService("save_checkpoint", &AgentNode::on_save, this);
   load_srv_ = service_nh_.advertiseService("load_checkpoint", &AgentNode::on_load, this);
   set_planner_srv_ =
@@ -156,6 +159,17 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
                                                 &AgentNode::on_progress_timer, this);
   start_time_ = ros::WallTime::now();
   start_env_steps_ = runtime_->agent_steps() * task_.action_repeat;
+  // A message published before the simulator's subscription is connected is lost, and a
+  // lock-step simulator would then wait for it forever: wait for the connection first.
+  const auto deadline = ros::WallTime::now() + ros::WallDuration(options_.describe_timeout);
+  while (ros::ok() && action_pub_.getNumSubscribers() == 0 && ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.01).sleep();
+  }
+  if (action_pub_.getNumSubscribers() == 0) {
+    ROS_WARN("prospec_agent: nobody subscribes to %s yet", action_pub_.getTopic().c_str());
+  }
+  resend_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.resend_after),
+                                              &AgentNode::on_resend_timer, this);
   // Subscribed last: the simulator's latched observation may arrive at once.
   observation_sub_ = nh_.subscribe("observation", 100, &AgentNode::on_observation, this,
                                    ros::TransportHints().tcpNoDelay());
@@ -181,7 +195,15 @@ void AgentNode::spin() {
 }
 
 void AgentNode::report_problem(const std::string& problem) {
-  ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", problem.c_str());
+  // One throttle per kind (each macro call site throttles on its own), so a burst of one kind
+  // does not hide another.
+  if (problem.rfind("refused", 0) == 0) {
+    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", problem.c_str());
+  } else if (problem.rfind("dropped", 0) == 0) {
+    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", problem.c_str());
+  } else {
+    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", problem.c_str());
+  }
 }
 
 void AgentNode::answer(const prospec::Observation& msg, const std::vector<double>& action) {
@@ -190,6 +212,24 @@ void AgentNode::answer(const prospec::Observation& msg, const std::vector<double
   out.seq = msg.seq;
   out.values.assign(action.begin(), action.end());
   action_pub_.publish(out);
+  std::lock_guard<std::mutex> lock(last_answer_mutex_);
+  last_answer_ = out;
+  last_answer_time_ = ros::WallTime::now();
+  resent_ = false;
+}
+
+// Lock-step safety net: if no new observation came for resend_after seconds after an answer
+// (the answer was lost, e.g. the simulator restarted its subscription), send it once more.
+void AgentNode::on_resend_timer(const ros::WallTimerEvent&) {
+  std::lock_guard<std::mutex> lock(last_answer_mutex_);
+  if (!last_answer_ || resent_ ||
+      (ros::WallTime::now() - last_answer_time_).toSec() < options_.resend_after) {
+    return;
+  }
+  ROS_WARN("prospec_agent: no observation for %.1f s after answering seq %lu: sending it again",
+           options_.resend_after, static_cast<unsigned long>(last_answer_->seq));
+  action_pub_.publish(*last_answer_);
+  resent_ = true;
 }
 
 void AgentNode::neutral_answer(const prospec::Observation& msg) {
@@ -224,6 +264,10 @@ void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
   }
   if (!d.problem.empty()) report_problem(d.problem);
   if (d.answer) answer(*msg, d.action);
+  // The observation's camera image on its own topic, for rviz's Image display.
+  if (!msg->image.data.empty() && camera_pub_.getNumSubscribers() > 0) {
+    camera_pub_.publish(msg->image);
+  }
   last_stamp_ = msg->header.stamp;
   if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
       marker_pub_.getNumSubscribers() > 0) {

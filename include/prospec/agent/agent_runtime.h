@@ -61,7 +61,9 @@ struct Decision {
   bool random = false;                          // an initial uniform random step
   std::vector<CandidateTrajectory> candidates;  // the planner's tracks (empty without probe)
   std::vector<double> cq;
-  double latency_ms = 0;  // observation in -> action out, inside the runtime
+  double latency_ms = 0;  // observation in -> action out, inside the runtime (with any wait
+                          // for the learner in reproducible mode)
+  double act_ms = 0;      // the acting copy alone: encoder + planner (or policy)
 };
 
 struct ServiceResult {

@@ -6,6 +6,7 @@
 //   ~imagined_trajectories  visualization_msgs/MarkerArray (DELETEALL, one LINE_STRIP per
 //                candidate, t+1 points, coloured by CQ rank, the chosen one thicker in ns "chosen")
 //   ~training_stats  prospec/TrainingStats (also run_dir/training_stats.csv)
+//   ~camera      sensor_msgs/Image: the observation's image (only while someone listens)
 // Services (private, node name prospec: /prospec/...): save_checkpoint, load_checkpoint,
 //   set_planner_params, get_planner_params.
 // Threads: observations are handled on the main thread (the acting thread, ros::spin); services
@@ -17,8 +18,11 @@
 #include <ros/ros.h>
 
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 
+#include "prospec/Action.h"
 #include "prospec/GetPlannerParams.h"
 #include "prospec/LoadCheckpoint.h"
 #include "prospec/Observation.h"
@@ -41,6 +45,7 @@ struct AgentNodeOptions {
   int markers_every = 1;          // publish imagined trajectories every n planner actions
   MarkerStyle markers;
   bool exit_when_done = true;  // shut down after train.total_env_steps (final checkpoint)
+  double resend_after = 5.0;   // s (wall) without a new observation: resend the last answer
 };
 
 // Reads the private parameters (documented in config/agent.yaml and launch/agent.launch):
@@ -71,6 +76,7 @@ class AgentNode {
                       prospec::GetPlannerParams::Response& res);
   void on_stats_timer(const ros::WallTimerEvent&);
   void on_progress_timer(const ros::WallTimerEvent&);
+  void on_resend_timer(const ros::WallTimerEvent&);
   void finish_if_done(uint64_t env_steps);
 
   AgentNodeOptions options_;
@@ -79,9 +85,13 @@ class AgentNode {
   agent::TaskDescription task_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
   ros::Subscriber observation_sub_;
-  ros::Publisher action_pub_, marker_pub_, stats_pub_;
+  ros::Publisher action_pub_, marker_pub_, stats_pub_, camera_pub_;
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
-  ros::WallTimer stats_timer_, progress_timer_;
+  ros::WallTimer stats_timer_, progress_timer_, resend_timer_;
+  std::mutex last_answer_mutex_;
+  std::optional<prospec::Action> last_answer_;
+  ros::WallTime last_answer_time_;
+  bool resent_ = false;
   ros::Time last_stamp_;
   int planner_actions_ = 0;
   bool finished_ = false;

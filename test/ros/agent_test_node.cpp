@@ -1,0 +1,243 @@
+// Drives a running simulator + prospec_agent (agent_node.test) over ROS: the agent steps the
+// simulator, answers every service with good and bad arguments correctly (and their effect
+// shows), publishes k strips of t+1 points after set_planner_params, refuses bad observations
+// with a log message and goes on running.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <filesystem>
+#include <mutex>
+#include <regex>
+
+#include "prospec/GetPlannerParams.h"
+#include "prospec/LoadCheckpoint.h"
+#include "prospec/Observation.h"
+#include "prospec/SaveCheckpoint.h"
+#include "prospec/SetPlannerParams.h"
+#include "prospec/TrainingStats.h"
+
+namespace {
+
+class AgentClient {
+ public:
+  AgentClient() : nh_("prospec") {
+    stats_sub_ = nh_.subscribe("training_stats", 100, &AgentClient::on_stats, this);
+    marker_sub_ = nh_.subscribe("imagined_trajectories", 10, &AgentClient::on_markers, this);
+    log_sub_ = ros::NodeHandle().subscribe("/rosout", 1000, &AgentClient::on_log, this);
+    bogus_pub_ = ros::NodeHandle().advertise<prospec::Observation>("/mujoco_sim/observation", 10);
+  }
+
+  prospec::TrainingStats latest_stats() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stats_;
+  }
+
+  uint64_t agent_steps() { return latest_stats().agent_steps; }
+
+  // Waits until the agent has taken `steps` agent steps (seen in training_stats).
+  bool wait_for_steps(uint64_t steps, double seconds) {
+    return wait([&] { return agent_steps() >= steps; }, seconds);
+  }
+
+  template <typename Predicate>
+  bool wait(Predicate done, double seconds) {
+    const auto end = ros::WallTime::now() + ros::WallDuration(seconds);
+    while (ros::ok() && ros::WallTime::now() < end) {
+      if (done()) return true;
+      ros::WallDuration(0.02).sleep();
+    }
+    return done();
+  }
+
+  visualization_msgs::MarkerArray::ConstPtr next_markers(double seconds) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      markers_.reset();
+    }
+    wait(
+        [&] {
+          std::lock_guard<std::mutex> lock(mutex_);
+          return markers_ != nullptr;
+        },
+        seconds);
+    std::lock_guard<std::mutex> lock(mutex_);
+    return markers_;
+  }
+
+  bool logged(const std::string& needle) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& line : log_) {
+      if (line.find(needle) != std::string::npos) return true;
+    }
+    return false;
+  }
+
+  template <typename Service>
+  Service call(const std::string& name, Service srv) {
+    auto client = nh_.serviceClient<Service>(name);
+    EXPECT_TRUE(client.waitForExistence(ros::Duration(30))) << name;
+    EXPECT_TRUE(client.call(srv)) << name;
+    return srv;
+  }
+
+  ros::Publisher bogus_pub_;
+
+ private:
+  void on_stats(const prospec::TrainingStats::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_ = *msg;
+  }
+  void on_markers(const visualization_msgs::MarkerArray::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    markers_ = msg;
+  }
+  void on_log(const rosgraph_msgs::Log::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (msg->name == "/prospec") log_.push_back(msg->msg);
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber stats_sub_, marker_sub_, log_sub_;
+  std::mutex mutex_;
+  prospec::TrainingStats stats_;
+  visualization_msgs::MarkerArray::ConstPtr markers_;
+  std::vector<std::string> log_;
+};
+
+AgentClient* client = nullptr;
+
+TEST(AgentNode, StepsTheSimulatorAndLearns) {
+  ASSERT_TRUE(client->wait_for_steps(300, 90)) << "agent steps: " << client->agent_steps();
+  const auto stats = client->latest_stats();
+  EXPECT_GT(stats.updates, 0u);
+  EXPECT_EQ(stats.env_steps, 2 * stats.agent_steps);
+  EXPECT_TRUE(std::isfinite(stats.critic_loss));
+  EXPECT_EQ(stats.candidate_cq.size(), 3u);  // k of the test config
+  EXPECT_TRUE(std::filesystem::exists("/tmp/prospec_agent_rostest/training_stats.csv"));
+  EXPECT_TRUE(std::filesystem::exists("/tmp/prospec_agent_rostest/autosave/state.pt"));
+}
+
+TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {
+  prospec::GetPlannerParams get;
+  get = client->call("get_planner_params", get);
+  EXPECT_TRUE(get.response.enabled);
+  EXPECT_EQ(get.response.k, 3);
+  EXPECT_EQ(get.response.t, 2);
+  for (auto [k, t] : {std::pair{0, 2}, {-2, 2}, {3, 0}, {3, -1}, {100000, 2}, {3, 100000}}) {
+    prospec::SetPlannerParams set;
+    set.request.k = k;
+    set.request.t = t;
+    set = client->call("set_planner_params", set);
+    EXPECT_FALSE(set.response.success) << k << "," << t;
+    EXPECT_FALSE(set.response.message.empty());
+    EXPECT_EQ(set.response.k, 3);
+    EXPECT_EQ(set.response.t, 2);
+  }
+  prospec::SetPlannerParams set;
+  set.request.k = 5;
+  set.request.t = 4;
+  set = client->call("set_planner_params", set);
+  ASSERT_TRUE(set.response.success) << set.response.message;
+  get = client->call("get_planner_params", prospec::GetPlannerParams());
+  EXPECT_EQ(get.response.k, 5);
+  EXPECT_EQ(get.response.t, 4);
+
+  client->next_markers(5);  // may still be planned with the old k, t
+  auto markers = client->next_markers(10);
+  ASSERT_TRUE(markers);
+  ASSERT_EQ(markers->markers.size(), 6u);  // DELETEALL + k strips
+  EXPECT_EQ(markers->markers[0].action, visualization_msgs::Marker::DELETEALL);
+  int chosen = 0;
+  double chosen_width = 0, other_width = 0;
+  for (size_t i = 1; i < markers->markers.size(); ++i) {
+    const auto& m = markers->markers[i];
+    EXPECT_EQ(m.type, visualization_msgs::Marker::LINE_STRIP);
+    EXPECT_EQ(m.header.frame_id, "world");
+    EXPECT_EQ(m.pose.orientation.w, 1.0);
+    EXPECT_EQ(m.points.size(), 5u);  // t + 1
+    if (m.ns == "chosen") {
+      ++chosen;
+      chosen_width = m.scale.x;
+    } else {
+      EXPECT_EQ(m.ns, "candidates");
+      other_width = m.scale.x;
+    }
+  }
+  EXPECT_EQ(chosen, 1);
+  EXPECT_GT(chosen_width, other_width);
+}
+
+TEST(AgentNode, CheckpointsSaveLoadAndRefuseBadFiles) {
+  prospec::SaveCheckpoint save;
+  save.request.include_replay = true;
+  save = client->call("save_checkpoint", save);
+  ASSERT_TRUE(save.response.success) << save.response.message;
+  EXPECT_EQ(save.response.path, "/tmp/prospec_agent_rostest/checkpoint");
+  EXPECT_TRUE(std::filesystem::exists(save.response.path + "/state.pt"));
+  EXPECT_TRUE(std::filesystem::exists(save.response.path + "/replay.pt"));
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(save.response.message, match, std::regex("saved (\\d+) agent")))
+      << save.response.message;
+  const uint64_t saved_steps = std::stoull(match[1]);
+
+  prospec::SaveCheckpoint bad_save;
+  bad_save.request.path = "/proc/prospec_cannot_write_here";
+  bad_save = client->call("save_checkpoint", bad_save);
+  EXPECT_FALSE(bad_save.response.success);
+  EXPECT_FALSE(bad_save.response.message.empty());
+
+  ASSERT_TRUE(client->wait_for_steps(saved_steps + 50, 60));
+  prospec::LoadCheckpoint bad;
+  bad.request.path = "/tmp/prospec_agent_rostest/no_such_checkpoint";
+  bad = client->call("load_checkpoint", bad);
+  EXPECT_FALSE(bad.response.success);
+  EXPECT_NE(bad.response.message.find("nothing changed"), std::string::npos)
+      << bad.response.message;
+  const auto before = client->agent_steps();
+  ASSERT_TRUE(client->wait_for_steps(before + 20, 30)) << "the agent stopped after a bad load";
+
+  prospec::LoadCheckpoint load;
+  load.request.path = save.response.path;
+  load = client->call("load_checkpoint", load);
+  ASSERT_TRUE(load.response.success) << load.response.message;
+  EXPECT_EQ(load.response.agent_steps, saved_steps);
+  // Stats restart from the restored count and go on from there.
+  ASSERT_TRUE(client->wait([&] { return client->agent_steps() < before; }, 10));
+  ASSERT_TRUE(client->wait_for_steps(saved_steps + 20, 30));
+}
+
+TEST(AgentNode, BadObservationsAreRefusedAndTheRunGoesOn) {
+  prospec::Observation bad;
+  bad.seq = 1000000000;    // newer than anything real: it is answered, the run must go on
+  bad.state = {1.f, 2.f};  // wrong length
+  client->wait([] { return client->bogus_pub_.getNumSubscribers() > 0; }, 10);
+  client->bogus_pub_.publish(bad);
+  prospec::Observation stale;  // an old seq, not the first of an episode: dropped unanswered
+  stale.seq = 1;
+  stale.state.assign(24, 0.f);
+  stale.body_positions.resize(7);
+  stale.discount = 1;
+  client->bogus_pub_.publish(stale);
+  EXPECT_TRUE(client->wait([] { return client->logged("refused observation 1000000000"); }, 10));
+  EXPECT_TRUE(client->logged("state has 2 values"));
+  EXPECT_TRUE(
+      client->wait([] { return client->logged("dropped observation 1: out of order"); }, 10));
+  const auto steps = client->agent_steps();
+  EXPECT_TRUE(client->wait_for_steps(steps + 30, 30)) << "the agent stopped after bad input";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "agent_test_node");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  AgentClient c;
+  client = &c;
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  return result;
+}
