@@ -16,6 +16,7 @@
 
 #include "prospec/core/augmentation.h"
 #include "prospec/core/generators.h"
+#include "prospec/core/malloc_tuning.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/replay_buffer.h"
 #include "prospec/core/sac_learner.h"
@@ -209,7 +210,14 @@ void replay_memory() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows when redirected to a file
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  bool tuned = true;
+  for (int i = 1; i < argc; ++i) tuned &= std::strcmp(argv[i], "--glibc-default-malloc") != 0;
+  if (tuned) keep_freed_memory_in_process();
+  std::printf(
+      "malloc: %s\n",
+      tuned ? "big blocks kept in the heap (keep_freed_memory_in_process)"
+            : "glibc default (mmap above 32 MB)");  // progress shows when redirected to a file
   std::vector<int> threads = {1, 2};
   bool quick = false, skip_replay = false, updates_only = false;
   for (int i = 1; i < argc; ++i) {

@@ -19,6 +19,7 @@
 
 #include "prospec/core/agent.h"
 #include "prospec/core/config.h"
+#include "prospec/core/malloc_tuning.h"
 #include "prospec/sim/environment.h"
 
 namespace {
@@ -271,6 +272,7 @@ class Trainer {
 }  // namespace
 
 int main(int argc, char** argv) {
+  prospec::core::keep_freed_memory_in_process();
   CLI::App app{"prospec_train: headless SAC / ProSpec training on the prospec MuJoCo tasks"};
   Options o;
   app.add_option("--config", o.config_path, "YAML config (config/walker_walk.yaml, ...)");

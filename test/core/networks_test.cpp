@@ -51,7 +51,9 @@ TEST(InitTest, DeltaOrthogonalConvAndOrthogonalLinear) {
   Encoder encoder(small_network(), pixel_shape());
   auto w = encoder->named_parameters()["body.0.weight"];  // [8, 9, 3, 3]
   auto centre = w.select(3, 1).select(2, 1);
-  EXPECT_NEAR((w.abs().sum() - centre.abs().sum()).item<double>(), 0.0, 1e-6);
+  auto off_centre = w.detach().clone();
+  off_centre.select(3, 1).select(2, 1).zero_();
+  EXPECT_EQ(off_centre.abs().max().item<double>(), 0.0);  // every other tap exactly zero
   // 8 x 9: rows orthogonal with the ReLU gain sqrt(2).
   EXPECT_TRUE(torch::allclose(centre.mm(centre.t()), 2.0 * torch::eye(8), 1e-4, 1e-4));
   Critic critic(50, 6, small_network());
