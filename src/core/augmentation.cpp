@@ -19,8 +19,7 @@ Augmenter::Augmenter(const AugmentationConfig& config, int64_t render_size, int6
 }
 
 // out[n] = images[n, :, top[n] : top[n] + image, left[n] : left[n] + image], one strided copy per
-// image. (A gather formulation with an expanded int64 index was 53x slower at batch 512 than at
-// 128 here: memory-bound on the index; see docs/BENCHMARKS.md.)
+// image: no int64 index tensors as large as the batch (a gather needs one per output element).
 torch::Tensor Augmenter::crop(const torch::Tensor& images, const torch::Tensor& top,
                               const torch::Tensor& left) const {
   const int64_t n = images.size(0);
