@@ -16,6 +16,8 @@ namespace {
 
 namespace F = torch::nn::functional;
 
+constexpr int64_t kTargetEncoderChunk = 64;  // rows per no-grad target-encoder pass
+
 torch::nn::Sequential two_layer_head(int64_t in, int64_t hidden, int64_t out) {
   return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
                                torch::nn::Linear(hidden, out));
@@ -121,7 +123,16 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
   {
     torch::NoGradGuard no_grad;
     for (int64_t step = 0; step < u; ++step) {
-      const auto z_target = target_encoder.forward(batch.future_obs.select(1, step));
+      // In chunks of rows: CPU conv is super-linear in batch size (one 512-frame pass took
+      // ~7 s here against well under 1 s in chunks of 64); the encoder is per-sample, so the
+      // result is the same.
+      const auto frames = batch.future_obs.select(1, step);
+      std::vector<torch::Tensor> chunks;
+      for (int64_t row = 0; row < b; row += kTargetEncoderChunk) {
+        chunks.push_back(
+            target_encoder.forward(frames.narrow(0, row, std::min(kTargetEncoderChunk, b - row))));
+      }
+      const auto z_target = torch::cat(chunks, 0);
       targets.push_back(F::normalize(heads_->target(z_target), F::NormalizeFuncOptions().dim(1)));
     }
   }
