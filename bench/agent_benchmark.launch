@@ -9,6 +9,7 @@
   <arg name="warmup" default="20"/>
   <arg name="duration" default="40"/>
   <arg name="run_dir" default="/tmp/prospec_bench_agent/ros"/>
+  <arg name="probe" default="true"/>
   <param name="use_sim_time" value="true"/>
   <node pkg="prospec" type="mujoco_sim" name="mujoco_sim" output="log">
     <param name="task" value="walker_walk"/>
@@ -30,6 +31,7 @@
   <param name="prospec/autosave_every_env_steps" value="0"/>
   <param name="prospec/eval_every_env_steps" value="0"/>
   <param name="prospec/exit_when_done" value="false"/>
+  <param name="prospec/probe" value="$(arg probe)"/>
   <node pkg="prospec" type="prospec_agent_latency" name="agent_latency" output="screen"
         required="true">
     <param name="warmup" value="$(arg warmup)"/>

@@ -15,6 +15,7 @@ out=/tmp/prospec_bench_agent
 export ROS_MASTER_URI=http://localhost:11511
 steps_train="${BENCH_TRAIN_ENV_STEPS:-3000}"  # headless run length (env steps)
 warmup="${BENCH_WARMUP:-15}" duration="${BENCH_DURATION:-30}"
+# BENCH_PROBE=false: without the probe head (its training is extra work the trainer lacks)
 
 run_case() {  # label config overrides...
   local label="$1" config="$2"; shift 2
@@ -32,7 +33,7 @@ run_case() {  # label config overrides...
   local ros
   ros=$(nice -n 10 roslaunch -p 11511 "$PROSPEC_ROOT/bench/agent_benchmark.launch" \
     config:="$config" overrides:="$list" run_dir:="$out/$label/ros" warmup:="$warmup" \
-    duration:="$duration" 2>&1 | grep "agent_latency:" || true)
+    duration:="$duration" probe:="${BENCH_PROBE:-true}" 2>&1 | grep "agent_latency:" || true)
   local rate
   rate=$(sed -n 's/.*: \([0-9.]*\) agent steps\/s.*/\1/p' <<< "$ros")
   echo "[$label] headless prospec_train: $headless agent steps/s"
