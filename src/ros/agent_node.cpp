@@ -218,7 +218,7 @@ void AgentNode::answer(const prospec::Observation& msg, const std::vector<double
   resent_ = false;
 }
 
-// Lock-step safety net: if no new observation came for resend_after seconds after an answer
+// Lock-step safety net: if no observation at all came for resend_after seconds after an answer
 // (the answer was lost, e.g. the simulator restarted its subscription), send it once more.
 void AgentNode::on_resend_timer(const ros::WallTimerEvent&) {
   std::lock_guard<std::mutex> lock(last_answer_mutex_);
@@ -241,6 +241,12 @@ void AgentNode::neutral_answer(const prospec::Observation& msg) {
 }
 
 void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
+  {
+    // Something came after the last answer: it was not lost (answering may take long while
+    // the learner catches up, which is no reason to resend).
+    std::lock_guard<std::mutex> lock(last_answer_mutex_);
+    resent_ = true;
+  }
   agent::AgentInput input;
   if (auto problem = to_agent_input(*msg, input)) {
     if (options_.config.pixels()) {
