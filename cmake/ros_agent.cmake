@@ -50,7 +50,6 @@ install(TARGETS prospec_agent RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
 
 # rostest: simulator + agent over ROS (state observations, the tiny test config).
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
   add_rostest_gtest(agent_test_node test/ros/agent_node.test test/ros/agent_test_node.cpp)
   if(TARGET agent_test_node)
     target_link_libraries(agent_test_node ${catkin_LIBRARIES})
