@@ -95,6 +95,12 @@ if(PROSPEC_HAVE_ROS)
   endif()
 endif()
 
+# One formatting style (.clang-format) for every C++ file.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_format.sh)
+endif()
+
 include(cmake/sim.cmake)
 include(cmake/core.cmake)
 if(PROSPEC_HAVE_ROS)

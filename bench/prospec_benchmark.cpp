@@ -82,8 +82,8 @@ torch::Tensor observation(const Config& config, const AgentSpec& spec) {
 
 // Median of per-round times; the variants run interleaved (one call each per round), so a
 // change of machine load (2 shared cores) hits all of them alike.
-std::vector<double> interleaved_medians(const std::vector<std::function<void()>>& calls,
-                                        int warmup, int reps) {
+std::vector<double> interleaved_medians(const std::vector<std::function<void()>>& calls, int warmup,
+                                        int reps) {
   std::vector<std::vector<double>> ms(calls.size());
   for (int round = 0; round < warmup + reps; ++round) {
     for (size_t i = 0; i < calls.size(); ++i) {
@@ -149,9 +149,10 @@ void planner_only_benchmark(int reps) {
        [&] { (void)p16.plan(z, *actor, *critic, *dynamics, false, gen); }},
       5, reps);
   std::printf("policy sample [1, D] (latent -> action):  median %7.3f ms\n", m[0]);
-  std::printf("  parts: actor.sample [3, D] %.3f ms, dynamics.forward [3, D] %.3f ms, "
-              "critic.min_q [21, D+A] %.3f ms -> 7 actor + 6 dynamics + 1 critic = %.3f ms\n",
-              m[1], m[2], m[3], 7 * m[1] + 6 * m[2] + m[3]);
+  std::printf(
+      "  parts: actor.sample [3, D] %.3f ms, dynamics.forward [3, D] %.3f ms, "
+      "critic.min_q [21, D+A] %.3f ms -> 7 actor + 6 dynamics + 1 critic = %.3f ms\n",
+      m[1], m[2], m[3], 7 * m[1] + 6 * m[2] + m[3]);
   std::printf("plan() k=3 t=6 (latent -> action):        median %7.3f ms\n", m[4]);
   std::printf("plan() k=9 t=3 (latent -> action):        median %7.3f ms\n", m[5]);
   std::printf("plan() k=1 t=6 (latent -> action):        median %7.3f ms\n", m[6]);

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake git pkg-config
+  build-essential cmake git pkg-config clang-format
   ros-base ros-core-dev libroscpp-dev catkin python3-roslaunch python3-rostest
   librostest-dev ros-message-generation libstd-msgs-dev libsensor-msgs-dev
   libvisualization-msgs-dev libgeometry-msgs-dev libstd-srvs-dev
