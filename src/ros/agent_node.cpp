@@ -157,8 +157,8 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
                                              &AgentNode::on_stats_timer, this);
   progress_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.progress_period),
                                                 &AgentNode::on_progress_timer, this);
-  start_time_ = ros::WallTime::now();
-  start_env_steps_ = runtime_->agent_steps() * task_.action_repeat;
+  last_progress_time_ = ros::WallTime::now();
+  last_progress_env_steps_ = runtime_->agent_steps() * task_.action_repeat;
   // A message published before the simulator's subscription is connected is lost, and a
   // lock-step simulator would then wait for it forever: wait for the connection first.
   const auto deadline = ros::WallTime::now() + ros::WallDuration(options_.describe_timeout);
@@ -355,8 +355,11 @@ void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {
 void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {
   const auto steps = runtime_->agent_steps();
   const uint64_t env_steps = steps * task_.action_repeat;
-  const double seconds = (ros::WallTime::now() - start_time_).toSec();
-  const double rate = seconds > 0 ? (env_steps - start_env_steps_) / seconds : 0;
+  const ros::WallTime now = ros::WallTime::now();
+  const double seconds = (now - last_progress_time_).toSec();
+  const double rate = seconds > 0 ? (env_steps - last_progress_env_steps_) / seconds : 0;
+  last_progress_time_ = now;
+  last_progress_env_steps_ = env_steps;
   const auto total = static_cast<uint64_t>(options_.config.train.total_env_steps);
   const double eta_min = rate > 0 && total > env_steps ? (total - env_steps) / rate / 60 : 0;
   const auto returns = runtime_->episode_returns();

@@ -95,8 +95,10 @@ class AgentNode {
   ros::Time last_stamp_;
   int planner_actions_ = 0;
   bool finished_ = false;
-  ros::WallTime start_time_;
-  uint64_t start_env_steps_ = 0;
+  // The progress line's rate is over the last interval, not since the start: the random-action
+  // phase at the start runs far faster than learning and would make the ETA far too short.
+  ros::WallTime last_progress_time_;
+  uint64_t last_progress_env_steps_ = 0;
 };
 
 }  // namespace prospec::ros_bridge
