@@ -28,6 +28,7 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
 
+  <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>roslaunch</exec_depend>
 

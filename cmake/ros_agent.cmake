@@ -56,6 +56,15 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_options(agent_test_node PRIVATE ${PROSPEC_WARNINGS})
     add_dependencies(agent_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim prospec_agent)
   endif()
+  # Two same-seed pairs side by side: identical actions and returns (reproducible mode).
+  add_rostest_gtest(agent_reproducible_test_node test/ros/agent_reproducible.test
+    test/ros/agent_reproducible_test_node.cpp)
+  if(TARGET agent_reproducible_test_node)
+    target_link_libraries(agent_reproducible_test_node ${catkin_LIBRARIES})
+    target_compile_options(agent_reproducible_test_node PRIVATE ${PROSPEC_WARNINGS})
+    add_dependencies(agent_reproducible_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
+      prospec_agent)
+  endif()
 endif()
 
 # Benchmark helper: observation -> action latency and step rate of a running pair

@@ -32,6 +32,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(sim_test_node prospec_ros_sim gtest_main)
   target_compile_options(sim_test_node PRIVATE ${PROSPEC_WARNINGS})
   add_dependencies(sim_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim)
+  add_rostest(test/ros/sim_robot_state_publisher.test DEPENDENCIES sim_test_node)
   add_rostest_gtest(sim_test_free_running test/ros/sim_free_running.test
     test/ros/sim_test_free_running.cpp)
   target_link_libraries(sim_test_free_running prospec_ros_sim gtest_main)

@@ -9,6 +9,7 @@
                        false: free-run at real_time_factor with the latest action
        publish_clock   publish /clock from sim time (use_sim_time below follows it)
        publish_tf      /tf of every body + joint_states
+       publish_body_tf false: joint_states and the camera's tf only, for robot_state_publisher
        model_dir, urdf MJCF directory and URDF (robot_description) for walker tasks
        Actions outside the bounds are clipped (throttled warning); wrong length or NaN/inf is
        refused (throttled error), as are stale or future seqs, and nothing is stepped. -->
@@ -23,6 +24,7 @@
   <arg name="real_time_factor" default="1.0"/>
   <arg name="publish_clock" default="true"/>
   <arg name="publish_tf" default="true"/>
+  <arg name="publish_body_tf" default="true"/>
   <arg name="output" default="screen"/>
 
   <param name="use_sim_time" value="$(arg publish_clock)"/>
@@ -38,6 +40,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="publish_clock" value="$(arg publish_clock)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="publish_body_tf" value="$(arg publish_body_tf)"/>
     <param name="model_dir" value="$(find prospec)/models"/>
   </node>
 </launch>

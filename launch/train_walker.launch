@@ -1,12 +1,16 @@
 <launch>
   <!-- roslaunch prospec train_walker.launch [task:=walker_walk] [obs:=pixels|state] [rviz:=false]
        [device:=cpu] [seed:=1] [resume:=<checkpoint dir>|latest] [k:=3] [t:=6] [config:=...]
-       Starts the MuJoCo simulator (lock-step, /clock), the prospec agent (node /prospec) and,
-       with rviz:=true, rviz with the walker, its camera and the imagined trajectories.
+       Starts the MuJoCo simulator (lock-step, /clock), robot_state_publisher (the walker's tf
+       from robot_description and the simulator's joint_states), the prospec agent (node
+       /prospec) and, with rviz:=true, rviz with the walker, its camera and the imagined
+       trajectories. robot_state_publisher:=false: the simulator publishes every body's tf
+       from MuJoCo directly instead.
        Headless by default; progress is printed every 10 s. -->
   <arg name="task" default="walker_walk"/>
   <arg name="obs" default="pixels"/>
   <arg name="rviz" default="false"/>
+  <arg name="robot_state_publisher" default="true"/>
   <arg name="device" default="cpu"/>
   <arg name="seed" default="1"/>
   <arg name="resume" default=""/>
@@ -27,7 +31,17 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="lock_step" value="true"/>
     <arg name="publish_clock" value="true"/>
+    <arg name="publish_body_tf"
+         value="$(eval not (arg('robot_state_publisher') and arg('task').startswith('walker')))"/>
   </include>
+
+  <!-- robot_state_publisher reads robot_description once, at its start: set it here rather
+       than wait for the simulator to (the simulator sets the same file, checked by urdfdom). -->
+  <group if="$(eval arg('robot_state_publisher') and arg('task').startswith('walker'))">
+    <param name="robot_description" textfile="$(find prospec)/models/walker.urdf"/>
+    <node pkg="robot_state_publisher" type="robot_state_publisher"
+          name="robot_state_publisher"/>
+  </group>
 
   <include file="$(find prospec)/launch/agent.launch">
     <arg name="task" value="$(arg task)"/>

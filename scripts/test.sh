@@ -9,3 +9,7 @@ cd "$PROSPEC_ROOT/build/prospec"
 # Test binaries are built by the tests target of catkin; build them with both cores.
 cmake --build . --target tests -- -j"${PROSPEC_JOBS:-$(nproc)}"
 ctest --output-on-failure --no-tests=error --timeout 900 "$@"
+# The ThreadSanitizer build of the agent and its tests (a separate build, ~10 min on 2 cores).
+if [ "${PROSPEC_SKIP_TSAN:-0}" != 1 ]; then
+  bash "$here/test_tsan.sh"
+fi

@@ -94,6 +94,9 @@ struct AgentRuntime::Impl {
   std::mutex acting_mutex;
   bool have_seq = false;
   uint64_t last_seq = 0;
+  static constexpr int kResyncAfter = 3;
+  int behind_count = 0;       // observations in a row at or below last_seq (stream_restarted)
+  uint64_t behind_seq = 0;    // the latest of them
   bool segment_open = false;  // the replay / frame stack hold this episode's previous step
   bool evaluating = false;    // the current episode is an evaluation episode
   int eval_pending = 0;       // evaluation episodes still to run
@@ -385,6 +388,16 @@ struct AgentRuntime::Impl {
     return refused;
   }
 
+  // An observation at or below the latest seq is normally a stale duplicate and is dropped.
+  // But if kResyncAfter of them arrive in a row, none going backwards, the stream itself is
+  // below us: one bogus huge seq was accepted earlier, or the publisher restarted without
+  // marking a first step. Follow the stream again rather than drop it forever.
+  bool stream_restarted(uint64_t seq) {
+    if (behind_count == 0 || seq < behind_seq) behind_count = 0;
+    behind_seq = seq;
+    return ++behind_count >= kResyncAfter;
+  }
+
   Decision observe(const AgentInput& in) {
     const auto start = Clock::now();
     Decision refused;
@@ -392,13 +405,15 @@ struct AgentRuntime::Impl {
     if (auto problem = check_input(in, task, config.pixels())) return refusal(in.seq, *problem);
     std::string note;
     if (have_seq && in.seq <= last_seq) {
-      if (!in.first) {
+      if (!in.first && !stream_restarted(in.seq)) {
         refused.problem = "dropped observation " + std::to_string(in.seq) +
                           ": out of order (latest was " + std::to_string(last_seq) + ")";
         return refused;
       }
-      note = "simulator restarted (seq " + std::to_string(in.seq) + " after " +
-             std::to_string(last_seq) + "): new episode";
+      note = (in.first ? "simulator restarted (seq " : "sequence re-synchronised (seq ") +
+             std::to_string(in.seq) + " after " + std::to_string(last_seq) + "): new " +
+             (in.first ? "episode" : "segment");
+      segment_open = false;
     } else if (segment_open && !in.first && in.seq != last_seq + 1) {
       note = "observations " + std::to_string(last_seq + 1) + ".." + std::to_string(in.seq - 1) +
              " missing: new segment";
@@ -408,6 +423,7 @@ struct AgentRuntime::Impl {
     }
     have_seq = true;
     last_seq = in.seq;
+    behind_count = 0;
     if (auto bad_reward = reward_problem(in)) {
       note = "observation " + std::to_string(in.seq) + ": " + *bad_reward +
              ": transition dropped, new segment";

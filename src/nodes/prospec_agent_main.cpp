@@ -3,9 +3,12 @@
 
 #include <exception>
 
+#include "prospec/core/malloc_tuning.h"
 #include "prospec/ros/agent_node.h"
 
 int main(int argc, char** argv) {
+  // As in prospec_train: big blocks stay in the heap, not mmap/munmap on every update.
+  prospec::core::keep_freed_memory_in_process();
   ros::init(argc, argv, "prospec");
   ros::NodeHandle nh, private_nh("~");
   try {

@@ -274,7 +274,7 @@ void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
   if (!msg->image.data.empty() && camera_pub_.getNumSubscribers() > 0) {
     camera_pub_.publish(msg->image);
   }
-  last_stamp_ = msg->header.stamp;
+  last_stamp_nsec_ = msg->header.stamp.toNSec();
   if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
       marker_pub_.getNumSubscribers() > 0) {
     marker_pub_.publish(to_marker_array(d.candidates, msg->header.stamp, options_.markers));
@@ -348,8 +348,10 @@ bool AgentNode::on_get_planner(prospec::GetPlannerParams::Request&,
 }
 
 void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {
-  auto record = runtime_->report(last_stamp_.toSec(), true);
-  stats_pub_.publish(to_stats_message(record, last_stamp_));
+  ros::Time stamp;
+  stamp.fromNSec(last_stamp_nsec_);
+  auto record = runtime_->report(stamp.toSec(), true);
+  stats_pub_.publish(to_stats_message(record, stamp));
 }
 
 void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {

@@ -59,6 +59,7 @@ SimNodeOptions read_sim_node_options(const ros::NodeHandle& pnh) {
     throw std::invalid_argument("parameter ~real_time_factor must be > 0");
   pnh.param("publish_clock", o.publish_clock, o.publish_clock);
   pnh.param("publish_tf", o.publish_tf, o.publish_tf);
+  pnh.param("publish_body_tf", o.publish_body_tf, o.publish_body_tf);
   pnh.param<std::string>("world_frame", o.world_frame, o.world_frame);
   return o;
 }
@@ -188,9 +189,11 @@ void MujocoSimNode::publish_transforms(const ros::Time& stamp) {
     t.transform.rotation.z = q[3];
     transforms.push_back(t);
   };
-  for (const auto& body : env_.body_poses()) {
-    add(body.name, body.position, body.quaternion);
-    bodies.insert(body.name);
+  if (options_.publish_body_tf) {
+    for (const auto& body : env_.body_poses()) {
+      add(body.name, body.position, body.quaternion);
+      bodies.insert(body.name);
+    }
   }
   if (options_.environment.render) {  // the frame of the observation's image
     const sim::BodyPose camera = env_.camera_pose();
@@ -205,10 +208,10 @@ void MujocoSimNode::publish_transforms(const ros::Time& stamp) {
     joints.velocity.push_back(j.velocity);
     positions[j.name] = j.position;
   }
-  if (urdf_)  // the URDF's dummy links (planar base, knee/ankle pivots) have no MuJoCo body
+  if (urdf_ && options_.publish_body_tf)  // the URDF's dummy links have no MuJoCo body
     for (const auto& link : urdf_->link_poses(positions))
       if (!bodies.count(link.name)) add(link.name, link.position, link.quaternion);
-  tf_broadcaster_.sendTransform(transforms);
+  if (!transforms.empty()) tf_broadcaster_.sendTransform(transforms);
   joint_state_pub_.publish(joints);
 }
 

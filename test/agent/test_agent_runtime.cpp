@@ -267,6 +267,25 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   restarted.answer(d);
   restarted.run(agent, 5);
   EXPECT_EQ(agent.agent_steps(), steps + 1 + 5);
+
+  // A well-formed observation with a bogus huge seq is taken; the real stream then looks out
+  // of order. Its first observations are dropped, then the agent follows it again.
+  auto bogus = restarted.next_input();
+  bogus.seq += 1000000000;
+  d = agent.on_observation(bogus);
+  EXPECT_TRUE(d.answer);
+  for (int i = 0; i < 2; ++i) {
+    d = agent.on_observation(restarted.next_input());
+    EXPECT_FALSE(d.answer);
+    EXPECT_NE(d.problem.find("out of order"), std::string::npos) << d.problem;
+  }
+  d = agent.on_observation(restarted.next_input());
+  EXPECT_TRUE(d.answer);
+  EXPECT_NE(d.problem.find("re-synchronised"), std::string::npos) << d.problem;
+  restarted.answer(d);
+  const auto before = agent.agent_steps();
+  restarted.run(agent, 4);
+  EXPECT_EQ(agent.agent_steps(), before + 4);
 }
 
 TEST(AgentRuntime, EvaluationEpisodesNeitherLearnNorStore) {

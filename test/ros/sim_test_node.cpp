@@ -6,6 +6,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
 #include <deque>
 #include <limits>
 
@@ -229,6 +230,12 @@ TEST(MujocoSimNode, DescribeReportsTheTask) {
 }
 
 TEST(MujocoSimNode, ClockTfAndRobotDescription) {
+  // /clock and the observation travel on different connections: wait for the clock to catch up.
+  const ros::WallTime clock_end = ros::WallTime::now() + ros::WallDuration(5);
+  while (client->last_clock != latest->header.stamp && ros::WallTime::now() < clock_end) {
+    ros::spinOnce();
+    ros::WallDuration(0.01).sleep();
+  }
   EXPECT_GT(client->clock_messages, 0);
   EXPECT_EQ(client->last_clock, latest->header.stamp);
   std::string urdf;
@@ -250,9 +257,27 @@ TEST(MujocoSimNode, ClockTfAndRobotDescription) {
   EXPECT_TRUE(buffer.canTransform("world", latest->image.header.frame_id, ros::Time(0)));
   EXPECT_EQ(latest->image.header.frame_id, "side");
   EXPECT_EQ(latest->header.frame_id, "world");
-  const auto torso = buffer.lookupTransform("world", "torso", ros::Time(0));
-  // The last body_positions reported and tf agree (same MuJoCo state, maybe a step apart).
-  EXPECT_NEAR(torso.transform.translation.y, 0.0, 1e-9);  // planar walker: y stays 0
+  // Who publishes the bodies: the simulator itself (torso a child of world), or
+  // robot_state_publisher from joint_states and the URDF (torso below the planar base links).
+  std::string torso_parent;
+  ASSERT_TRUE(buffer._getParent("torso", ros::Time(0), torso_parent));
+  bool expect_rsp = false;
+  ros::NodeHandle("~").param("expect_robot_state_publisher", expect_rsp, false);
+  EXPECT_EQ(torso_parent, expect_rsp ? "base_z" : "world");
+  // Either way, tf at the observation's stamp is MuJoCo's body position in that observation.
+  prospec::DescribeTask describe;
+  ASSERT_TRUE(client->describe_.call(describe));
+  const auto& names = describe.response.body_names;
+  for (const std::string body : {"torso", "right_foot", "left_leg"}) {
+    const auto at = std::find(names.begin(), names.end(), body) - names.begin();
+    ASSERT_LT(static_cast<size_t>(at), latest->body_positions.size()) << body;
+    ASSERT_TRUE(buffer.canTransform("world", body, latest->header.stamp, ros::Duration(2))) << body;
+    const auto tf = buffer.lookupTransform("world", body, latest->header.stamp);
+    const auto& p = latest->body_positions[at];
+    EXPECT_NEAR(tf.transform.translation.x, p.x, 1e-5) << body;
+    EXPECT_NEAR(tf.transform.translation.y, p.y, 1e-5) << body;  // planar walker: 0
+    EXPECT_NEAR(tf.transform.translation.z, p.z, 1e-5) << body;
+  }
 }
 
 }  // namespace

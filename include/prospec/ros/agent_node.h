@@ -17,6 +17,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -92,7 +93,9 @@ class AgentNode {
   std::optional<prospec::Action> last_answer_;
   ros::WallTime last_answer_time_;
   bool resent_ = false;
-  ros::Time last_stamp_;
+  // Stamp of the latest observation: written by the observation callback, read by the stats
+  // timer on the service queue's threads.
+  std::atomic<uint64_t> last_stamp_nsec_{0};
   int planner_actions_ = 0;
   bool finished_ = false;
   // The progress line's rate is over the last interval, not since the start: the random-action

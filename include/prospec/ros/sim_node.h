@@ -13,8 +13,11 @@
 //   ~instabilities std_msgs/UInt64, latched: episodes ended because MuJoCo went unstable
 // Services: ~reset (prospec/ResetEpisode), ~describe (prospec/DescribeTask).
 // Parameter robot_description: models/walker.urdf (walker tasks), checked with urdfdom first.
-// rviz's RobotModel shows the walker from /tf directly: no robot_state_publisher is needed, and
-// none must run (it would publish the same frames from joint_states a second time).
+// Body frames: with publish_body_tf (the default) the node publishes world -> every body from
+// MuJoCo itself, and no robot_state_publisher must run (it would publish the same frames a
+// second time). With publish_body_tf false it publishes joint_states (and the camera) only, and
+// robot_state_publisher computes the bodies from robot_description (train_walker.launch does
+// this); the planar base joints rootx/rootz/rooty are in joint_states, so the URDF tree is whole.
 //
 // Episode ends: after an observation with last = true the node resets at once and publishes
 // the first observation of the next episode; an action answering the last one is ignored.
@@ -42,7 +45,8 @@ struct SimNodeOptions {
   bool lock_step = true;
   double real_time_factor = 1.0;  // free-running only
   bool publish_clock = true;
-  bool publish_tf = true;  // tf and joint_states
+  bool publish_tf = true;       // tf and joint_states
+  bool publish_body_tf = true;  // false: joint_states and the camera only (see above)
   std::string world_frame = "world";
 };
 

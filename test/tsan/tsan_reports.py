@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Sorts ThreadSanitizer reports (TSAN_OPTIONS=log_path=...) into ours and the system's.
+
+Debian's roscpp, rosconsole, log4cxx, tf2 and boost are not built with TSAN, so their own
+synchronisation (atomic reference counts, lock-free queues, memory they free and we reuse) is
+invisible to it and yields reports that are not races in our code. A report is OURS when, in
+any of its stacks (the two accesses of a race, or the acquisitions of a lock-order cycle), the
+first frame that is neither TSAN's interceptor nor inlined system-header code lies in this
+repository's src/, include/ or test/ (generated message headers in the build tree are not ours).
+Everything else is counted and listed as foreign.
+
+  tsan_reports.py <log_path prefix> [--show-foreign]   exit 1 if any report is ours
+"""
+import glob
+import re
+import sys
+
+ROOT = __file__.rsplit('/test/tsan/', 1)[0] + '/'
+OURS = tuple(ROOT + d for d in ('src/', 'include/', 'test/'))
+FRAME = re.compile(r'#\d+ (.*?) (\S+?)(?::\d+)*(?::\d+)? \((\S+?)\+0x[0-9a-f]+\)$')
+
+
+# Stacks of the racing accesses and of the lock acquisitions; not "Thread T1 created at" or
+# "Location is heap block ... allocated at", which say where, not who races.
+ACCESS = re.compile(r'^\s*((Previous )?(atomic )?(read|write)|Read|Write|Atomic|Mutex \S+ acquired'
+                    r'|Mutex \S+ previously acquired)', re.IGNORECASE)
+
+
+def stacks(report):
+    """Yields the frames (function, file, module) of each access or lock stack in a report."""
+    current, wanted = [], False
+    for line in report.splitlines():
+        m = FRAME.search(line.strip())
+        if m:
+            if wanted:
+                current.append(m.groups())
+            continue
+        if current:
+            yield current
+            current = []
+        wanted = bool(ACCESS.match(line))
+    if current:
+        yield current
+
+
+def first_real_frame(stack):
+    for function, path, module in stack:
+        if 'libtsan' in module or '/sanitizer' in path or 'tsan_' in path:
+            continue
+        if path.startswith('/usr/include/'):
+            continue  # inlined library code: the caller decides whose it is
+        return function, path, module
+    return None
+
+
+# libtorch is used by our threads only (each runs it single-threaded): a report inside it is a
+# race between our threads on a tensor or module, so it counts as ours.
+OUR_LIBRARIES = ('libtorch', 'libc10')
+
+
+def is_ours(report):
+    for stack in stacks(report):
+        frame = first_real_frame(stack)
+        if frame and (frame[1].startswith(OURS) or frame[2].startswith(OUR_LIBRARIES)):
+            return True
+    return False
+
+
+def module_of(report):
+    for stack in stacks(report):
+        frame = first_real_frame(stack)
+        if frame:
+            return frame[2]
+    return '?'
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    files = sorted(glob.glob(sys.argv[1] + '*'))
+    ours, foreign = [], []
+    for name in files:
+        for report in open(name, errors='replace').read().split('==================\n'):
+            if 'WARNING: ThreadSanitizer' not in report:
+                continue
+            (ours if is_ours(report) else foreign).append((name, report))
+    print(f'tsan_reports: {len(files)} log files, {len(ours)} reports in our code, '
+          f'{len(foreign)} inside uninstrumented system libraries')
+    by_module = {}
+    for _, report in foreign:
+        by_module[module_of(report)] = by_module.get(module_of(report), 0) + 1
+    for module, count in sorted(by_module.items(), key=lambda kv: -kv[1]):
+        print(f'  foreign, first in {module}: {count}')
+    for name, report in ours:
+        print(f'--- ours: {name}\n{report}')
+    if '--show-foreign' in sys.argv:
+        for name, report in foreign:
+            print(f'--- foreign: {name}\n{report[:1500]}')
+    sys.exit(1 if ours else 0)
+
+
+if __name__ == '__main__':
+    main()
