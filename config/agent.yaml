@@ -4,6 +4,9 @@ mode: reproducible          # reproducible: observation n waits for the updates 
                             # the acting copy syncs at fixed update counts (same seed, same run);
                             # async: the learner runs free and pushes weights itself
 sync_every_updates: 1       # acting copy takes the learner's weights every n updates
+overlap_updates: true       # reproducible: the updates due run after the answer, while the
+                            # simulator steps; the next observation waits for them (acting
+                            # uses weights one update older). false: wait before answering
 async_max_update_ratio: 0   # async only: cap updates per agent step (0 = none)
 run_dir: runs/walker        # training_stats.csv, checkpoint/, autosave/, final/
 autosave_every_env_steps: 10000   # 0 = off

@@ -18,7 +18,7 @@ warmup="${BENCH_WARMUP:-15}" duration="${BENCH_DURATION:-30}"
 # BENCH_PROBE=false: without the probe head (its training is extra work the trainer lacks)
 
 run_case() {  # label config overrides...
-  local label="$1" config="$2"; shift 2
+  local label="$1" config; config="$(realpath "$2")"; shift 2  # nodes run in ~/.ros
   local sets=() list="["
   for o in "$@"; do sets+=(--set "$o"); list+="$o,"; done
   list="${list%,}]"

@@ -287,17 +287,35 @@ struct AgentRuntime::Impl {
     }
   }
 
+  bool overlapping() const {
+    return options.mode == LearnerMode::kReproducible && options.overlap_updates;
+  }
+
+  // Reproducible mode: runs the updates due after the transitions stored so far and waits for
+  // them, then takes the learner's weights if a sync point was passed.
+  void catch_up_learner() {
+    const int64_t due = updates_due(agent->progress().agent_steps);
+    learner->set_limit(due);
+    learner->wait_for(due);
+    const int64_t count = learner->count();
+    const int64_t every = std::max(1, options.sync_every_updates);
+    if (count / every != synced_at / every) {
+      sync_acting_copy();
+      synced_at = count;
+    }
+  }
+
+  // Overlapped reproducible mode, after an answer: the updates now due start in the learner
+  // thread while the simulator steps; the next observation waits for them (catch_up_learner).
+  void start_due_updates() {
+    if (overlapping() && !evaluating)
+      learner->set_limit(updates_due(agent->progress().agent_steps));
+  }
+
   void train_before_acting() {
     const int64_t due = updates_due(agent->progress().agent_steps);
     if (options.mode == LearnerMode::kReproducible) {
-      learner->set_limit(due);
-      learner->wait_for(due);
-      const int64_t count = learner->count();
-      const int64_t every = std::max(1, options.sync_every_updates);
-      if (count / every != synced_at / every) {
-        sync_acting_copy();
-        synced_at = count;
-      }
+      if (!overlapping()) catch_up_learner();
       return;
     }
     const double ratio = options.async_max_update_ratio;
@@ -424,6 +442,8 @@ struct AgentRuntime::Impl {
     have_seq = true;
     last_seq = in.seq;
     behind_count = 0;
+    // The updates started after the previous answer finish before this step is stored.
+    if (overlapping()) catch_up_learner();
     if (auto bad_reward = reward_problem(in)) {
       note = "observation " + std::to_string(in.seq) + ": " + *bad_reward +
              ": transition dropped, new segment";
@@ -440,6 +460,7 @@ struct AgentRuntime::Impl {
     }
     publish_counters();
     auto d = act(in, start);
+    start_due_updates();
     if (auto failure = learner->error()) note += (note.empty() ? "" : "; ") + *failure;
     d.problem = note;
     return d;
@@ -686,6 +707,12 @@ uint64_t AgentRuntime::agent_steps() const {
 }
 
 uint64_t AgentRuntime::updates() const { return impl_->learner->count(); }
+
+void AgentRuntime::settle() {
+  std::lock_guard<std::mutex> lock(impl_->acting_mutex);
+  if (impl_->overlapping())
+    impl_->learner->wait_for(impl_->updates_due(impl_->agent->progress().agent_steps));
+}
 
 std::string AgentRuntime::run_dir() const { return impl_->options.run_dir; }
 

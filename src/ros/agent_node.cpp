@@ -50,6 +50,7 @@ agent::RuntimeOptions read_runtime_options(const ros::NodeHandle& nh) {
   nh.param<std::string>("mode", mode, mode);
   o.mode = agent::parse_learner_mode(mode);
   o.sync_every_updates = checked_param(nh, "sync_every_updates", o.sync_every_updates, 1);
+  nh.param("overlap_updates", o.overlap_updates, o.overlap_updates);
   o.async_max_update_ratio =
       checked_param(nh, "async_max_update_ratio", o.async_max_update_ratio, 0.0);
   nh.param<std::string>("run_dir", o.run_dir, o.run_dir);

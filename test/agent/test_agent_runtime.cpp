@@ -126,6 +126,7 @@ RunRecord reproducible_run(uint64_t seed, const std::string& dir, int steps) {
   RunRecord r;
   r.actions = driver.run(agent, steps);
   r.returns = agent.episode_returns();
+  agent.settle();
   r.updates = agent.updates();
   return r;
 }
@@ -151,9 +152,10 @@ TEST(AgentRuntime, CheckpointRoundTripAndBadFiles) {
   LockStepDriver driver(env, 40);
   driver.run(agent, 60);
   const auto steps = agent.agent_steps();
-  const auto updates = agent.updates();
   auto saved = agent.save_checkpoint("", true);
   ASSERT_TRUE(saved.success) << saved.message;
+  // Read after the save: it waits for the update still running after the last answer.
+  const auto updates = agent.updates();
   EXPECT_EQ(saved.path, (fs::path(dir) / "checkpoint").string());
   EXPECT_TRUE(fs::exists(fs::path(saved.path) / "state.pt"));
   EXPECT_TRUE(fs::exists(fs::path(saved.path) / "replay.pt"));

@@ -33,6 +33,11 @@ struct RuntimeOptions {
   LearnerMode mode = LearnerMode::kReproducible;
   // The acting copy takes the learner's weights every this many updates.
   int sync_every_updates = 1;
+  // Reproducible mode: the updates due for observation n run after n is answered, while the
+  // simulator steps, and observation n + 1 waits for them before it is stored and acted on
+  // (acting then uses the weights of one update earlier than with false, where n waits for its
+  // updates before it is answered). Either order is fixed, so either is reproducible.
+  bool overlap_updates = true;
   // Asynchronous mode: at most this many updates per agent step taken so far (0 = no limit).
   double async_max_update_ratio = 0;
   std::string run_dir = "runs/agent";          // statistics CSV, checkpoints
@@ -111,7 +116,10 @@ class AgentRuntime {
   std::vector<double> episode_returns() const;
   std::vector<double> evaluation_returns() const;
   uint64_t agent_steps() const;
+  // Updates done so far. With overlap_updates the ones due after the last answer may still be
+  // running; settle() first waits for them.
   uint64_t updates() const;
+  void settle();
   std::string run_dir() const;
 
   // Stops the learner (and autosaves when configured). Idempotent.
