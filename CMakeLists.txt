@@ -100,6 +100,8 @@ find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_format.sh)
 endif()
+# The ThreadSanitizer report triage (scripts/test_tsan.sh) tells a race of ours from a library's.
+add_test(NAME tsan_report_triage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tsan/selftest.sh)
 
 include(cmake/sim.cmake)
 include(cmake/core.cmake)

@@ -10,6 +10,7 @@
   <arg name="duration" default="40"/>
   <arg name="run_dir" default="/tmp/prospec_bench_agent/ros"/>
   <arg name="probe" default="true"/>
+  <arg name="overlap" default="true"/>
   <param name="use_sim_time" value="true"/>
   <node pkg="prospec" type="mujoco_sim" name="mujoco_sim" output="log">
     <param name="task" value="walker_walk"/>
@@ -32,6 +33,7 @@
   <param name="prospec/eval_every_env_steps" value="0"/>
   <param name="prospec/exit_when_done" value="false"/>
   <param name="prospec/probe" value="$(arg probe)"/>
+  <param name="prospec/overlap_updates" value="$(arg overlap)"/>
   <node pkg="prospec" type="prospec_agent_latency" name="agent_latency" output="screen"
         required="true">
     <param name="warmup" value="$(arg warmup)"/>

@@ -16,6 +16,7 @@ export ROS_MASTER_URI=http://localhost:11511
 steps_train="${BENCH_TRAIN_ENV_STEPS:-3000}"  # headless run length (env steps)
 warmup="${BENCH_WARMUP:-15}" duration="${BENCH_DURATION:-30}"
 # BENCH_PROBE=false: without the probe head (its training is extra work the trainer lacks)
+# BENCH_OVERLAP=false: reproducible mode without overlapping updates and simulator steps
 
 run_case() {  # label config overrides...
   local label="$1" config; config="$(realpath "$2")"; shift 2  # nodes run in ~/.ros
@@ -33,7 +34,8 @@ run_case() {  # label config overrides...
   local ros
   ros=$(nice -n 10 roslaunch -p 11511 "$PROSPEC_ROOT/bench/agent_benchmark.launch" \
     config:="$config" overrides:="$list" run_dir:="$out/$label/ros" warmup:="$warmup" \
-    duration:="$duration" probe:="${BENCH_PROBE:-true}" 2>&1 | grep "agent_latency:" || true)
+    duration:="$duration" probe:="${BENCH_PROBE:-true}" overlap:="${BENCH_OVERLAP:-true}" 2>&1 |
+    grep "agent_latency:" || true)
   local rate
   rate=$(sed -n 's/.*: \([0-9.]*\) agent steps\/s.*/\1/p' <<< "$ros")
   echo "[$label] headless prospec_train: $headless agent steps/s"

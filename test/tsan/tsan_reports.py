@@ -3,19 +3,23 @@
 
 Debian's roscpp, rosconsole, log4cxx, tf2 and boost are not built with TSAN, so their own
 synchronisation (atomic reference counts, lock-free queues, memory they free and we reuse) is
-invisible to it and yields reports that are not races in our code. A report is OURS when, in
-any of its stacks (the two accesses of a race, or the acquisitions of a lock-order cycle), the
+invisible to it and yields reports that are not races in our code. A STACK is ours when its
 first frame that is neither TSAN's interceptor nor inlined system-header code lies in this
-repository's src/, include/ or test/ (generated message headers in the build tree are not ours).
-Everything else is counted and listed as foreign.
+repository's src/, include/ or test/ (generated message headers in the build tree are not ours),
+or inside libtorch (only our threads use it). A data race is ours when the stacks of both of its
+accesses are ours; a lock-order cycle when the stack of any of its lock acquisitions is (see
+is_ours). Thread-creation and heap-allocation stacks do not count. Everything else is counted,
+by library, as foreign.
 
-  tsan_reports.py <log_path prefix> [--show-foreign]   exit 1 if any report is ours
+  tsan_reports.py <log_path prefix> [--show-foreign] [--root DIR]   exit 1 if any is ours
 """
 import glob
 import re
 import sys
 
 ROOT = __file__.rsplit('/test/tsan/', 1)[0] + '/'
+if '--root' in sys.argv:  # the checkout the logs were recorded in (test/tsan/samples: /work/main)
+    ROOT = sys.argv[sys.argv.index('--root') + 1].rstrip('/') + '/'
 OURS = tuple(ROOT + d for d in ('src/', 'include/', 'test/'))
 FRAME = re.compile(r'#\d+ (.*?) (\S+?)(?::\d+)*(?::\d+)? \((\S+?)\+0x[0-9a-f]+\)$')
 
@@ -58,12 +62,22 @@ def first_real_frame(stack):
 OUR_LIBRARIES = ('libtorch', 'libc10')
 
 
+def stack_is_ours(stack):
+    frame = first_real_frame(stack)
+    return bool(frame) and (frame[1].startswith(OURS) or frame[2].startswith(OUR_LIBRARIES))
+
+
 def is_ours(report):
-    for stack in stacks(report):
-        frame = first_real_frame(stack)
-        if frame and (frame[1].startswith(OURS) or frame[2].startswith(OUR_LIBRARIES)):
-            return True
-    return False
+    """A lock-order cycle is ours if we take any of its locks (our lock held while a library
+    takes its own, or the reverse, can deadlock for real). A data race is ours if both of its
+    accesses are: when one side is inside an uninstrumented library, TSAN cannot see that
+    library's synchronisation (e.g. roscpp dropping its last reference to a message buffer that
+    ros::Publisher::publish, inlined into our code, released a moment before)."""
+    all_stacks = list(stacks(report))
+    mine = [stack_is_ours(s) for s in all_stacks]
+    if 'lock-order-inversion' in report:
+        return any(mine)
+    return bool(mine) and all(mine)
 
 
 def module_of(report):
