@@ -16,6 +16,8 @@ PACKAGES=(
   colcon python3-colcon-ros python3-colcon-cmake
   libgtest-dev libbenchmark-dev catkin-lint
   rviz xvfb imagemagick xauth
+  # python message modules, for rostopic echo, rqt_plot and rosbag on our topics
+  python3-sensor-msgs python3-geometry-msgs python3-visualization-msgs python3-tf2-msgs
   gnuplot-nox
 )
 
