@@ -21,6 +21,7 @@
 
 #include "prospec/core/acting_model.h"
 #include "prospec/core/config.h"
+#include "prospec/core/malloc_tuning.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/prospec_factory.h"
 #include "prospec/core/prospec_objective.h"
@@ -214,9 +215,13 @@ void breakdown(bool pixels, int reps) {
   std::map<std::string, double> stats;
   const auto targets = time_ms(
       [&] {
-        torch::NoGradGuard no_grad;
-        for (int64_t s = 0; s < u; ++s)
-          (void)target_encoder->forward(batch.future_obs.select(1, s));
+        torch::NoGradGuard no_grad;  // as ProSpecObjective::prediction_loss does it
+        for (int64_t s = 0; s < u; ++s) {
+          const auto frames = batch.future_obs.select(1, s);
+          for (int64_t row = 0; row < b; row += kTargetEncoderChunk)
+            (void)target_encoder->forward(
+                frames.narrow(0, row, std::min(kTargetEncoderChunk, b - row)));
+        }
       },
       1, reps);
   const auto prediction = time_ms(
@@ -249,6 +254,7 @@ void update_benchmark(bool pixels, int reps) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory_in_process();  // as prospec_train and prospec_agent run
   int threads = 1;
   bool quick = false, pixel_updates = true;
   for (int i = 1; i < argc; ++i) {

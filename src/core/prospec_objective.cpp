@@ -16,8 +16,6 @@ namespace {
 
 namespace F = torch::nn::functional;
 
-constexpr int64_t kTargetEncoderChunk = 64;  // rows per no-grad target-encoder pass
-
 torch::nn::Sequential two_layer_head(int64_t in, int64_t hidden, int64_t out) {
   return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
                                torch::nn::Linear(hidden, out));

@@ -25,6 +25,10 @@
 
 namespace prospec::core {
 
+// Rows per no-grad target-encoder pass over the U future observations (pixels): CPU conv is
+// super-linear in batch size, the encoder is per-sample, so chunks give the same result faster.
+inline constexpr int64_t kTargetEncoderChunk = 64;
+
 // Online projection g, prediction head q and the EMA target projection g_m (C.1: two FC layers
 // with a ReLU between, 512 hidden units).
 class PredictionHeadsImpl : public torch::nn::Module {
