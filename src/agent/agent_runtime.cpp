@@ -313,11 +313,11 @@ struct AgentRuntime::Impl {
   }
 
   void train_before_acting() {
-    const int64_t due = updates_due(agent->progress().agent_steps);
     if (options.mode == LearnerMode::kReproducible) {
-      if (!overlapping()) catch_up_learner();
+      if (!overlapping()) catch_up_learner();  // overlapped: done when the observation came
       return;
     }
+    const int64_t due = updates_due(agent->progress().agent_steps);
     const double ratio = options.async_max_update_ratio;
     const int64_t limit = due == 0    ? 0
                           : ratio > 0 ? static_cast<int64_t>(ratio * agent->progress().agent_steps)
