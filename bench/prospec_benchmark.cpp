@@ -216,12 +216,9 @@ void breakdown(bool pixels, int reps) {
   const auto targets = time_ms(
       [&] {
         torch::NoGradGuard no_grad;  // as ProSpecObjective::prediction_loss does it
-        for (int64_t s = 0; s < u; ++s) {
-          const auto frames = batch.future_obs.select(1, s);
-          for (int64_t row = 0; row < b; row += kTargetEncoderChunk)
-            (void)target_encoder->forward(
-                frames.narrow(0, row, std::min(kTargetEncoderChunk, b - row)));
-        }
+        for (int64_t s = 0; s < u; ++s)
+          (void)encode_in_chunks(*target_encoder, batch.future_obs.select(1, s),
+                                 kTargetEncoderChunk);
       },
       1, reps);
   const auto prediction = time_ms(

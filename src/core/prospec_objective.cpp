@@ -121,16 +121,9 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
   {
     torch::NoGradGuard no_grad;
     for (int64_t step = 0; step < u; ++step) {
-      // In chunks of rows: CPU conv is super-linear in batch size (one 512-frame pass took
-      // ~7 s here against well under 1 s in chunks of 64); the encoder is per-sample, so the
-      // result is the same.
-      const auto frames = batch.future_obs.select(1, step);
-      std::vector<torch::Tensor> chunks;
-      for (int64_t row = 0; row < b; row += kTargetEncoderChunk) {
-        chunks.push_back(
-            target_encoder.forward(frames.narrow(0, row, std::min(kTargetEncoderChunk, b - row))));
-      }
-      const auto z_target = torch::cat(chunks, 0);
+      // In chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of 64).
+      const auto z_target =
+          encode_in_chunks(target_encoder, batch.future_obs.select(1, step), kTargetEncoderChunk);
       targets.push_back(F::normalize(heads_->target(z_target), F::NormalizeFuncOptions().dim(1)));
     }
   }

@@ -163,14 +163,9 @@ Learner::Batch Learner::sample_batch() {
   return batch;
 }
 
-// The encoder in chunks of sac.encoder_micro_batch rows: every chunk is its own conv node in the
-// autograd graph, so conv backward also runs per chunk (see docs/BENCHMARKS.md, "Learning core").
+// The encoder in chunks of sac.encoder_micro_batch rows (see encode_in_chunks).
 torch::Tensor Learner::encode(Encoder& encoder, const torch::Tensor& obs) {
-  const int64_t chunk = config_.sac.encoder_micro_batch;
-  if (chunk <= 0 || obs.size(0) <= chunk) return encoder->forward(obs);
-  std::vector<torch::Tensor> parts;
-  for (const auto& part : obs.split(chunk, 0)) parts.push_back(encoder->forward(part));
-  return torch::cat(parts, 0);
+  return encode_in_chunks(*encoder, obs, config_.sac.encoder_micro_batch);
 }
 
 void Learner::update_critic(const Batch& batch, std::map<std::string, double>& stats) {

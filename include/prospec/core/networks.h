@@ -87,4 +87,10 @@ void copy_parameters(const torch::nn::Module& from, torch::nn::Module& to);
 // target <- tau * online + (1 - tau) * target, parameters and buffers, in place, no grad.
 void soft_update(const torch::nn::Module& online, torch::nn::Module& target, double tau);
 
+// The encoder on `obs` in passes of `chunk` rows (chunk <= 0: one pass), concatenated. Same
+// result as one pass (the encoder is per-sample); faster on CPU, where conv is super-linear in
+// batch size (docs/BENCHMARKS.md, "Learning core"). With grad, each chunk is its own conv node,
+// so the backward runs per chunk too.
+torch::Tensor encode_in_chunks(EncoderImpl& encoder, const torch::Tensor& obs, int64_t chunk);
+
 }  // namespace prospec::core
