@@ -69,7 +69,7 @@ double update_flops_per_sample(const Config& c, double enc) {
   const double actor = mlp_flops(d, h, 2 * a), critic = 2 * mlp_flops(d + a, h, 1);
   const double target = 2 * enc + actor + critic;
   const double critic_step = 3 * enc + 3 * critic;
-  const double actor_step = (enc + 3 * actor + 3 * critic) / c.sac.actor_update_freq;
+  const double actor_step = (enc + 3 * actor + 3 * critic) / c.sac.actor_update_every_updates;
   return target + critic_step + actor_step;
 }
 
@@ -124,7 +124,7 @@ void update_benchmark(bool pixels, int batch, int micro, int reps, double gemm) 
   Config c = bench_config(pixels, batch, micro);
   Learner learner(c, walker_spec());
   fill_random(learner.replay(), 1200, 500);
-  const double s = time_it([&] { learner.update(); }, reps);
+  const double s = time_it([&] { learner.update(0); }, reps);
   const double enc = pixels ? encoder_flops(c.network, 9, 84) : 2.0 * (24 * 256 + 256 * 50);
   const double flops = update_flops_per_sample(c, enc) * batch;
   std::printf(

@@ -193,7 +193,7 @@ double update_ms(bool pixels, const std::vector<std::string>& losses, int reps) 
   Learner learner(config, walker_spec());
   fill_replay(learner.replay(), 1500, 500);
   // Two warm-ups: the actor updates every 2nd call, so an even count of timed calls follows.
-  return time_ms([&] { (void)learner.update(); }, 2, reps).mean_ms;
+  return time_ms([&] { (void)learner.update(0); }, 2, reps).mean_ms;
 }
 
 // Forward + backward of each ProSpec part alone, batch 512, the default sizes.

@@ -47,6 +47,7 @@ prospec_add_gtest(prospec_core_test
   SOURCES test/core/networks_test.cpp test/core/replay_buffer_test.cpp
           test/core/config_test.cpp
           test/core/checkpoint_test.cpp test/core/prospec_integration_test.cpp
+          test/core/sac_learner_test.cpp
   LIBS prospec_core)
 prospec_add_gtest(prospec_core_learning_test
   SOURCES test/core/learning_test.cpp
@@ -69,3 +70,4 @@ add_executable(prospec_benchmark bench/prospec_benchmark.cpp)
 target_link_libraries(prospec_benchmark prospec_core)
 target_compile_options(prospec_benchmark PRIVATE ${PROSPEC_WARNINGS})
 # --- end ProSpec components ---
+

@@ -27,9 +27,10 @@ sac:
   alpha_beta1: 0.5        # Table 14
   critic_tau: 0.01        # Table 14 Q-function EMA
   encoder_tau: 0.05       # Table 14 target network EMA
-  actor_update_freq: 2    # CURL (the paper: "critic target update freq 2")
-  target_update_freq: 2   # Table 14
-  initial_random_steps: 1000  # Table 14
+  actor_update_every_updates: 2          # CURL: actor and temperature every 2 updates
+  critic_target_update_every_updates: 2  # Table 14 "critic target update freq 2"
+  encoder_target_update_every_updates: 1 # Table 14 "target network update period 1" (+ g_m)
+  initial_random_env_steps: 1000         # Table 14 "initial exploration steps 1K" (env steps)
   encoder_micro_batch: 64  # ours, CPU speed only (same gradients); 0 on CUDA
 replay:
   capacity: 100000        # Table 14

@@ -5,7 +5,10 @@ uint64 agent_steps
 uint64 updates
 uint32 episode
 float32 episode_return      # return of the last finished episode
-float32 eval_return         # mean return of the last evaluation (NaN before the first)
+float32 eval_return         # mean return of the last evaluation (NaN before the first), in the
+                            # protocol's mode (train.eval_with_planner; default: policy mean)
+float32 eval_return_policy  # the same evaluation acting with the policy mean, planner off
+float32 eval_return_planner # ... acting with the planner (NaN when the planner is disabled)
 float32 critic_loss
 float32 actor_loss
 float32 alpha_loss

@@ -48,8 +48,8 @@ if [ $# -ge 2 ]; then
   run_case "$@"
 else
   # Tiny networks: the ROS overhead per step is largest relative to the work.
-  run_case tiny "$PROSPEC_ROOT/test/agent/small_state.yaml" sac.initial_random_steps=200
+  run_case tiny "$PROSPEC_ROOT/test/agent/small_state.yaml" sac.initial_random_env_steps=400
   # Table 14 networks and planner (k=3, t=6) on state, batch 128.
   run_case table14_state_b128 "$PROSPEC_ROOT/config/walker_walk.yaml" env.observation=state \
-    sac.batch_size=128 sac.initial_random_steps=50
+    sac.batch_size=128 sac.initial_random_env_steps=100
 fi

@@ -17,7 +17,7 @@ train="$(find "$BUILD_DIR" "$ROOT/install" -name prospec_train -type f -perm -u+
 [ -n "$train" ] || { echo "compare_prospec: prospec_train not built" >&2; exit 1; }
 small=(--set network.hidden_dim=256 --set network.state_hidden_dim=256 --set sac.batch_size=128
   --set sac.actor_lr=1e-3 --set sac.critic_lr=1e-3 --set sac.encoder_lr=1e-3
-  --set sac.alpha_lr=1e-3 --set aux.lr=1e-3 --set sac.initial_random_steps=500
+  --set sac.alpha_lr=1e-3 --set aux.lr=1e-3 --set sac.initial_random_env_steps=4000
   --set train.eval_every_env_steps=8000 --set train.eval_episodes=5
   --set train.total_env_steps="$steps")
 out="$ROOT/runs/compare_$task"

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -99,8 +100,11 @@ struct AgentRuntime::Impl {
   uint64_t behind_seq = 0;    // the latest of them
   bool segment_open = false;  // the replay / frame stack hold this episode's previous step
   bool evaluating = false;    // the current episode is an evaluation episode
-  int eval_pending = 0;       // evaluation episodes still to run
-  std::vector<double> eval_batch;
+  bool eval_planner = false;  // ... acting with the planner (else the policy mean)
+  // Evaluation episodes still to run, in order (true = with the planner): the protocol's mode
+  // first (train.eval_with_planner), then the other one when the planner is enabled.
+  std::deque<bool> eval_queue;
+  std::vector<double> eval_batch[2];  // this evaluation's returns: [0] policy, [1] planner
   std::vector<double> prev_action;
   double prev_torso_x = 0;
   double episode_return = 0;
@@ -117,7 +121,10 @@ struct AgentRuntime::Impl {
   std::map<std::string, double> learner_stats;
   double probe_loss = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> returns, eval_returns;
+  // The last evaluation's means: the protocol's, the policy mean's, the planner's.
   double last_eval_return = std::numeric_limits<double>::quiet_NaN();
+  double last_eval_policy = std::numeric_limits<double>::quiet_NaN();
+  double last_eval_planner = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> last_cq;
   double last_latency_ms = 0;
   uint64_t agent_steps = 0, env_steps = 0, episodes = 0;
@@ -139,13 +146,13 @@ struct AgentRuntime::Impl {
   // Updates the learner owes after `steps` transitions: updates_per_step for every agent step
   // from the one that makes the agent ready (core::Agent::ready_to_update) on.
   int64_t updates_due(int64_t steps) const {
-    const int64_t start = std::max(1, config.sac.initial_random_steps);
+    const int64_t start = std::max<int64_t>(1, config.initial_random_agent_steps());
     if (steps < start) return 0;
     return (steps - start + 1) * config.sac.updates_per_step;
   }
 
   void one_update() {  // the learner thread
-    auto stats = agent->learner().update();
+    auto stats = agent->learner().update(agent->progress().env_steps);
     const int64_t count = agent->learner().update_count();
     double probe = std::numeric_limits<double>::quiet_NaN();
     if (training_probe && count % std::max(1, options.probe_every_updates) == 0) {
@@ -209,6 +216,15 @@ struct AgentRuntime::Impl {
     return obs;
   }
 
+  // One evaluation: eval_count() episodes in the protocol's mode, then as many in the other
+  // mode when the planner is enabled, so both figures exist for every evaluation.
+  void schedule_evaluation() {
+    const bool protocol = config.train.eval_with_planner && config.prospec.planner_enabled;
+    eval_queue.assign(eval_count(), protocol);
+    if (config.prospec.planner_enabled)
+      eval_queue.insert(eval_queue.end(), eval_count(), !protocol);
+  }
+
   std::vector<double> neutral_action() const {
     std::vector<double> a(task.action_dim);
     for (int i = 0; i < task.action_dim; ++i)
@@ -219,12 +235,18 @@ struct AgentRuntime::Impl {
   void finish_episode() {
     std::lock_guard<std::mutex> lock(stats_mutex);
     if (evaluating) {
-      eval_batch.push_back(episode_return);
+      eval_batch[eval_planner ? 1 : 0].push_back(episode_return);
       eval_returns.push_back(episode_return);
-      if (eval_pending == 0) {
-        last_eval_return =
-            std::accumulate(eval_batch.begin(), eval_batch.end(), 0.0) / eval_batch.size();
-        eval_batch.clear();
+      if (eval_queue.empty()) {
+        auto mean = [](const std::vector<double>& v) {
+          return v.empty() ? std::numeric_limits<double>::quiet_NaN()
+                           : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+        };
+        last_eval_policy = mean(eval_batch[0]);
+        last_eval_planner = mean(eval_batch[1]);
+        last_eval_return = config.train.eval_with_planner ? last_eval_planner : last_eval_policy;
+        eval_batch[0].clear();
+        eval_batch[1].clear();
       }
     } else {
       returns.push_back(episode_return);
@@ -234,8 +256,11 @@ struct AgentRuntime::Impl {
 
   void begin_segment(const AgentInput& in) {
     if (in.first) {
-      evaluating = eval_pending > 0;
-      if (evaluating) --eval_pending;
+      evaluating = !eval_queue.empty();
+      if (evaluating) {
+        eval_planner = eval_queue.front();
+        eval_queue.pop_front();
+      }
       episode_return = 0;
     }
     auto obs = replay_observation(in, true);
@@ -254,7 +279,7 @@ struct AgentRuntime::Impl {
     agent->observe(prev_action, in.reward, discount, obs, in.last);
     const int64_t env_now = agent->progress().env_steps;
     if (env_now >= next_eval_at) {
-      eval_pending = eval_count();  // from the next episode on
+      schedule_evaluation();  // from the next episode on
       next_eval_at = next_multiple(env_now, eval_every());
     }
     if (env_now >= next_autosave_at) {
@@ -371,9 +396,9 @@ struct AgentRuntime::Impl {
         train_before_acting();
       }
       apply_planner_params();
-      d.random = !evaluating && agent->progress().agent_steps < config.sac.initial_random_steps;
+      d.random = !evaluating && agent->progress().agent_steps < config.initial_random_agent_steps();
       const auto act_start = Clock::now();
-      auto result = agent->act(evaluating);
+      auto result = agent->act(evaluating, !evaluating || eval_planner);
       d.act_ms = ms_since(act_start);
       d.action = result.action;
       if (result.plan) {
@@ -602,7 +627,7 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
   m.synced_at = m.agent->learner().update_count();
   m.segment_open = false;  // the next observation starts a new segment
   m.evaluating = false;
-  m.eval_pending = 0;
+  m.eval_queue.clear();
   m.reschedule(progress.env_steps);
   m.publish_counters();
   m.learner->resume();
@@ -666,6 +691,8 @@ TrainingStatsRecord AgentRuntime::report(double sim_time, bool log_csv) {
   r.episode = static_cast<uint32_t>(m.episodes);
   r.episode_return = m.returns.empty() ? NAN : static_cast<float>(m.returns.back());
   r.eval_return = static_cast<float>(m.last_eval_return);
+  r.eval_return_policy = static_cast<float>(m.last_eval_policy);
+  r.eval_return_planner = static_cast<float>(m.last_eval_planner);
   auto stat = [&m](const char* key) {
     auto it = m.learner_stats.find(key);
     return it == m.learner_stats.end() ? NAN : static_cast<float>(it->second);

@@ -11,6 +11,7 @@ TrainingStatsCsv::TrainingStatsCsv(const std::string& path) : path_(path) {
   if (!out_) throw std::runtime_error("cannot open the statistics file '" + path + "'");
   if (fresh) {
     out_ << "sim_time,env_steps,agent_steps,updates,episode,episode_return,eval_return,"
+            "eval_return_policy,eval_return_planner,"
             "critic_loss,actor_loss,alpha_loss,prediction_loss,cycle_loss,temperature,"
             "probe_loss,updates_per_second,agent_steps_per_second,planner_latency_ms,"
             "candidate_cq\n";
@@ -19,10 +20,11 @@ TrainingStatsCsv::TrainingStatsCsv(const std::string& path) : path_(path) {
 
 void TrainingStatsCsv::write(const TrainingStatsRecord& r) {
   out_ << r.sim_time << ',' << r.env_steps << ',' << r.agent_steps << ',' << r.updates << ','
-       << r.episode << ',' << r.episode_return << ',' << r.eval_return << ',' << r.critic_loss
-       << ',' << r.actor_loss << ',' << r.alpha_loss << ',' << r.prediction_loss << ','
-       << r.cycle_loss << ',' << r.temperature << ',' << r.probe_loss << ',' << r.updates_per_second
-       << ',' << r.agent_steps_per_second << ',' << r.planner_latency_ms << ',';
+       << r.episode << ',' << r.episode_return << ',' << r.eval_return << ','
+       << r.eval_return_policy << ',' << r.eval_return_planner << ',' << r.critic_loss << ','
+       << r.actor_loss << ',' << r.alpha_loss << ',' << r.prediction_loss << ',' << r.cycle_loss
+       << ',' << r.temperature << ',' << r.probe_loss << ',' << r.updates_per_second << ','
+       << r.agent_steps_per_second << ',' << r.planner_latency_ms << ',';
   // CQ values separated by ';' inside one column.
   for (size_t i = 0; i < r.candidate_cq.size(); ++i) {
     out_ << (i ? ";" : "") << r.candidate_cq[i];

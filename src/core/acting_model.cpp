@@ -104,12 +104,12 @@ torch::Tensor ActingModel::encode(const torch::Tensor& obs) {
   return encoder_->forward(obs.unsqueeze(0).to(device_, torch::kFloat32));
 }
 
-ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic) {
+ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic, bool with_planner) {
   torch::NoGradGuard no_grad;
   auto z = encode(obs);
   ActResult result;
   torch::Tensor action;
-  if (planner_ && dynamics_) {
+  if (with_planner && planner_ && dynamics_) {
     result.plan =
         planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic, acting_generator_);
     action = result.plan->action;

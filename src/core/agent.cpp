@@ -113,15 +113,15 @@ torch::Tensor Agent::current_observation() const {
   return state_;
 }
 
-ActResult Agent::act(bool deterministic) {
+ActResult Agent::act(bool deterministic, bool with_planner) {
   std::lock_guard<std::mutex> lock(acting_mutex_);
   auto obs = current_observation();
-  if (!deterministic && progress_.agent_steps < config_.sac.initial_random_steps) {
+  if (!deterministic && progress_.agent_steps < config_.initial_random_agent_steps()) {
     ActResult random;
     random.action = acting_->random_action();
     return random;
   }
-  return acting_->act(obs, deterministic);
+  return acting_->act(obs, deterministic, with_planner);
 }
 
 void Agent::observe(const std::vector<double>& action, double reward, double discount,
@@ -137,13 +137,14 @@ void Agent::observe(const std::vector<double>& action, double reward, double dis
 
 bool Agent::ready_to_update() const {
   std::lock_guard<std::mutex> lock(acting_mutex_);
-  return progress_.agent_steps >= std::max(1, config_.sac.initial_random_steps);
+  return progress_.agent_steps >= std::max<int64_t>(1, config_.initial_random_agent_steps());
 }
 
 std::map<std::string, double> Agent::update() {
   if (!ready_to_update()) return {};
+  const int64_t env_steps = progress().env_steps;
   std::map<std::string, double> stats;
-  for (int i = 0; i < config_.sac.updates_per_step; ++i) stats = learner_->update();
+  for (int i = 0; i < config_.sac.updates_per_step; ++i) stats = learner_->update(env_steps);
   return stats;
 }
 

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -23,11 +24,26 @@ void read_value(const YAML::Node& section, const std::string& section_name, cons
   }
 }
 
+// Keys renamed when their unit was made explicit: an old config gets told the new name.
+std::string renamed_hint(const std::string& dotted_key) {
+  static const std::map<std::string, std::string> renamed = {
+      {"sac.initial_random_steps", "sac.initial_random_env_steps (counts env steps)"},
+      {"sac.actor_update_freq", "sac.actor_update_every_updates"},
+      {"sac.target_update_freq",
+       "sac.critic_target_update_every_updates and sac.encoder_target_update_every_updates"},
+      {"prospec.cycle_rampup_end", "prospec.cycle_rampup_end_env_steps (counts env steps)"}};
+  const auto it = renamed.find(dotted_key);
+  return it == renamed.end() ? "" : "; renamed to " + it->second;
+}
+
 void reject_unknown(const YAML::Node& section, const std::string& name,
                     const std::set<std::string>& known) {
   for (const auto& item : section) {
     const auto key = item.first.as<std::string>();
-    if (!known.count(key)) throw ConfigError("config: unknown key '" + name + "." + key + "'");
+    if (!known.count(key)) {
+      throw ConfigError("config: unknown key '" + name + "." + key + "'" +
+                        renamed_hint(name + "." + key));
+    }
   }
 }
 
@@ -83,10 +99,14 @@ void parse_sections(const YAML::Node& root, Config& c) {
     read_value(n, "sac", "beta2", s.beta2, k);
     read_value(n, "sac", "critic_tau", s.critic_tau, k);
     read_value(n, "sac", "encoder_tau", s.encoder_tau, k);
-    read_value(n, "sac", "actor_update_freq", s.actor_update_freq, k);
-    read_value(n, "sac", "target_update_freq", s.target_update_freq, k);
-    read_value(n, "sac", "initial_random_steps", s.initial_random_steps, k);
+    read_value(n, "sac", "actor_update_every_updates", s.actor_update_every_updates, k);
+    read_value(n, "sac", "critic_target_update_every_updates", s.critic_target_update_every_updates,
+               k);
+    read_value(n, "sac", "encoder_target_update_every_updates",
+               s.encoder_target_update_every_updates, k);
+    read_value(n, "sac", "initial_random_env_steps", s.initial_random_env_steps, k);
     read_value(n, "sac", "updates_per_step", s.updates_per_step, k);
+    read_value(n, "sac", "grad_clip_norm", s.grad_clip_norm, k);
     read_value(n, "sac", "target_entropy", s.target_entropy, k);
     read_value(n, "sac", "encoder_micro_batch", s.encoder_micro_batch, k);
   });
@@ -106,6 +126,7 @@ void parse_sections(const YAML::Node& root, Config& c) {
     read_value(n, "train", "checkpoint_every_env_steps", t.checkpoint_every_env_steps, k);
     read_value(n, "train", "checkpoint_replay", t.checkpoint_replay, k);
     read_value(n, "train", "log_every_episodes", t.log_every_episodes, k);
+    read_value(n, "train", "eval_with_planner", t.eval_with_planner, k);
   });
   read_section(root, "system", [&](const YAML::Node& n, std::set<std::string>& k) {
     read_value(n, "system", "device", c.system.device, k);
@@ -142,6 +163,11 @@ YAML::Node parse_yaml(const std::string& text) {
 int Config::sequence_length() const {
   if (!auxiliary_enabled()) return 0;
   return aux.sequence_length > 0 ? aux.sequence_length : std::max(1, prospec.prediction_steps);
+}
+
+int64_t Config::initial_random_agent_steps() const {
+  const int64_t repeat = std::max(1, env.action_repeat);
+  return (sac.initial_random_env_steps + repeat - 1) / repeat;
 }
 
 Config parse_config(const std::string& yaml_text) {
@@ -189,13 +215,40 @@ void apply_overrides(Config& config, const std::vector<std::string>& assignments
     }
     if (!root[section][key]) {
       throw ConfigError("config override '" + assignment + "': unknown key '" + section + "." +
-                        key + "'");
+                        key + "'" + renamed_hint(section + "." + key));
     }
     root[section][key] = parse_yaml(assignment.substr(eq + 1));
   }
   YAML::Emitter out;
   out << root;
   config = parse_config(out.c_str());  // parses + validates; `config` unchanged on error
+}
+
+void apply_profile_file(Config& config, const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw ConfigError("config profile: cannot read file '" + path + "'");
+  std::stringstream text;
+  text << file.rdbuf();
+  try {
+    const YAML::Node root = parse_yaml(text.str());
+    if (root.IsNull()) return;
+    if (!root.IsMap()) throw ConfigError("config: the document must be a map of sections");
+    std::vector<std::string> assignments;
+    for (const auto& section : root) {
+      const auto name = section.first.as<std::string>();
+      if (!kSections.count(name)) throw ConfigError("config: unknown section '" + name + "'");
+      if (section.second.IsNull()) continue;
+      if (!section.second.IsMap()) throw ConfigError("config: '" + name + "' must be a map");
+      for (const auto& item : section.second) {
+        YAML::Emitter value;
+        value << YAML::Flow << item.second;
+        assignments.push_back(name + "." + item.first.as<std::string>() + "=" + value.c_str());
+      }
+    }
+    apply_overrides(config, assignments);
+  } catch (const ConfigError& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
 }
 
 void validate(const Config& c) {
@@ -246,10 +299,14 @@ void validate(const Config& c) {
   }
   require(s.critic_tau > 0 && s.critic_tau <= 1, "sac.critic_tau", "must be in (0, 1]");
   require(s.encoder_tau > 0 && s.encoder_tau <= 1, "sac.encoder_tau", "must be in (0, 1]");
-  require(s.actor_update_freq >= 1, "sac.actor_update_freq", "must be >= 1");
-  require(s.target_update_freq >= 1, "sac.target_update_freq", "must be >= 1");
-  require(s.initial_random_steps >= 0, "sac.initial_random_steps", "must be >= 0");
+  require(s.actor_update_every_updates >= 1, "sac.actor_update_every_updates", "must be >= 1");
+  require(s.critic_target_update_every_updates >= 1, "sac.critic_target_update_every_updates",
+          "must be >= 1");
+  require(s.encoder_target_update_every_updates >= 1, "sac.encoder_target_update_every_updates",
+          "must be >= 1");
+  require(s.initial_random_env_steps >= 0, "sac.initial_random_env_steps", "must be >= 0");
   require(s.updates_per_step >= 1, "sac.updates_per_step", "must be >= 1");
+  require(s.grad_clip_norm >= 0, "sac.grad_clip_norm", "must be >= 0 (0 = no clipping)");
   require(s.target_entropy <= 0, "sac.target_entropy", "must be <= 0 (0 = automatic -|A|)");
   require(s.encoder_micro_batch >= 0, "sac.encoder_micro_batch", "must be >= 0");
   require(c.replay.capacity >= 2, "replay.capacity", "must be >= 2");
@@ -327,10 +384,12 @@ std::string to_yaml(const Config& c) {
   kv("beta2", s.beta2);
   kv("critic_tau", s.critic_tau);
   kv("encoder_tau", s.encoder_tau);
-  kv("actor_update_freq", s.actor_update_freq);
-  kv("target_update_freq", s.target_update_freq);
-  kv("initial_random_steps", s.initial_random_steps);
+  kv("actor_update_every_updates", s.actor_update_every_updates);
+  kv("critic_target_update_every_updates", s.critic_target_update_every_updates);
+  kv("encoder_target_update_every_updates", s.encoder_target_update_every_updates);
+  kv("initial_random_env_steps", s.initial_random_env_steps);
   kv("updates_per_step", s.updates_per_step);
+  kv("grad_clip_norm", s.grad_clip_norm);
   kv("target_entropy", s.target_entropy);
   kv("encoder_micro_batch", s.encoder_micro_batch);
   end();
@@ -349,6 +408,7 @@ std::string to_yaml(const Config& c) {
   kv("checkpoint_every_env_steps", c.train.checkpoint_every_env_steps);
   kv("checkpoint_replay", c.train.checkpoint_replay);
   kv("log_every_episodes", c.train.log_every_episodes);
+  kv("eval_with_planner", c.train.eval_with_planner);
   end();
   section("system");
   kv("device", c.system.device);

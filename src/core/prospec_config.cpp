@@ -71,12 +71,14 @@ std::map<std::string, Reader> make_readers() {
   add_int("projection_hidden", &ProSpecConfig::projection_hidden);
   add_int("projection_dim", &ProSpecConfig::projection_dim);
   add_double("projection_target_tau", &ProSpecConfig::projection_target_tau);
+  add_int("prediction_batch", &ProSpecConfig::prediction_batch);
   add_bool("cycle_loss", &ProSpecConfig::cycle_loss);
   add_double("lambda_c", &ProSpecConfig::lambda_c);
   add_int("cycle_batch", &ProSpecConfig::cycle_batch);
   add_int("virtual_trajectories", &ProSpecConfig::virtual_trajectories);
   add_int("cycle_horizon", &ProSpecConfig::cycle_horizon);
-  add_int64("cycle_rampup_end", &ProSpecConfig::cycle_rampup_end);
+  add_int64("cycle_rampup_end_env_steps", &ProSpecConfig::cycle_rampup_end_env_steps);
+  add_string("cycle_distance", &ProSpecConfig::cycle_distance);
   add_double("cycle_action_weight", &ProSpecConfig::cycle_action_weight);
   return readers;
 }
@@ -111,7 +113,12 @@ void validate(const ProSpecConfig& c) {
   check_range("cycle_batch", c.cycle_batch, 1, 1 << 20);
   check_range("virtual_trajectories", c.virtual_trajectories, 1, 4096);
   check_range("cycle_horizon", c.cycle_horizon, 1, 64);
-  check_range("cycle_rampup_end", static_cast<double>(c.cycle_rampup_end), 0, 1e12);
+  check_range("prediction_batch", c.prediction_batch, 0, 1 << 20);
+  check_range("cycle_rampup_end_env_steps", static_cast<double>(c.cycle_rampup_end_env_steps), 0,
+              1e12);
+  if (c.cycle_distance != "latent_mse" && c.cycle_distance != "projected") {
+    fail("cycle_distance", "must be 'latent_mse' or 'projected', got '" + c.cycle_distance + "'");
+  }
   check_range("cycle_action_weight", c.cycle_action_weight, 0, 1e6);
   if (c.cycle_loss && c.dynamics != "flow") {
     fail("cycle_loss",
@@ -123,6 +130,11 @@ void validate(const ProSpecConfig& c) {
          "the planner imagines with a dynamics model that only "
          "prediction_loss trains: enable prediction_loss or disable the planner");
   }
+  if (c.cycle_loss && c.cycle_distance == "projected" && !c.prediction_loss) {
+    fail("cycle_distance",
+         "'projected' compares through the prediction loss's heads g, q and g_m: enable "
+         "prediction_loss or use 'latent_mse'");
+  }
 }
 
 ProSpecConfig parse_prospec_config(const YAML::Node& node) {
@@ -133,7 +145,11 @@ ProSpecConfig parse_prospec_config(const YAML::Node& node) {
   for (const auto& entry : node) {
     const auto key = entry.first.as<std::string>();
     const auto reader = readers.find(key);
-    if (reader == readers.end()) fail(key, "unknown key");
+    if (reader == readers.end()) {
+      fail(key, key == "cycle_rampup_end"
+                    ? "unknown key; renamed to cycle_rampup_end_env_steps (counts env steps)"
+                    : "unknown key");
+    }
     reader->second(entry.second, config);
   }
   validate(config);
@@ -155,12 +171,14 @@ void emit_prospec_config(const ProSpecConfig& c, YAML::Emitter& out) {
   out << YAML::Key << "projection_hidden" << YAML::Value << c.projection_hidden;
   out << YAML::Key << "projection_dim" << YAML::Value << c.projection_dim;
   out << YAML::Key << "projection_target_tau" << YAML::Value << c.projection_target_tau;
+  out << YAML::Key << "prediction_batch" << YAML::Value << c.prediction_batch;
   out << YAML::Key << "cycle_loss" << YAML::Value << c.cycle_loss;
   out << YAML::Key << "lambda_c" << YAML::Value << c.lambda_c;
   out << YAML::Key << "cycle_batch" << YAML::Value << c.cycle_batch;
   out << YAML::Key << "virtual_trajectories" << YAML::Value << c.virtual_trajectories;
   out << YAML::Key << "cycle_horizon" << YAML::Value << c.cycle_horizon;
-  out << YAML::Key << "cycle_rampup_end" << YAML::Value << c.cycle_rampup_end;
+  out << YAML::Key << "cycle_rampup_end_env_steps" << YAML::Value << c.cycle_rampup_end_env_steps;
+  out << YAML::Key << "cycle_distance" << YAML::Value << c.cycle_distance;
   out << YAML::Key << "cycle_action_weight" << YAML::Value << c.cycle_action_weight;
   out << YAML::EndMap;
 }

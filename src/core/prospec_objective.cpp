@@ -108,10 +108,15 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
                                                 EncoderImpl& target_encoder,
                                                 std::map<std::string, double>& stats) {
   check_batch(z_online, batch);
-  const int64_t b = z_online.size(0);
+  // The first prediction_batch rows (0 = all): the SAC batch is a uniform replay sample.
+  const int64_t b = config_.prediction_batch > 0
+                        ? std::min<int64_t>(config_.prediction_batch, z_online.size(0))
+                        : z_online.size(0);
   const int64_t u = config_.prediction_steps;
+  const auto z_start = z_online.narrow(0, 0, b);
   // Imagined z_1..z_U from the online latent and the replayed actions (eq. 2).
-  const auto imagined = dynamics_->rollout(z_online, batch.actions.narrow(1, 0, u)).narrow(1, 1, u);
+  const auto imagined =
+      dynamics_->rollout(z_start, batch.actions.narrow(0, 0, b).narrow(1, 0, u)).narrow(1, 1, u);
   const auto predicted = F::normalize(heads_->online(imagined.reshape({b * u, latent_dim_})),
                                       F::NormalizeFuncOptions().dim(1))
                              .reshape({b, u, -1});
@@ -122,13 +127,12 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
     torch::NoGradGuard no_grad;
     for (int64_t step = 0; step < u; ++step) {
       // In chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of 64).
-      const auto z_target =
-          encode_in_chunks(target_encoder, batch.future_obs.select(1, step), kTargetEncoderChunk);
-      targets.push_back(F::normalize(heads_->target(z_target), F::NormalizeFuncOptions().dim(1)));
+      targets.push_back(
+          projected_target(target_encoder, batch.future_obs.narrow(0, 0, b).select(1, step)));
     }
   }
   const auto cosine = (predicted * torch::stack(targets, 1)).sum(2);  // [B, U]
-  const auto valid = batch.valid.narrow(1, 0, u).to(cosine.dtype());
+  const auto valid = batch.valid.narrow(0, 0, b).narrow(1, 0, u).to(cosine.dtype());
   // Eq. 4 up to a constant: sum over steps of (1 - cos), mean over the batch.
   const auto loss = ((1 - cosine) * valid).sum(1).mean();
   stats["prospec/pred_loss"] = loss.item<double>();
@@ -136,7 +140,16 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
   return loss;
 }
 
+torch::Tensor ProSpecObjective::projected_target(EncoderImpl& target_encoder,
+                                                 const torch::Tensor& obs) {
+  torch::NoGradGuard no_grad;
+  // In chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of 64).
+  const auto z_target = encode_in_chunks(target_encoder, obs, kTargetEncoderChunk);
+  return F::normalize(heads_->target(z_target), F::NormalizeFuncOptions().dim(1));
+}
+
 torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
+                                           const SequenceBatch& batch, EncoderImpl& target_encoder,
                                            std::map<std::string, double>& stats) {
   require(z_online.defined() && z_online.dim() == 2 && z_online.size(1) == latent_dim_,
           "z_online must be [B, " + std::to_string(latent_dim_) + "]");
@@ -144,41 +157,60 @@ torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
   const int64_t starts = std::min<int64_t>(config_.cycle_batch, z_online.size(0));
   const int64_t m = config_.virtual_trajectories;
   const int64_t t = config_.cycle_horizon;
-  const auto z0 = z_online.narrow(0, 0, starts).repeat({m, 1});  // [M * n, D]
+  const auto z0 = z_online.narrow(0, 0, starts).repeat({m, 1});  // [M * n, D], row r = start r % n
   // torch::rand locks the generator itself. Drawn on the CPU: same actions on every device.
   const auto actions =
       (torch::rand({m * starts, t, action_dim_}, cycle_generator_, torch::kFloat) * 2 - 1)
           .to(z0.device(), z0.scalar_type());            // uniform over [-1, 1]^A
   const auto forward = dynamics_->rollout(z0, actions);  // z_0 .. z_t
   auto [backward, recovered] = dynamics_->inverse_rollout(forward.select(1, t), t);
-  // d of eq. 10 over the t pairs that differ (z_t is shared by construction).
-  const auto latent_mse = (backward.narrow(1, 0, t) - forward.narrow(1, 0, t)).pow(2).mean();
   const auto action_mse = (recovered - actions).pow(2).mean();
-  const auto loss = latent_mse + config_.cycle_action_weight * action_mse;
+  torch::Tensor distance;
+  if (config_.cycle_distance == "projected") {
+    // The recovered start latent against the real o_0 through the BYOL heads: with an exact
+    // inverse the latent MSE only sees z's part outside W's row space (docs/algorithm.md sec. 3).
+    require(batch.first_obs.defined() && batch.first_obs.size(0) >= starts,
+            "the projected cycle distance needs batch.first_obs (o_0) for its start rows");
+    const auto target = projected_target(target_encoder, batch.first_obs.narrow(0, 0, starts))
+                            .repeat({m, 1});  // the same row order as z0
+    const auto predicted =
+        F::normalize(heads_->online(backward.select(1, 0)), F::NormalizeFuncOptions().dim(1));
+    distance = (1 - (predicted * target).sum(1)).mean();
+    stats["prospec/cycle_projected_distance"] = distance.item<double>();
+  } else {
+    // d of eq. 10 over the t pairs that differ (z_t is shared by construction).
+    distance = (backward.narrow(1, 0, t) - forward.narrow(1, 0, t)).pow(2).mean();
+  }
+  const auto loss = distance + config_.cycle_action_weight * action_mse;
   stats["prospec/cycle_loss"] = loss.item<double>();
-  stats["prospec/cycle_latent_mse"] = latent_mse.item<double>();
+  {
+    torch::NoGradGuard no_grad;  // reported in both modes: how far the chain leaves z's row space
+    stats["prospec/cycle_latent_mse"] =
+        (backward.narrow(1, 0, t) - forward.narrow(1, 0, t)).pow(2).mean().item<double>();
+  }
   stats["prospec/cycle_action_mse"] = action_mse.item<double>();
   return loss;
 }
 
-double ProSpecObjective::cycle_weight(int64_t update_step) const {
-  if (config_.cycle_rampup_end <= 0) return config_.lambda_c;
+double ProSpecObjective::cycle_weight(int64_t env_steps) const {
+  if (config_.cycle_rampup_end_env_steps <= 0) return config_.lambda_c;
   const double x = std::clamp(
-      static_cast<double>(update_step) / static_cast<double>(config_.cycle_rampup_end), 0.0, 1.0);
+      static_cast<double>(env_steps) / static_cast<double>(config_.cycle_rampup_end_env_steps), 0.0,
+      1.0);
   return config_.lambda_c * std::exp(-5.0 * (1.0 - x) * (1.0 - x));
 }
 
 torch::Tensor ProSpecObjective::loss(const torch::Tensor& z_online, const SequenceBatch& batch,
-                                     EncoderImpl& target_encoder, int64_t update_step,
+                                     EncoderImpl& target_encoder, int64_t env_steps,
                                      std::map<std::string, double>& stats) {
   auto total = torch::zeros({}, z_online.options());
   if (config_.prediction_loss) {
     total = total + config_.lambda_pred * prediction_loss(z_online, batch, target_encoder, stats);
   }
   if (config_.cycle_loss) {
-    const double weight = cycle_weight(update_step);
+    const double weight = cycle_weight(env_steps);
     stats["prospec/lambda_c"] = weight;
-    total = total + weight * cycle_loss(z_online, stats);
+    total = total + weight * cycle_loss(z_online, batch, target_encoder, stats);
   }
   stats["prospec/aux_loss"] = total.item<double>();
   return total;

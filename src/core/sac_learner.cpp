@@ -11,6 +11,17 @@
 #include "prospec/core/prospec_factory.h"
 
 namespace prospec::core {
+namespace {
+
+std::vector<torch::Tensor> all_parameters(const torch::optim::Optimizer& optimizer) {
+  std::vector<torch::Tensor> params;
+  for (const auto& group : optimizer.param_groups()) {
+    params.insert(params.end(), group.params().begin(), group.params().end());
+  }
+  return params;
+}
+
+}  // namespace
 
 torch::Device resolve_device(const SystemConfig& config) {
   if (config.device == "cpu") return torch::kCPU;
@@ -155,6 +166,7 @@ Learner::Batch Learner::sample_batch() {
   batch.reward = raw.reward.to(device_);
   batch.discount = raw.discount.to(device_);
   if (u > 0) {
+    batch.sequence.first_obs = batch.obs;
     batch.sequence.future_obs = view(raw.future_obs);
     batch.sequence.actions = raw.future_actions.to(device_);
     batch.sequence.rewards = raw.future_rewards.to(device_);
@@ -168,7 +180,8 @@ torch::Tensor Learner::encode(Encoder& encoder, const torch::Tensor& obs) {
   return encode_in_chunks(*encoder, obs, config_.sac.encoder_micro_batch);
 }
 
-void Learner::update_critic(const Batch& batch, std::map<std::string, double>& stats) {
+void Learner::update_critic(const Batch& batch, int64_t env_steps,
+                            std::map<std::string, double>& stats) {
   torch::Tensor target_q;
   {
     torch::NoGradGuard no_grad;
@@ -184,13 +197,21 @@ void Learner::update_critic(const Batch& batch, std::map<std::string, double>& s
   auto critic_loss = torch::mse_loss(q1, target_q) + torch::mse_loss(q2, target_q);
   auto loss = critic_loss;
   if (auxiliary_) {
-    auto aux = auxiliary_->loss(z, batch.sequence, *target_encoder_, update_count_, stats);
+    auto aux = auxiliary_->loss(z, batch.sequence, *target_encoder_, env_steps, stats);
     stats["aux_loss"] = aux.item<double>();
     loss = loss + aux;
     auxiliary_optimizer_->zero_grad();
   }
   critic_optimizer_->zero_grad();
   loss.backward();
+  if (config_.sac.grad_clip_norm > 0) {
+    // Each optimizer's parameters clipped on their own norm, as the release does per module.
+    stats["grad_norm"] = torch::nn::utils::clip_grad_norm_(all_parameters(*critic_optimizer_),
+                                                           config_.sac.grad_clip_norm);
+    if (auxiliary_) {
+      torch::nn::utils::clip_grad_norm_(auxiliary_->parameters(), config_.sac.grad_clip_norm);
+    }
+  }
   critic_optimizer_->step();
   if (auxiliary_) auxiliary_optimizer_->step();
   stats["critic_loss"] = critic_loss.item<double>();
@@ -231,18 +252,25 @@ void Learner::update_actor_and_alpha(const Batch& batch, std::map<std::string, d
 }
 
 void Learner::update_targets() {
-  soft_update(*critic_, *target_critic_, config_.sac.critic_tau);
-  soft_update(*encoder_, *target_encoder_, config_.sac.encoder_tau);
-  if (auxiliary_) auxiliary_->update_targets();
+  const auto& s = config_.sac;
+  if (update_count_ % s.critic_target_update_every_updates == 0) {
+    soft_update(*critic_, *target_critic_, s.critic_tau);
+  }
+  if (update_count_ % s.encoder_target_update_every_updates == 0) {
+    soft_update(*encoder_, *target_encoder_, s.encoder_tau);
+    if (auxiliary_) auxiliary_->update_targets();
+  }
 }
 
-std::map<std::string, double> Learner::update() {
+std::map<std::string, double> Learner::update(int64_t env_steps) {
   std::map<std::string, double> stats;
   Batch batch = sample_batch();  // outside the lock: acting may sync meanwhile
   std::lock_guard<std::mutex> lock(weights_mutex_);
-  update_critic(batch, stats);
-  if (update_count_ % config_.sac.actor_update_freq == 0) update_actor_and_alpha(batch, stats);
-  if (update_count_ % config_.sac.target_update_freq == 0) update_targets();
+  update_critic(batch, env_steps, stats);
+  if (update_count_ % config_.sac.actor_update_every_updates == 0) {
+    update_actor_and_alpha(batch, stats);
+  }
+  update_targets();
   ++update_count_;
   stats["alpha"] = log_alpha_.detach().exp().item<double>();
   return stats;

@@ -115,6 +115,8 @@ prospec::TrainingStats to_stats_message(const agent::TrainingStatsRecord& r,
   msg.episode = r.episode;
   msg.episode_return = r.episode_return;
   msg.eval_return = r.eval_return;
+  msg.eval_return_policy = r.eval_return_policy;
+  msg.eval_return_planner = r.eval_return_planner;
   msg.critic_loss = r.critic_loss;
   msg.actor_loss = r.actor_loss;
   msg.alpha_loss = r.alpha_loss;

@@ -1,9 +1,10 @@
 // prospec_train: headless training of SAC / ProSpec on a prospec::sim task, in-process (no ROS).
 //   prospec_train --config config/walker_walk.yaml --out runs/ww_1 [--seed 1] [--obs state]
-//                 [--set sac.batch_size=128 ...]
+//                 [--profile config/profiles/cpu_state.yaml] [--set sac.batch_size=128 ...]
 //   prospec_train --resume runs/ww_1/checkpoint [--set train.total_env_steps=200000]
 // Writes <out>/config.yaml, <out>/train.csv (one row per episode), <out>/eval.csv (one row per
-// evaluation) and <out>/checkpoint (replaced atomically). Episodes are seeded from the run seed
+// evaluation: the protocol's mode in mean_return.., and both modes' means when the planner is
+// enabled) and <out>/checkpoint (replaced atomically). Episodes are seeded from the run seed
 // and their index, so a resumed run sees the same episodes as an uninterrupted one.
 #include <torch/torch.h>
 #include <CLI/CLI.hpp>
@@ -14,8 +15,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <numeric>
+#include <sstream>
 
 #include "prospec/core/agent.h"
 #include "prospec/core/config.h"
@@ -35,7 +38,7 @@ void on_signal(int) { g_stop = 1; }
 
 struct Options {
   std::string config_path, out_dir, resume, obs;
-  std::vector<std::string> overrides;
+  std::vector<std::string> profiles, overrides;
   int64_t seed = -1;
 };
 
@@ -43,12 +46,13 @@ Config build_config(const Options& o) {
   Config config;
   if (!o.resume.empty()) {
     config = prospec::core::read_checkpoint_config(o.resume);
-    if (o.seed >= 0 || !o.obs.empty() || !o.config_path.empty()) {
+    if (o.seed >= 0 || !o.obs.empty() || !o.config_path.empty() || !o.profiles.empty()) {
       throw std::invalid_argument("--resume takes the run's own config: use --set for changes");
     }
   } else {
     if (o.config_path.empty()) throw std::invalid_argument("--config or --resume is required");
     config = prospec::core::load_config_file(o.config_path);
+    for (const auto& profile : o.profiles) prospec::core::apply_profile_file(config, profile);
     if (!o.obs.empty()) prospec::core::apply_overrides(config, {"env.observation=" + o.obs});
     if (o.seed >= 0) {
       prospec::core::apply_overrides(config, {"system.seed=" + std::to_string(o.seed)});
@@ -112,10 +116,14 @@ class Trainer {
   void run() {
     fs::create_directories(out_);
     std::ofstream(out_ / "config.yaml") << prospec::core::to_yaml(config_);
-    open_csv();
+    open_csv(agent_.progress().env_steps);
     const auto& t = config_.train;
-    next_eval_ = (agent_.progress().env_steps / t.eval_every_env_steps) * t.eval_every_env_steps;
-    if (agent_.progress().env_steps > 0) next_eval_ += t.eval_every_env_steps;
+    // Evaluations happen at every multiple of eval_every_env_steps, right after the checkpoint
+    // of that step: a resumed run redoes the one at its own step (the same weights and episode
+    // seeds, so the same result) and the rows a killed run wrote after its checkpoint go.
+    const int64_t resumed_at = agent_.progress().env_steps;
+    eval_round_ = (resumed_at + t.eval_every_env_steps - 1) / t.eval_every_env_steps;
+    next_eval_ = eval_round_ * t.eval_every_env_steps;
     next_checkpoint_ = next_multiple(agent_.progress().env_steps, t.checkpoint_every_env_steps);
     start_ = std::chrono::steady_clock::now();
     start_steps_ = agent_.progress().env_steps;
@@ -152,7 +160,28 @@ class Trainer {
     return period <= 0 ? INT64_MAX : (value / period + 1) * period;
   }
 
-  void open_csv() {
+  // Keeps the header and the rows whose `column` (env steps) passes `keep`.
+  static void keep_rows(const fs::path& path, int column,
+                        const std::function<bool(int64_t)>& keep) {
+    std::ifstream in(path);
+    if (!in) return;
+    std::string line, kept;
+    for (bool header = true; std::getline(in, line); header = false) {
+      std::stringstream fields(line);
+      std::string field;
+      for (int i = 0; i <= column && std::getline(fields, field, ','); ++i) {
+      }
+      if (header || keep(std::strtoll(field.c_str(), nullptr, 10))) kept += line + '\n';
+    }
+    in.close();
+    std::ofstream(path, std::ios::trunc) << kept;
+  }
+
+  void open_csv(int64_t resumed_at) {
+    if (resumed_at > 0) {
+      keep_rows(out_ / "train.csv", 1, [&](int64_t steps) { return steps <= resumed_at; });
+      keep_rows(out_ / "eval.csv", 0, [&](int64_t steps) { return steps < resumed_at; });
+    }
     const bool train_exists = fs::exists(out_ / "train.csv");
     train_csv_.open(out_ / "train.csv", std::ios::app);
     if (!train_exists) {
@@ -162,13 +191,15 @@ class Trainer {
     const bool eval_exists = fs::exists(out_ / "eval.csv");
     eval_csv_.open(out_ / "eval.csv", std::ios::app);
     if (!eval_exists)
-      eval_csv_ << "env_steps,mean_return,std_return,min_return,max_return,episodes\n";
+      eval_csv_ << "env_steps,mean_return,std_return,min_return,max_return,episodes,"
+                   "policy_mean_return,policy_std_return,planner_mean_return,"
+                   "planner_std_return\n";
   }
 
   // Acting runs with its own thread count (batch 1 is fastest on one thread).
-  std::vector<double> act(bool deterministic) {
+  std::vector<double> act(bool deterministic, bool with_planner = true) {
     torch::set_num_threads(config_.system.acting_threads);
-    auto action = agent_.act(deterministic).action;
+    auto action = agent_.act(deterministic, with_planner).action;
     torch::set_num_threads(config_.system.learner_threads);
     return action;
   }
@@ -223,35 +254,63 @@ class Trainer {
     std::fflush(stdout);
   }
 
-  void evaluate() {
+  struct EvalSummary {
+    double mean = std::nan(""), sd = std::nan(""), lo = std::nan(""), hi = std::nan("");
+  };
+
+  // eval_episodes deterministic episodes, never recorded, with the policy mean or the planner.
+  EvalSummary run_evaluation(bool with_planner) {
     const int n = config_.train.eval_episodes;
-    if (n == 0) return;
     const bool extras = config_.replay.store_body_positions;
     std::vector<double> returns;
     for (int k = 0; k < n; ++k) {
+      // The same episodes for both modes: the difference is the planner's.
       auto ts = env_.reset(eval_seed(config_, eval_round_, k));
       agent_.begin_evaluation_episode(observation(ts, extras));
       double total = 0;
       while (!ts.last) {
-        ts = env_.step(act(true));
+        ts = env_.step(act(true, with_planner));
         total += ts.reward;
         agent_.observe_evaluation(observation(ts, extras));
       }
       returns.push_back(total);
     }
-    ++eval_round_;
-    const double mean = std::accumulate(returns.begin(), returns.end(), 0.0) / n;
+    EvalSummary r;
+    r.mean = std::accumulate(returns.begin(), returns.end(), 0.0) / n;
     double var = 0;
-    for (double r : returns) var += (r - mean) * (r - mean);
-    const double sd = std::sqrt(var / n);
+    for (double x : returns) var += (x - r.mean) * (x - r.mean);
+    r.sd = std::sqrt(var / n);
     const auto [lo, hi] = std::minmax_element(returns.begin(), returns.end());
-    eval_csv_ << agent_.progress().env_steps << ',' << mean << ',' << sd << ',' << *lo << ',' << *hi
-              << ',' << n << '\n';
+    r.lo = *lo;
+    r.hi = *hi;
+    return r;
+  }
+
+  // The protocol's mode (train.eval_with_planner; default the policy mean, as the paper's
+  // supplement says), and the other mode as well when the planner is enabled.
+  void evaluate() {
+    const int n = config_.train.eval_episodes;
+    if (n == 0) return;
+    const bool planner = config_.prospec.planner_enabled;
+    const bool protocol_planner = planner && config_.train.eval_with_planner;
+    const EvalSummary main = run_evaluation(protocol_planner);
+    const EvalSummary other = planner ? run_evaluation(!protocol_planner) : EvalSummary{};
+    const EvalSummary& policy = protocol_planner ? other : main;
+    const EvalSummary& with_planner = protocol_planner ? main : other;
+    ++eval_round_;
+    eval_csv_ << agent_.progress().env_steps << ',' << main.mean << ',' << main.sd << ',' << main.lo
+              << ',' << main.hi << ',' << n << ',' << policy.mean << ',' << policy.sd << ','
+              << with_planner.mean << ',' << with_planner.sd << '\n';
     eval_csv_.flush();
-    last_eval_ = mean;
-    std::printf("[%s] eval at %lld env steps: %.1f +- %.1f over %d episodes\n",
-                config_.env.task.c_str(), static_cast<long long>(agent_.progress().env_steps), mean,
-                sd, n);
+    last_eval_ = main.mean;
+    std::printf("[%s] eval at %lld env steps: %.1f +- %.1f over %d episodes (%s)",
+                config_.env.task.c_str(), static_cast<long long>(agent_.progress().env_steps),
+                main.mean, main.sd, n, protocol_planner ? "planner" : "policy mean");
+    if (planner) {
+      std::printf("; %s: %.1f +- %.1f", protocol_planner ? "policy mean" : "planner", other.mean,
+                  other.sd);
+    }
+    std::printf("\n");
     std::fflush(stdout);
   }
 
@@ -276,7 +335,10 @@ int main(int argc, char** argv) {
   CLI::App app{"prospec_train: headless SAC / ProSpec training on the prospec MuJoCo tasks"};
   Options o;
   app.add_option("--config", o.config_path, "YAML config (config/walker_walk.yaml, ...)");
-  app.add_option("--set", o.overrides, "override: section.key=value (repeatable)");
+  app.add_option("--profile", o.profiles,
+                 "partial config applied after --config, e.g. config/profiles/cpu_state.yaml "
+                 "(repeatable)");
+  app.add_option("--set", o.overrides, "override: section.key=value (repeatable, after profiles)");
   app.add_option("--seed", o.seed, "run seed (system.seed)");
   app.add_option("--out", o.out_dir, "output directory (default runs/<task>_s<seed>)");
   app.add_option("--resume", o.resume, "checkpoint directory to resume from");

@@ -10,7 +10,7 @@ network:
   state_hidden_dim: 32
 sac:
   batch_size: 16
-  initial_random_steps: 20
+  initial_random_env_steps: 40  # 20 agent steps (action repeat 2)
 replay:
   capacity: 5000
 prospec:
@@ -23,7 +23,7 @@ prospec:
   cycle_batch: 8
   virtual_trajectories: 2
   cycle_horizon: 2
-  cycle_rampup_end: 100
+  cycle_rampup_end_env_steps: 200
 train:
   eval_every_env_steps: 1000000  # effectively never (tests set their own)
 system:

@@ -290,15 +290,19 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   EXPECT_EQ(agent.agent_steps(), before + 4);
 }
 
+// One evaluation = the protocol's episodes with the policy mean (planner off, the paper's
+// supplement), then as many with the planner: both returns reported, neither learns or stores.
 TEST(AgentRuntime, EvaluationEpisodesNeitherLearnNorStore) {
   auto config = small_config(4);
+  ASSERT_TRUE(config.prospec.planner_enabled);
+  ASSERT_FALSE(config.train.eval_with_planner);
   RuntimeOptions o = options_in(fresh_dir("eval"));
   o.eval_every_env_steps = 80;  // 40 agent steps (action repeat 2): after episode 2
   o.eval_episodes = 1;
   sim::Environment env(state_env());
   AgentRuntime agent(config, describe(env), o);
   LockStepDriver driver(env, 20);
-  int evaluation = 0;
+  int evaluation = 0, planned = 0;
   uint64_t steps_at_eval = 0, updates_at_eval = 0;
   for (int i = 0; i < 100; ++i) {
     auto d = agent.on_observation(driver.next_input());
@@ -307,16 +311,27 @@ TEST(AgentRuntime, EvaluationEpisodesNeitherLearnNorStore) {
         steps_at_eval = agent.agent_steps();
         updates_at_eval = agent.updates();
       }
+      // Steps 0..20 of the first episode act with the policy (no candidates), 21..41 plan
+      // (every step but the episode's last, which executes nothing).
+      if (!d.cq.empty()) {
+        EXPECT_GE(evaluation, 21) << "planned in the policy-mean episode";
+        ++planned;
+      }
       ++evaluation;
       EXPECT_EQ(agent.agent_steps(), steps_at_eval);
       EXPECT_EQ(agent.updates(), updates_at_eval);
     }
     driver.answer(d);
   }
-  EXPECT_EQ(evaluation, 21);  // one episode: steps 0..20
-  ASSERT_EQ(agent.evaluation_returns().size(), 1u);
+  EXPECT_EQ(evaluation, 42);  // two episodes of steps 0..20
+  EXPECT_EQ(planned, 20);
+  ASSERT_EQ(agent.evaluation_returns().size(), 2u);
   auto r = agent.report(0, true);
-  EXPECT_TRUE(std::isfinite(r.eval_return));
+  EXPECT_TRUE(std::isfinite(r.eval_return_policy));
+  EXPECT_TRUE(std::isfinite(r.eval_return_planner));
+  EXPECT_EQ(r.eval_return, r.eval_return_policy);
+  EXPECT_FLOAT_EQ(r.eval_return_policy, static_cast<float>(agent.evaluation_returns()[0]));
+  EXPECT_FLOAT_EQ(r.eval_return_planner, static_cast<float>(agent.evaluation_returns()[1]));
   EXPECT_TRUE(fs::exists(fs::path(agent.run_dir()) / "training_stats.csv"));
 }
 

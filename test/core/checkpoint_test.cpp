@@ -30,7 +30,7 @@ Config toy_config(const std::string& task = "cartpole_swingup") {
   Config c = parse_config("");
   apply_overrides(
       c, {"env.task=" + task, "env.observation=state", "sac.batch_size=16",
-          "sac.initial_random_steps=20", "network.hidden_dim=32", "network.state_hidden_dim=32",
+          "sac.initial_random_env_steps=40", "network.hidden_dim=32", "network.state_hidden_dim=32",
           "replay.capacity=1000", "prospec.planner_enabled=false", "prospec.prediction_loss=false",
           "prospec.cycle_loss=false", "system.seed=7"});
   return c;

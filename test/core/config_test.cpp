@@ -25,7 +25,7 @@ TEST(ConfigTest, DefaultsAreTable14) {
   EXPECT_DOUBLE_EQ(c.sac.alpha_beta1, 0.5);
   EXPECT_EQ(c.replay.capacity, 100000);
   EXPECT_EQ(c.env.frame_stack, 3);
-  EXPECT_EQ(c.sac.initial_random_steps, 1000);
+  EXPECT_EQ(c.sac.initial_random_env_steps, 1000);
   EXPECT_EQ(c.prospec.planner_candidates, 3);
 }
 

@@ -47,11 +47,12 @@ TEST(LearningTest, StateSacBeatsRandomOnCartpoleSwingup) {
   torch::set_num_threads(1);
   Config config = parse_config("");
   apply_overrides(
-      config, {"env.task=cartpole_swingup", "env.action_repeat=8", "env.observation=state",
-               "network.hidden_dim=256", "network.state_hidden_dim=256", "sac.batch_size=128",
-               "sac.actor_lr=1e-3", "sac.critic_lr=1e-3", "sac.encoder_lr=1e-3",
-               "sac.alpha_lr=1e-3", "sac.initial_random_steps=500", "prospec.planner_enabled=false",
-               "prospec.prediction_loss=false", "prospec.cycle_loss=false", "system.seed=3"});
+      config,
+      {"env.task=cartpole_swingup", "env.action_repeat=8", "env.observation=state",
+       "network.hidden_dim=256", "network.state_hidden_dim=256", "sac.batch_size=128",
+       "sac.actor_lr=1e-3", "sac.critic_lr=1e-3", "sac.encoder_lr=1e-3", "sac.alpha_lr=1e-3",
+       "sac.initial_random_env_steps=4000", "prospec.planner_enabled=false",
+       "prospec.prediction_loss=false", "prospec.cycle_loss=false", "system.seed=3"});
   sim::EnvironmentOptions options;
   options.task = config.env.task;
   options.action_repeat = config.env.action_repeat;

@@ -16,10 +16,10 @@ Config prospec_config() {
   Config c = parse_config("");  // ProSpec on: planner, prediction and cycle losses
   apply_overrides(
       c, {"env.render_size=20", "env.image_size=16", "network.num_filters=4",
-          "network.hidden_dim=32", "sac.batch_size=8", "sac.initial_random_steps=10",
+          "network.hidden_dim=32", "sac.batch_size=8", "sac.initial_random_env_steps=20",
           "replay.capacity=500", "prospec.dynamics_hidden=32", "prospec.projection_hidden=16",
           "prospec.projection_dim=16", "prospec.cycle_batch=4", "prospec.virtual_trajectories=2",
-          "prospec.cycle_rampup_end=0", "system.seed=5"});
+          "prospec.cycle_rampup_end_env_steps=0", "system.seed=5"});
   return c;
 }
 
@@ -87,6 +87,27 @@ TEST(ProSpecIntegrationTest, AuxiliaryLossTrainsDynamicsAndPlannerActs) {
   ASSERT_TRUE(result.plan.has_value());
   EXPECT_EQ(result.plan->latents.sizes(), (std::vector<int64_t>{3, 7, 50}));  // k=3, t=6
   EXPECT_EQ(result.action.size(), 2u);
+}
+
+// The evaluation protocol's two modes: the policy mean with the planner off (the paper's
+// default), and the planner with candidate 0 the mean.
+TEST(ProSpecIntegrationTest, EvaluationActsWithThePolicyOrThePlanner) {
+  Agent agent(prospec_config(), spec());
+  ToyPixels env;
+  train(agent, env, 24);
+  agent.begin_evaluation_episode(env.observation());
+  const auto policy = agent.act(true, false);
+  EXPECT_FALSE(policy.plan.has_value());
+  const auto planned = agent.act(true, true);
+  ASSERT_TRUE(planned.plan.has_value());
+  // The plain policy's action is the actor's mean on the acting copy's latent.
+  torch::NoGradGuard no_grad;
+  FrameStack frames(3, 20, 20);  // what begin_evaluation_episode made of the same frame
+  frames.reset(env.observation().image);
+  const auto z = agent.acting().encode(frames.stacked());
+  const auto mean = agent.learner().actor()->mean_action(z)[0].to(torch::kFloat64);
+  ASSERT_EQ(policy.action.size(), 2u);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(policy.action[i], mean[i].item<double>(), 1e-6);
 }
 
 TEST(ProSpecIntegrationTest, ResumeIsExactWithTheAuxiliaryObjective) {

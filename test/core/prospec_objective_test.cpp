@@ -45,12 +45,13 @@ ProSpecConfig small_config() {
   config.dynamics_hidden = 32;
   config.cycle_batch = 8;
   config.virtual_trajectories = 3;
-  config.cycle_rampup_end = 0;  // full weight from the first update
+  config.cycle_rampup_end_env_steps = 0;  // full weight from the first update
   return config;
 }
 
 SequenceBatch random_batch() {
   SequenceBatch batch;
+  batch.first_obs = torch::randn({kBatch, kState});
   batch.future_obs = torch::randn({kBatch, kSteps + 1, kState});
   batch.actions = torch::rand({kBatch, kSteps + 1, kAction}) * 2 - 1;
   batch.rewards = torch::zeros({kBatch, kSteps + 1});
@@ -105,7 +106,9 @@ bool flow_has_gradient(torch::nn::Module& flow) {
 
 std::map<std::string, double> backward_once(Fixture& f, const SequenceBatch& batch) {
   std::map<std::string, double> stats;
-  f.objective->loss(f.encoder->forward(f.obs), batch, *f.target_encoder, 1000, stats).backward();
+  auto with_o0 = batch;
+  with_o0.first_obs = f.obs;  // o_0 is what the encoder encoded
+  f.objective->loss(f.encoder->forward(f.obs), with_o0, *f.target_encoder, 1000, stats).backward();
   return stats;
 }
 
@@ -134,9 +137,10 @@ TEST(ProSpecObjectiveTest, FullLossTrainsEncoderDynamicsAndHeadsOnly) {
               stats.at("prospec/pred_loss") + stats.at("prospec/cycle_loss"), 1e-4);
 }
 
-TEST(ProSpecObjectiveTest, CycleLossAloneTrainsEncoderAndDynamicsNotHeads) {
+TEST(ProSpecObjectiveTest, LatentMseCycleLossAloneTrainsEncoderAndDynamicsNotHeads) {
   torch::manual_seed(2);
   auto config = small_config();
+  config.cycle_distance = "latent_mse";
   config.prediction_loss = false;
   config.planner_enabled = false;  // a planner needs a prediction-trained model
   Fixture f(config);
@@ -147,6 +151,65 @@ TEST(ProSpecObjectiveTest, CycleLossAloneTrainsEncoderAndDynamicsNotHeads) {
   EXPECT_TRUE(flow_has_gradient(*f.dynamics));
   EXPECT_FALSE(has_gradient(f.prospec().heads()));
   EXPECT_FALSE(has_gradient(*f.target_encoder));
+}
+
+// The projected distance: the recovered start latent through q(g(.)) against g_m(f_m(o_0)).
+// It trains the encoder, the dynamics and g, q; never the target encoder or g_m.
+TEST(ProSpecObjectiveTest, ProjectedCycleLossTrainsOnlineSideOnly) {
+  torch::manual_seed(21);
+  auto config = small_config();
+  config.cycle_distance = "projected";
+  Fixture f(config);
+  std::map<std::string, double> stats;
+  auto batch = random_batch();
+  batch.first_obs = f.obs;
+  f.prospec().cycle_loss(f.encoder->forward(f.obs), batch, *f.target_encoder, stats).backward();
+  EXPECT_TRUE(has_gradient(*f.encoder));
+  EXPECT_TRUE(flow_has_gradient(*f.dynamics));
+  for (auto& p : f.prospec().heads().trainable_parameters()) {
+    ASSERT_TRUE(p.grad().defined());
+    EXPECT_GT(p.grad().abs().sum().item<double>(), 0);
+  }
+  for (const auto& p : f.prospec().heads().named_parameters()) {
+    if (p.key().rfind("target_projection", 0) == 0) {
+      EXPECT_FALSE(p.value().grad().defined()) << p.key();
+    }
+  }
+  EXPECT_FALSE(has_gradient(*f.target_encoder));
+  EXPECT_FALSE(has_gradient(*f.actor));
+  EXPECT_FALSE(has_gradient(*f.critic));
+}
+
+// With one step and an exact inverse the recovered start latent is W^T W z_0 whatever the
+// random actions (docs/algorithm.md sec. 3), so the distance can be worked out here from the
+// heads and W alone.
+TEST(ProSpecObjectiveTest, ProjectedCycleDistanceIsOneMinusCosineOfTheRecoveredStart) {
+  torch::manual_seed(22);
+  auto config = small_config();
+  config.cycle_distance = "projected";
+  config.cycle_horizon = 1;
+  config.cycle_action_weight = 0;
+  Fixture f(config);
+  torch::NoGradGuard no_grad;
+  auto& flow = dynamic_cast<FlowDynamics&>(*f.dynamics);
+  const auto w = flow.orthogonal_weight();  // [(D-d), D]
+  const auto z0 = f.encoder->forward(f.obs);
+  const int64_t n = std::min<int64_t>(config.cycle_batch, kBatch);
+  const auto recovered = torch::matmul(z0.narrow(0, 0, n), torch::matmul(w.t(), w));
+  const auto online = torch::nn::functional::normalize(
+      f.prospec().heads().online(recovered), torch::nn::functional::NormalizeFuncOptions().dim(1));
+  const auto target = torch::nn::functional::normalize(
+      f.prospec().heads().target(f.target_encoder->forward(f.obs.narrow(0, 0, n))),
+      torch::nn::functional::NormalizeFuncOptions().dim(1));
+  const double expected = (1 - (online * target).sum(1)).mean().item<double>();
+  std::map<std::string, double> stats;
+  auto batch = random_batch();
+  batch.first_obs = f.obs;
+  const double got = f.prospec().cycle_loss(z0, batch, *f.target_encoder, stats).item<double>();
+  EXPECT_NEAR(got, expected, 1e-5);
+  EXPECT_GT(expected, 1e-3);  // not trivially zero
+  // And it is not the latent distance: that one is the part of z_0 outside W's row space.
+  EXPECT_GT(std::abs(stats.at("prospec/cycle_latent_mse") - got), 1e-4);
 }
 
 TEST(ProSpecObjectiveTest, PredictionLossAloneTrainsEncoderDynamicsAndHeads) {
@@ -216,25 +279,29 @@ TEST(ProSpecObjectiveTest, PredictionLossIsOneMinusCosineSummedOverSteps) {
 TEST(ProSpecObjectiveTest, CycleLossCanBeDrivenDown) {
   torch::manual_seed(7);
   auto config = small_config();
+  config.cycle_distance = "latent_mse";
   config.prediction_loss = false;
   config.planner_enabled = false;
   Fixture f(config);
   torch::optim::Adam adam(f.objective->parameters(), torch::optim::AdamOptions(3e-3));
   const auto z = torch::tanh(torch::randn({kBatch, kLatent}));
   std::map<std::string, double> stats;
-  const double start = f.prospec().cycle_loss(z, stats).item<double>();
+  const auto batch = random_batch();
+  auto cycle = [&] { return f.prospec().cycle_loss(z, batch, *f.target_encoder, stats); };
+  const double start = cycle().item<double>();
   for (int step = 0; step < 150; ++step) {
     adam.zero_grad();
-    f.prospec().cycle_loss(z, stats).backward();
+    cycle().backward();
     adam.step();
   }
-  EXPECT_LT(f.prospec().cycle_loss(z, stats).item<double>(), 0.5 * start);
+  EXPECT_LT(cycle().item<double>(), 0.5 * start);
 }
 
+// Worked by hand: lambda_c exp(-5 (1 - i / 50000)^2) at i = 0, 25k, 50k env steps.
 TEST(ProSpecObjectiveTest, GaussianRampUpOfLambdaC) {
   auto config = small_config();
   config.lambda_c = 2.0;
-  config.cycle_rampup_end = 50000;
+  config.cycle_rampup_end_env_steps = 50000;
   Fixture f(config);
   EXPECT_NEAR(f.prospec().cycle_weight(0), 2.0 * std::exp(-5.0), 1e-12);
   EXPECT_NEAR(f.prospec().cycle_weight(25000), 2.0 * std::exp(-1.25), 1e-12);
@@ -313,7 +380,8 @@ TEST(ProSpecConfigTest, DefaultsAreTable14) {
   EXPECT_EQ(c.planner_horizon, 6);
   EXPECT_EQ(c.virtual_trajectories, 10);
   EXPECT_EQ(c.cycle_batch, 128);
-  EXPECT_EQ(c.cycle_rampup_end, 50000);
+  EXPECT_EQ(c.cycle_rampup_end_env_steps, 50000);
+  EXPECT_EQ(c.prediction_batch, 0);  // the whole SAC batch
   EXPECT_DOUBLE_EQ(c.lambda_pred, 1.0);
   EXPECT_DOUBLE_EQ(c.lambda_c, 1.0);
   EXPECT_EQ(c.dynamics, "flow");
@@ -327,7 +395,9 @@ TEST(ProSpecConfigTest, EmitThenParseRoundTrips) {
   c.planner_rollout_policy = "mean";
   c.lambda_pred = 0.3;
   c.flow_scale_bound = 1.7;
-  c.cycle_rampup_end = 123456789012;
+  c.cycle_rampup_end_env_steps = 123456789012;
+  c.cycle_distance = "latent_mse";
+  c.prediction_batch = 128;
   YAML::Emitter out;
   emit_prospec_config(c, out);
   const auto back = parse_prospec_config(YAML::Load(out.c_str()));
@@ -338,7 +408,9 @@ TEST(ProSpecConfigTest, EmitThenParseRoundTrips) {
   EXPECT_EQ(back.planner_rollout_policy, "mean");
   EXPECT_DOUBLE_EQ(back.lambda_pred, 0.3);
   EXPECT_DOUBLE_EQ(back.flow_scale_bound, 1.7);
-  EXPECT_EQ(back.cycle_rampup_end, 123456789012);
+  EXPECT_EQ(back.cycle_rampup_end_env_steps, 123456789012);
+  EXPECT_EQ(back.cycle_distance, "latent_mse");
+  EXPECT_EQ(back.prediction_batch, 128);
 }
 
 void expect_error_naming(const std::string& yaml, const std::string& key) {
@@ -363,6 +435,10 @@ TEST(ProSpecConfigTest, BadValuesNameTheKey) {
   expect_error_naming("dynamics: mlp", "cycle_loss");  // the MLP has no inverse
   expect_error_naming("prediction_loss: false", "planner_enabled");
   expect_error_naming("projection_target_tau: 1.5", "projection_target_tau");
+  expect_error_naming("cycle_distance: cosine", "cycle_distance");
+  expect_error_naming("{prediction_loss: false, planner_enabled: false}", "cycle_distance");
+  expect_error_naming("prediction_batch: -1", "prediction_batch");
+  expect_error_naming("cycle_rampup_end: 50000", "cycle_rampup_end_env_steps");  // the old name
   EXPECT_THROW(parse_prospec_config(YAML::Load("[1, 2]")), std::invalid_argument);
   EXPECT_NO_THROW(parse_prospec_config(YAML::Load("{dynamics: mlp, cycle_loss: false}")));
 }

@@ -14,7 +14,8 @@ struct TrainingStatsRecord {
   uint64_t env_steps = 0, agent_steps = 0, updates = 0;
   uint32_t episode = 0;
   float episode_return = 0;  // last finished training episode
-  float eval_return = 0;     // mean of the last evaluation (NaN before the first)
+  float eval_return = 0;     // mean of the last evaluation (NaN before the first), protocol mode
+  float eval_return_policy = 0, eval_return_planner = 0;  // the same evaluation, each mode
   float critic_loss = 0, actor_loss = 0, alpha_loss = 0, prediction_loss = 0, cycle_loss = 0;
   float temperature = 0, probe_loss = 0;
   float updates_per_second = 0, agent_steps_per_second = 0, planner_latency_ms = 0;

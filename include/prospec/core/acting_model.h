@@ -51,8 +51,9 @@ class ActingModel {
 
   // obs: pixels uint8 [3*stack, R, R] (FrameStack::stacked(), centre-cropped here) or state
   // float [S]. Deterministic = evaluation (policy mean / planner candidate 0 the mean).
-  // Throws std::invalid_argument on a wrong shape.
-  ActResult act(const torch::Tensor& obs, bool deterministic);
+  // with_planner = false acts with the policy alone even when the planner is enabled (the
+  // paper's evaluation protocol). Throws std::invalid_argument on a wrong shape.
+  ActResult act(const torch::Tensor& obs, bool deterministic, bool with_planner = true);
   // Uniform in the action bounds (the initial exploration steps), from its own generator.
   std::vector<double> random_action();
 

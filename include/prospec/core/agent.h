@@ -44,9 +44,11 @@ class Agent {
 
   // Starts an episode: resets the frame stack and records the first observation in the replay.
   void begin_episode(const AgentObservation& obs);
-  // Training action: uniform random for the first sac.initial_random_steps agent steps, then
-  // the stochastic policy (or planner). Evaluation (deterministic): the mean (or planner).
-  ActResult act(bool deterministic);
+  // Training action: uniform random for the first config.initial_random_agent_steps() agent
+  // steps, then the stochastic policy (or the planner when prospec.planner_enabled).
+  // Evaluation (deterministic): the policy mean, or the planner with candidate 0 the mean when
+  // with_planner and the planner is enabled.
+  ActResult act(bool deterministic, bool with_planner = true);
   // Records (a_t, r_{t+1}, discount, o_{t+1}, last) in the replay and advances the counters.
   void observe(const std::vector<double>& action, double reward, double discount,
                const AgentObservation& next, bool last);
@@ -55,7 +57,7 @@ class Agent {
   void begin_evaluation_episode(const AgentObservation& obs);
   void observe_evaluation(const AgentObservation& next);
 
-  // True once initial_random_steps agent steps are in the replay.
+  // True once initial_random_agent_steps() agent steps are in the replay.
   bool ready_to_update() const;
   // sac.updates_per_step learner updates (empty stats when not ready).
   std::map<std::string, double> update();

@@ -15,6 +15,7 @@ class EncoderImpl;
 
 // Sampled with the SAC batch, from the same start indices (row b continues row b of obs).
 struct SequenceBatch {
+  torch::Tensor first_obs;   // o_0 as the encoder took it (the SAC batch's obs, augmented)
   torch::Tensor future_obs;  // [B, U, C, H, W] pixels (augmented like obs) or [B, U, S] state:
                              // observations o_1..o_U after o_0
   torch::Tensor actions;     // [B, U, A]: a_0..a_{U-1}
@@ -28,12 +29,15 @@ class AuxiliaryObjective {
  public:
   virtual ~AuxiliaryObjective() = default;
   // z_online: online encoder output for o_0, [B, D], WITH grad (shared with the critic loss).
+  // env_steps: env steps taken so far (schedules such as the cycle loss's ramp-up count them).
   // Returns a scalar added to the critic loss before the joint backward pass.
   virtual torch::Tensor loss(const torch::Tensor& z_online, const SequenceBatch& batch,
-                             EncoderImpl& target_encoder, int64_t update_step,
+                             EncoderImpl& target_encoder, int64_t env_steps,
                              std::map<std::string, double>& stats) = 0;
   virtual std::vector<torch::Tensor> parameters() = 0;  // the learner owns one Adam for these
-  virtual void update_targets() = 0;  // EMA of its own target heads, with the encoder's update
+  // EMA of its own target heads, with the target encoder's update
+  // (sac.encoder_target_update_every_updates).
+  virtual void update_targets() = 0;
   virtual void save(torch::serialize::OutputArchive& archive) const = 0;
   virtual void load(torch::serialize::InputArchive& archive) = 0;
   virtual void to(torch::Device device) = 0;

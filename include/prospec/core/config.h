@@ -55,14 +55,23 @@ struct SacConfig {
   double init_temperature = 0.1;                                   // Table 14
   double actor_lr = 1e-4, critic_lr = 1e-4, encoder_lr = 1e-4;     // Table 14 (encoder with critic)
   double alpha_lr = 1e-4, alpha_beta1 = 0.5, alpha_beta2 = 0.999;  // Table 14
-  double beta1 = 0.9, beta2 = 0.999;  // Table 14 actor/critic/encoder Adam
-  double critic_tau = 0.01;           // Table 14 Q-function EMA
-  double encoder_tau = 0.05;          // Table 14 target network EMA (encoder)
-  int actor_update_freq = 2;          // CURL: actor every 2 updates
-  int target_update_freq = 2;         // Table 14 critic target update freq
-  int initial_random_steps = 1000;    // Table 14 (agent steps with uniform random actions)
-  int updates_per_step = 1;           // one update per agent step
-  double target_entropy = 0;          // 0 = automatic, -|A|
+  double beta1 = 0.9, beta2 = 0.999;   // Table 14 actor/critic/encoder Adam
+  double critic_tau = 0.01;            // Table 14 Q-function EMA
+  double encoder_tau = 0.05;           // Table 14 target network EMA (encoder)
+  int actor_update_every_updates = 2;  // CURL: actor and temperature every 2 updates
+  // Table 14 "critic target update freq 2": the twin Q targets (EMA critic_tau) every 2 updates.
+  int critic_target_update_every_updates = 2;
+  // Table 14 "target network update period 1": the EMA target encoder (encoder_tau, also the
+  // critic target's encoder, as in CURL) and the prediction loss's g_m, every update.
+  int encoder_target_update_every_updates = 1;
+  // Table 14 "initial exploration steps 1K", counted in env steps like "training steps 100K"
+  // beside it (docs/algorithm.md sec. 7): 500 agent steps on walker (repeat 2), 125 on cartpole.
+  int64_t initial_random_env_steps = 1000;
+  int updates_per_step = 1;  // one update per agent step
+  // Global L2 norm the critic+encoder and the auxiliary gradients are clipped to before each
+  // step; 0 = no clipping (the paper says none; the authors' release clips at 10).
+  double grad_clip_norm = 0;
+  double target_entropy = 0;  // 0 = automatic, -|A|
   // Rows per encoder forward/backward chunk in every encoder pass of an update (0 = the whole
   // batch at once). Each chunk is its own conv node in the autograd graph, so the result is the
   // full-batch gradient up to float summation order. 64 because CPU conv backward here is
@@ -89,6 +98,10 @@ struct TrainConfig {
   int64_t checkpoint_every_env_steps = 50000;  // ours
   bool checkpoint_replay = false;  // also save the replay buffer in periodic checkpoints
   int log_every_episodes = 1;
+  // The evaluation protocol: false = the policy mean, planner off (the paper's supplement: "the
+  // planning branch is disabled during evaluation and inference"); true = the planner acts.
+  // When the planner is enabled every evaluation also runs the other mode and records both.
+  bool eval_with_planner = false;
 };
 
 struct SystemConfig {
@@ -113,6 +126,9 @@ struct Config {
 
   bool pixels() const { return env.observation == "pixels"; }
   bool auxiliary_enabled() const { return prospec.prediction_loss || prospec.cycle_loss; }
+  // Agent steps of uniform random exploration: sac.initial_random_env_steps / action repeat,
+  // rounded up.
+  int64_t initial_random_agent_steps() const;
   // U of the sampled SequenceBatch (0 when no auxiliary objective runs).
   int sequence_length() const;
 };
@@ -123,6 +139,10 @@ Config parse_config(const std::string& yaml_text);
 Config load_config_file(const std::string& path);  // also ConfigError when the file is missing
 // Applies "a.b=value" overrides in order (value parsed as YAML), then validates.
 void apply_overrides(Config& config, const std::vector<std::string>& assignments);
+// Applies a partial config file (sections and keys as in config/*.yaml, e.g. a hardware
+// profile such as config/profiles/cpu_state.yaml) on top of `config`, as overrides in file
+// order, then validates. ConfigError naming the file and key; `config` unchanged on error.
+void apply_profile_file(Config& config, const std::string& path);
 void validate(const Config& config);        // ConfigError naming the key
 std::string to_yaml(const Config& config);  // parse_config(to_yaml(c)) reproduces c
 

@@ -38,6 +38,10 @@ struct ProSpecConfig {
   int projection_hidden = 512;          // g and q: two FC layers with 512 hidden units (C.1)
   int projection_dim = 512;             // output size of g, q and g_m
   double projection_target_tau = 0.05;  // EMA rate of g_m (Table 14 "target network EMA")
+  // Rows of the SAC batch the prediction loss uses (its first rows; the batch is a uniform
+  // sample): 0 = the whole SAC batch (512, what Table 14's one batch size implies); the authors'
+  // release uses 128.
+  int prediction_batch = 0;
 
   // --- Cycle-consistency loss (eqs. 7-10, Algorithm 2) ---
   bool cycle_loss = true;         // false = ProSpec-NC ablation
@@ -45,9 +49,15 @@ struct ProSpecConfig {
   int cycle_batch = 128;          // start latents per update (Table 14)
   int virtual_trajectories = 10;  // M (Table 14)
   int cycle_horizon = 6;          // t of Algorithm 2 (forward steps, then as many back)
-  // lambda_c(i) = lambda_c * exp(-5 (1 - min(i / cycle_rampup_end, 1))^2) (Laine & Aila);
-  // 0 disables the ramp-up.
-  int64_t cycle_rampup_end = 50000;
+  // lambda_c(i) = lambda_c * exp(-5 (1 - min(i / cycle_rampup_end_env_steps, 1))^2) with i the
+  // env steps taken so far (Table 14 "ramp-up i_end = 50K" beside "training steps 100K", env
+  // steps; Laine & Aila); 0 disables the ramp-up.
+  int64_t cycle_rampup_end_env_steps = 50000;
+  // d of eq. 10 (docs/algorithm.md sec. 3): "latent_mse" = MSE of the backward latents against
+  // the forward ones; "projected" = 1 - cos between q(g(z_check_0)) of the recovered start
+  // latent and g_m(f_m(o_0)) of the real first observation (PlayVirtual's, target side without
+  // gradient). Both add cycle_action_weight x the MSE of the recovered actions.
+  std::string cycle_distance = "projected";
   double cycle_action_weight = 1.0;  // weight of the recovered-action term of d in eq. 10
 };
 

@@ -7,9 +7,11 @@
 //   the real o_u; steps outside o_0's episode are masked out.
 // L_c (eqs. 7-10, Algorithm 2): from `cycle_batch` start latents, M virtual trajectories of
 //   random actions (uniform in [-1, 1]) go t steps forward through h and t steps back through
-//   h^{-1}; d is the mean squared distance of the forward and backward latents plus
-//   cycle_action_weight times that of the sampled and recovered actions.
-// lambda_c(step) ramps up as exp(-5 (1 - step / cycle_rampup_end)^2) (Laine & Aila 2017).
+//   h^{-1}; d (cycle_distance) is either 1 - cos between q(g(.)) of the recovered start latent
+//   and g_m(f_m(o_0)) ("projected") or the MSE of the backward latents against the forward
+//   ones ("latent_mse"), plus cycle_action_weight times the MSE of the recovered actions.
+// lambda_c(i) ramps up as exp(-5 (1 - i / cycle_rampup_end_env_steps)^2), i in env steps
+// (Laine & Aila 2017).
 
 #include <torch/torch.h>
 
@@ -56,7 +58,7 @@ class ProSpecObjective : public AuxiliaryObjective {
   // stats: prospec/pred_loss, prospec/cycle_loss, prospec/cycle_latent_mse,
   // prospec/cycle_action_mse, prospec/lambda_c, prospec/aux_loss (those that apply).
   torch::Tensor loss(const torch::Tensor& z_online, const SequenceBatch& batch,
-                     EncoderImpl& target_encoder, int64_t update_step,
+                     EncoderImpl& target_encoder, int64_t env_steps,
                      std::map<std::string, double>& stats) override;
   std::vector<torch::Tensor> parameters() override;  // dynamics + g + q
   void update_targets() override;                    // g_m EMA at projection_target_tau
@@ -67,14 +69,18 @@ class ProSpecObjective : public AuxiliaryObjective {
   // The parts of loss(), unweighted, for tests and analysis.
   torch::Tensor prediction_loss(const torch::Tensor& z_online, const SequenceBatch& batch,
                                 EncoderImpl& target_encoder, std::map<std::string, double>& stats);
-  torch::Tensor cycle_loss(const torch::Tensor& z_online, std::map<std::string, double>& stats);
-  double cycle_weight(int64_t update_step) const;  // lambda_c with the Gaussian ramp-up
+  // batch and target_encoder are read only by the "projected" distance (o_0's target).
+  torch::Tensor cycle_loss(const torch::Tensor& z_online, const SequenceBatch& batch,
+                           EncoderImpl& target_encoder, std::map<std::string, double>& stats);
+  double cycle_weight(int64_t env_steps) const;  // lambda_c with the Gaussian ramp-up
 
   LatentDynamics& dynamics() { return *dynamics_; }
   PredictionHeadsImpl& heads() { return *heads_; }
 
  private:
   void check_batch(const torch::Tensor& z_online, const SequenceBatch& batch) const;
+  // normalize(g_m(f_m(obs))) without gradient: the target side of both distances.
+  torch::Tensor projected_target(EncoderImpl& target_encoder, const torch::Tensor& obs);
 
   ProSpecConfig config_;
   std::shared_ptr<LatentDynamics> dynamics_;

@@ -62,10 +62,13 @@ class Learner {
   Learner& operator=(const Learner&) = delete;
 
   // One gradient update from a replay batch: critic (+ auxiliary loss, jointly) every call; actor
-  // and temperature every sac.actor_update_freq updates; targets every sac.target_update_freq.
-  // Returns training statistics (losses, alpha, Q, entropy, aux stats). Holds weights_mutex()
-  // while it changes weights. Throws std::logic_error when the replay is empty.
-  std::map<std::string, double> update();
+  // and temperature every sac.actor_update_every_updates updates; the Q targets every
+  // sac.critic_target_update_every_updates, the target encoder and the auxiliary targets every
+  // sac.encoder_target_update_every_updates. env_steps: env steps taken so far (the auxiliary
+  // loss's schedules count them). Returns training statistics (losses, alpha, Q, entropy, aux
+  // stats). Holds weights_mutex() while it changes weights. Throws std::logic_error when the
+  // replay is empty.
+  std::map<std::string, double> update(int64_t env_steps);
 
   ReplayBuffer& replay() { return *replay_; }
   const ReplayBuffer& replay() const { return *replay_; }
@@ -101,9 +104,9 @@ class Learner {
   struct Batch;
   Batch sample_batch();
   torch::Tensor encode(Encoder& encoder, const torch::Tensor& obs);
-  void update_critic(const Batch& batch, std::map<std::string, double>& stats);
+  void update_critic(const Batch& batch, int64_t env_steps, std::map<std::string, double>& stats);
   void update_actor_and_alpha(const Batch& batch, std::map<std::string, double>& stats);
-  void update_targets();
+  void update_targets();  // each target at its own period (update_count_ before the increment)
 
   Config config_;
   AgentSpec spec_;

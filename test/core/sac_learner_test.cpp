@@ -1,0 +1,156 @@
+// The learner's schedules, each counted in the unit its config key names: the target networks'
+// update periods (in updates), the initial random exploration (in env steps) and the cycle
+// loss's ramp-up (in env steps, whatever the action repeat).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "prospec/core/agent.h"
+
+namespace prospec::core {
+namespace {
+
+AgentSpec state_spec() {
+  AgentSpec s;
+  s.task = "toy";
+  s.state_dim = 3;
+  s.action_dim = 2;
+  s.action_low = {-1, -1};
+  s.action_high = {1, 1};
+  return s;
+}
+
+Config small_state_config(std::vector<std::string> extra = {}) {
+  Config c = parse_config("");
+  std::vector<std::string> overrides = {
+      "env.observation=state",           "sac.batch_size=8",
+      "sac.initial_random_env_steps=20", "network.hidden_dim=32",
+      "network.state_hidden_dim=32",     "replay.capacity=500",
+      "prospec.planner_enabled=false",   "prospec.prediction_loss=false",
+      "prospec.cycle_loss=false",        "system.seed=3"};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  apply_overrides(c, overrides);
+  return c;
+}
+
+AgentObservation observation(int t) {
+  AgentObservation o;
+  o.state = {static_cast<float>(std::sin(0.3 * t)), static_cast<float>(std::cos(0.2 * t)), 0.5f};
+  return o;
+}
+
+// `steps` transitions of an endless episode with fixed actions (no learning here).
+void fill(Agent& agent, int steps) {
+  agent.begin_episode(observation(0));
+  for (int t = 1; t <= steps; ++t) agent.observe({0.1, -0.2}, 0.5, 1.0, observation(t), false);
+}
+
+std::vector<torch::Tensor> copy_of(const torch::nn::Module& module) {
+  std::vector<torch::Tensor> out;
+  for (const auto& p : module.parameters()) out.push_back(p.detach().clone());
+  return out;
+}
+
+bool unchanged(const std::vector<torch::Tensor>& before, const torch::nn::Module& module) {
+  const auto now = module.parameters();
+  for (size_t i = 0; i < now.size(); ++i) {
+    if (!torch::equal(before[i], now[i])) return false;
+  }
+  return true;
+}
+
+// target <- tau online + (1 - tau) target, checked on every tensor.
+void expect_ema(const std::vector<torch::Tensor>& target_before, const torch::nn::Module& online,
+                const torch::nn::Module& target, double tau) {
+  const auto o = online.parameters();
+  const auto t = target.parameters();
+  ASSERT_EQ(o.size(), target_before.size());
+  for (size_t i = 0; i < o.size(); ++i) {
+    const auto expected = tau * o[i].detach() + (1 - tau) * target_before[i];
+    EXPECT_LT((t[i].detach() - expected).abs().max().item<double>(), 1e-6) << "tensor " << i;
+  }
+}
+
+// Table 14: the target encoder every update (EMA 0.05), the Q targets every 2 (EMA 0.01).
+TEST(LearnerSchedule, TargetEncoderEveryUpdateCriticTargetEverySecond) {
+  Agent agent(small_state_config(), state_spec());
+  fill(agent, 40);
+  auto& l = agent.learner();
+  ASSERT_EQ(l.config().sac.encoder_target_update_every_updates, 1);
+  ASSERT_EQ(l.config().sac.critic_target_update_every_updates, 2);
+  for (int update = 0; update < 4; ++update) {
+    const auto encoder_target = copy_of(*l.target_encoder());
+    const auto critic_target = copy_of(*l.target_critic());
+    l.update(80);
+    expect_ema(encoder_target, *l.encoder(), *l.target_encoder(), 0.05);
+    if (update % 2 == 0) {
+      expect_ema(critic_target, *l.critic(), *l.target_critic(), 0.01);
+    } else {
+      EXPECT_TRUE(unchanged(critic_target, *l.target_critic())) << "update " << update;
+    }
+  }
+}
+
+TEST(LearnerSchedule, EachTargetPeriodIsItsOwnValue) {
+  Agent agent(small_state_config({"sac.encoder_target_update_every_updates=3",
+                                  "sac.critic_target_update_every_updates=1"}),
+              state_spec());
+  fill(agent, 40);
+  auto& l = agent.learner();
+  for (int update = 0; update < 4; ++update) {
+    const auto encoder_target = copy_of(*l.target_encoder());
+    const auto critic_target = copy_of(*l.target_critic());
+    l.update(80);
+    expect_ema(critic_target, *l.critic(), *l.target_critic(), 0.01);
+    if (update % 3 == 0) {
+      expect_ema(encoder_target, *l.encoder(), *l.target_encoder(), 0.05);
+    } else {
+      EXPECT_TRUE(unchanged(encoder_target, *l.target_encoder())) << "update " << update;
+    }
+  }
+}
+
+// 1000 env steps of random actions are 500 agent steps at action repeat 2, 125 at 8, and
+// 334 at 3 (rounded up).
+TEST(LearnerSchedule, InitialExplorationCountsEnvSteps) {
+  for (auto [repeat, agent_steps] : {std::pair{2, 500}, {8, 125}, {3, 334}}) {
+    Config c = small_state_config(
+        {"sac.initial_random_env_steps=1000", "env.action_repeat=" + std::to_string(repeat)});
+    EXPECT_EQ(c.initial_random_agent_steps(), agent_steps);
+    Agent agent(c, state_spec());
+    fill(agent, agent_steps - 1);
+    EXPECT_FALSE(agent.ready_to_update()) << "repeat " << repeat;
+    agent.observe({0.1, -0.2}, 0.5, 1.0, observation(agent_steps), false);
+    EXPECT_TRUE(agent.ready_to_update()) << "repeat " << repeat;
+    EXPECT_EQ(agent.progress().env_steps, int64_t{agent_steps} * repeat);
+  }
+}
+
+// The ramp-up's clock is the env step count the agent passes to the learner, not the learner's
+// update count: 100 agent steps at repeat 2 and 25 at repeat 8 are both 200 env steps, the
+// middle of a 400-env-step ramp-up, so lambda_c = exp(-5 (1 - 1/2)^2) in both, although the
+// update counts differ fourfold.
+TEST(LearnerSchedule, CycleRampUpCountsEnvStepsAtAnyActionRepeat) {
+  for (auto [repeat, agent_steps] : {std::pair{2, 100}, {8, 25}}) {
+    Config c = small_state_config({"env.action_repeat=" + std::to_string(repeat),
+                                   "sac.initial_random_env_steps=0", "prospec.prediction_loss=true",
+                                   "prospec.cycle_loss=true", "prospec.cycle_batch=4",
+                                   "prospec.virtual_trajectories=2", "prospec.projection_hidden=16",
+                                   "prospec.projection_dim=16", "prospec.dynamics_hidden=16",
+                                   "prospec.cycle_rampup_end_env_steps=400"});
+    Agent agent(c, state_spec());
+    agent.begin_episode(observation(0));
+    std::map<std::string, double> stats;
+    for (int t = 1; t <= agent_steps; ++t) {
+      agent.observe({0.1, -0.2}, 0.5, 1.0, observation(t), false);
+      stats = agent.update();
+    }
+    ASSERT_EQ(agent.progress().env_steps, 200);
+    EXPECT_EQ(agent.learner().update_count(), agent_steps);
+    EXPECT_NEAR(stats.at("prospec/lambda_c"), std::exp(-1.25), 1e-12) << "repeat " << repeat;
+  }
+}
+
+}  // namespace
+}  // namespace prospec::core
