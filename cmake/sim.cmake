@@ -22,6 +22,7 @@ prospec_add_gtest(test_sim_tolerance SOURCES test/sim/test_tolerance.cpp LIBS pr
 prospec_add_gtest(test_sim_rewards SOURCES test/sim/test_rewards.cpp LIBS prospec_sim)
 prospec_add_gtest(test_sim_models SOURCES test/sim/test_models.cpp LIBS prospec_sim)
 prospec_add_gtest(test_sim_environment SOURCES test/sim/test_environment.cpp LIBS prospec_sim)
+prospec_add_gtest(test_sim_observations SOURCES test/sim/test_observations.cpp LIBS prospec_sim)
 
 # URDF forward kinematics (urdfdom, Eigen): a separate library so prospec_sim needs no urdfdom.
 find_package(urdfdom QUIET)

@@ -38,10 +38,11 @@ double CartpoleTask::reward(const mjModel*, const mjData* d) const {
   return reward_from(d->qpos[0], d->xmat[9 * kPole + 8], d->qvel[1], d->ctrl[0]);
 }
 
-// cart x, pole cosine (xmat zz), pole sine (xmat zx, as DMC reads it), qvel.
+// DMC's bounded_position then velocity: cart x, the pole's xmat 'zz' (element 8, cos) and 'xz'
+// (element 2, +sin of the hinge angle; 'zx', element 6, would be -sin), then qvel.
 std::vector<float> CartpoleTask::observation(const mjModel*, const mjData* d) const {
   return {static_cast<float>(d->qpos[0]), static_cast<float>(d->xmat[9 * kPole + 8]),
-          static_cast<float>(d->xmat[9 * kPole + 6]), static_cast<float>(d->qvel[0]),
+          static_cast<float>(d->xmat[9 * kPole + 2]), static_cast<float>(d->qvel[0]),
           static_cast<float>(d->qvel[1])};
 }
 
