@@ -2,6 +2,7 @@
 add_library(prospec_sim
   src/sim/tolerance.cpp
   src/sim/task.cpp
+  src/sim/dmc_physics.cpp
   src/sim/walker_task.cpp
   src/sim/cartpole_task.cpp
   src/sim/offscreen_renderer.cpp
@@ -23,6 +24,7 @@ prospec_add_gtest(test_sim_rewards SOURCES test/sim/test_rewards.cpp LIBS prospe
 prospec_add_gtest(test_sim_models SOURCES test/sim/test_models.cpp LIBS prospec_sim)
 prospec_add_gtest(test_sim_environment SOURCES test/sim/test_environment.cpp LIBS prospec_sim)
 prospec_add_gtest(test_sim_observations SOURCES test/sim/test_observations.cpp LIBS prospec_sim)
+prospec_add_gtest(test_sim_stepping SOURCES test/sim/test_stepping.cpp LIBS prospec_sim)
 
 # URDF forward kinematics (urdfdom, Eigen): a separate library so prospec_sim needs no urdfdom.
 find_package(urdfdom QUIET)

@@ -18,7 +18,7 @@ void CartpoleTask::check_model(const mjModel* m) const {
 }
 
 // Swingup: the pole hangs down (hinge = pi) with a little noise everywhere.
-void CartpoleTask::initialize_episode(const mjModel* m, mjData* d, std::mt19937_64& rng) const {
+void CartpoleTask::initialize_episode(mjModel* m, mjData* d, std::mt19937_64& rng) const {
   std::normal_distribution<double> normal(0.0, 1.0);
   d->qpos[0] = 0.01 * normal(rng);
   d->qpos[1] = M_PI + 0.01 * normal(rng);

@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "prospec/sim/dmc_physics.h"
 #include "prospec/sim/offscreen_renderer.h"
 #include "prospec/sim/task.h"
 
@@ -92,14 +93,13 @@ void Environment::Impl::validate_action(const std::vector<double>& action) const
 
 bool Environment::Impl::advance_one_env_step() {
   const int warnings_before = instability_warnings(data);
-  for (int k = 0; k < physics_steps_per_env_step; ++k) {
-    mj_step(model, data);
-    ++ticks;
-    if (instability_warnings(data) != warnings_before) return false;
-  }
-  // mj_step leaves positions-derived quantities (xpos, sensors, cameras) one step behind:
-  // bring them up to date so reward, observation and image describe the same state.
-  mj_forward(model, data);
+  // dm_control's Physics.step: ends with mj_step1, so xpos, xmat, position/velocity sensors and
+  // cameras describe the new state for reward, observation and image, and the solver's warm
+  // start is the one dm_control has (an mj_forward here would rewrite it).
+  dmc_physics_step(model, data, physics_steps_per_env_step);
+  ticks += physics_steps_per_env_step;
+  // As dm_control's check_invalid_state: judged once, after the whole physics step.
+  if (instability_warnings(data) != warnings_before) return false;
   return all_finite(data->qpos, model->nq) && all_finite(data->qvel, model->nv);
 }
 
@@ -175,9 +175,13 @@ TimeStep Environment::reset(std::optional<uint64_t> seed) {
   Impl& e = *impl_;
   if (seed) e.rng.seed(*seed);
   if (e.episode >= 0) ++e.ticks;  // a reset takes one tick so stamps strictly increase
+  // dm_control's reset_context: reset and forward (no actuation), the task sets the episode's
+  // state, then after_reset forwards again (no actuation). The first forward matters: it is
+  // where the second one's solver warm start comes from.
   mj_resetData(e.model, e.data);
+  dmc_forward_without_actuation(e.model, e.data);
   e.task->initialize_episode(e.model, e.data, e.rng);
-  mj_forward(e.model, e.data);
+  dmc_forward_without_actuation(e.model, e.data);
   ++e.episode;
   e.step = 0;
   e.episode_over = false;

@@ -39,7 +39,7 @@ void WalkerTask::check_model(const mjModel* m) const {
 
 // DMC's randomize_limited_and_rotational_joints for a planar walker: every hinge, in joint
 // order, uniform in its range (limited) or in [-pi, pi] (the free rooty); slides keep 0.
-void WalkerTask::initialize_episode(const mjModel* m, mjData* d, std::mt19937_64& rng) const {
+void WalkerTask::initialize_episode(mjModel* m, mjData* d, std::mt19937_64& rng) const {
   for (int j = 0; j < m->njnt; ++j) {
     if (m->jnt_type[j] != mjJNT_HINGE) continue;
     const bool limited = m->jnt_limited[j];

@@ -13,7 +13,7 @@ class CartpoleTask : public Task {
   int default_action_repeat() const override { return 8; }
   int physics_steps_per_env_step() const override { return 1; }
   std::vector<std::string> probe_bodies() const override { return {"cart", "pole_1"}; }
-  void initialize_episode(const mjModel* model, mjData* data, std::mt19937_64& rng) const override;
+  void initialize_episode(mjModel* model, mjData* data, std::mt19937_64& rng) const override;
   double reward(const mjModel* model, const mjData* data) const override;
   std::vector<float> observation(const mjModel* model, const mjData* data) const override;
   void check_model(const mjModel* model) const override;

@@ -21,10 +21,13 @@ class Task {
   virtual int env_steps_per_episode() const { return 1000; }
   // Bodies whose world positions go into TimeStep::body_positions.
   virtual std::vector<std::string> probe_bodies() const = 0;
-  // Called after mj_resetData; the Environment calls mj_forward afterwards.
-  virtual void initialize_episode(const mjModel* model, mjData* data,
-                                  std::mt19937_64& rng) const = 0;
-  // Both read a state on which mj_forward has run.
+  // dm_control's Task.initialize_episode: called after mj_resetData and a forward pass without
+  // actuation; the Environment runs another one afterwards (dmc_physics.h). The model is not
+  // const because some DMC tasks move or resize a target per episode (reacher) or change a
+  // model constant at every episode start (finger spin's hinge damping).
+  virtual void initialize_episode(mjModel* model, mjData* data, std::mt19937_64& rng) const = 0;
+  // Both read the state as dm_control leaves it after a step (mj_step1 last: positions,
+  // velocities and their sensors current; acceleration sensors from the last mj_step2).
   virtual double reward(const mjModel* model, const mjData* data) const = 0;
   virtual std::vector<float> observation(const mjModel* model, const mjData* data) const = 0;
   // Throws std::invalid_argument when the model is not the one this task expects.

@@ -19,7 +19,7 @@ class WalkerTask : public Task {
   int default_action_repeat() const override { return 2; }
   int physics_steps_per_env_step() const override { return 10; }  // 0.025 s / 0.0025 s
   std::vector<std::string> probe_bodies() const override;
-  void initialize_episode(const mjModel* model, mjData* data, std::mt19937_64& rng) const override;
+  void initialize_episode(mjModel* model, mjData* data, std::mt19937_64& rng) const override;
   double reward(const mjModel* model, const mjData* data) const override;
   std::vector<float> observation(const mjModel* model, const mjData* data) const override;
   void check_model(const mjModel* model) const override;
