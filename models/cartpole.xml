@@ -2,17 +2,22 @@
      cartpole (docs: reference/dmc_tasks.md). -->
 <mujoco model="cart-pole">
   <option timestep="0.01" integrator="RK4">
-    <flag contact="disable"/>
+    <!-- energy: DMC computes potential and kinetic energy for this model (no effect on the
+         dynamics). -->
+    <flag contact="disable" energy="enable"/>
   </option>
 
   <visual>
     <headlight ambient=".4 .4 .4" diffuse=".8 .8 .8" specular="0.1 0.1 0.1"/>
     <map znear=".01"/>
+    <quality shadowsize="2048"/>
   </visual>
 
   <asset>
+    <!-- DMC's common skybox: the gradient with random white marks (the stars a pixel agent
+         sees in the sky). -->
     <texture name="skybox" type="skybox" builtin="gradient" rgb1=".4 .6 .8" rgb2="0 0 0"
-             width="800" height="800"/>
+             width="800" height="800" mark="random" markrgb="1 1 1"/>
     <texture name="grid" type="2d" builtin="checker" rgb1=".1 .2 .3" rgb2=".2 .3 .4"
              width="300" height="300" mark="edge" markrgb=".2 .3 .4"/>
     <material name="grid" texture="grid" texrepeat="1 1" texuniform="true" reflectance=".2"/>

@@ -12,8 +12,10 @@
   </visual>
 
   <asset>
+    <!-- DMC's common skybox: the gradient with random white marks (the stars a pixel agent
+         sees in the sky). -->
     <texture name="skybox" type="skybox" builtin="gradient" rgb1=".4 .6 .8" rgb2="0 0 0"
-             width="800" height="800"/>
+             width="800" height="800" mark="random" markrgb="1 1 1"/>
     <texture name="grid" type="2d" builtin="checker" rgb1=".1 .2 .3" rgb2=".2 .3 .4"
              width="300" height="300" mark="edge" markrgb=".2 .3 .4"/>
     <material name="grid" texture="grid" texrepeat="1 1" texuniform="true" reflectance=".2"/>

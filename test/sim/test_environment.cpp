@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -81,6 +82,27 @@ TEST(Environment, SameSeedSameActionsSameEverything) {
   EXPECT_NE(a.reset(12).state, b.reset(13).state);
 }
 
+// Each pixel's channel sum minus the median of its row (84 wide images, one row).
+std::vector<int> offsets_from_row_median(const std::vector<uint8_t>& image, int w, int y) {
+  std::vector<int> row(w);
+  for (int x = 0; x < w; ++x)
+    row[x] = image[(y * w + x) * 3] + image[(y * w + x) * 3 + 1] + image[(y * w + x) * 3 + 2];
+  std::vector<int> sorted = row;
+  std::nth_element(sorted.begin(), sorted.begin() + w / 2, sorted.end());
+  for (int& v : row) v -= sorted[w / 2];
+  return row;
+}
+
+// The share of pixels in rows y0..y1-1 more than 12 (4 levels a channel) off their row's
+// median: the gradient sky is flat along a row except for isolated stars, the checker floor is
+// not.
+double share_off_row_median(const std::vector<uint8_t>& image, int w, int y0, int y1) {
+  int off = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int v : offsets_from_row_median(image, w, y)) off += std::abs(v) > 12;
+  return static_cast<double>(off) / (w * (y1 - y0));
+}
+
 TEST(Environment, ImageIsNonBlankAndUpright) {
   // Cartpole's fixed camera looks level at the rails: sky above, checker floor below.
   EnvironmentOptions o;
@@ -90,19 +112,12 @@ TEST(Environment, ImageIsNonBlankAndUpright) {
   const int w = 84, h = 84;
   ASSERT_EQ(ts.image.size(), static_cast<size_t>(w * h * 3));
   auto px = [&](int x, int y, int c) { return static_cast<int>(ts.image[(y * w + x) * 3 + c]); };
-  // Horizontal variation per row: the gradient sky has none, the checker floor has plenty.
-  auto row_variation = [&](int y) {
-    long v = 0;
-    for (int x = 1; x < w; ++x)
-      for (int c = 0; c < 3; ++c) v += std::abs(px(x, y, c) - px(x - 1, y, c));
-    return v;
-  };
-  long top = 0, bottom = 0;
-  for (int y = 0; y < 8; ++y) top += row_variation(y);
-  for (int y = h - 8; y < h; ++y) bottom += row_variation(y);
-  EXPECT_LT(top, 400) << "top rows should be plain sky";  // < 0.2 per neighbour pair
-  std::cout << "row variation top " << top << " bottom " << bottom << "\n";
-  EXPECT_GT(bottom, 10 * top) << "bottom rows should be the checker floor";
+  const double top = share_off_row_median(ts.image, w, 0, 8);
+  const double bottom = share_off_row_median(ts.image, w, h - 8, h);
+  std::cout << "share of pixels off their row's median: top " << top << " bottom " << bottom
+            << "\n";
+  EXPECT_LT(top, 0.25) << "top rows should be sky (flat along a row but for stars)";
+  EXPECT_GT(bottom, 0.5) << "bottom rows should be the checker floor";
   // The sky's gradient gets brighter upwards (rgb1 .4 .6 .8 at the zenith).
   EXPECT_GT(px(42, 0, 2), px(42, 30, 2));
 
@@ -114,6 +129,36 @@ TEST(Environment, ImageIsNonBlankAndUpright) {
   for (size_t i = 0; i < wt.image.size(); i += 3)
     orange += wt.image[i] > wt.image[i + 2] + 40;  // red well above blue
   EXPECT_GT(orange, 50);
+}
+
+// DMC's skybox has random white marks (mark="random" markrgb="1 1 1"): at 84x84 they are
+// isolated pixels brighter than the gradient around them. Without them (the plain gradient)
+// no sky pixel is more than 3 off its row's median in channel sum; the texture comes from
+// MuJoCo's compiler, so the stars are the same in every render and every Environment.
+TEST(Environment, SkyHasDmcStarsDeterministically) {
+  EnvironmentOptions o;
+  o.task = "cartpole_swingup";
+  Environment a(o), b(o);
+  const std::vector<uint8_t> first = a.reset(0).image;
+  const int w = 84, sky_rows = 30;  // the rails are at row ~40
+  std::vector<int> star_columns;
+  int stars = 0;
+  for (int y = 0; y < sky_rows; ++y) {
+    const std::vector<int> offsets = offsets_from_row_median(first, w, y);
+    for (int x = 0; x < w; ++x)
+      if (offsets[x] > 12) {
+        ++stars;
+        star_columns.push_back(x);
+      }
+  }
+  std::sort(star_columns.begin(), star_columns.end());
+  const auto distinct =
+      std::unique(star_columns.begin(), star_columns.end()) - star_columns.begin();
+  std::cout << "star pixels in the sky: " << stars << " in " << distinct << " columns\n";
+  EXPECT_GE(stars, 20);
+  EXPECT_GE(distinct, 10) << "stars should be scattered, not one streak";
+  EXPECT_EQ(a.render(), first);        // the same state renders the same stars
+  EXPECT_EQ(b.reset(0).image, first);  // and so does another Environment (another model load)
 }
 
 TEST(Environment, ResetDistributionsInRange) {

@@ -110,6 +110,9 @@ TEST(CartpoleModel, Facts) {
   EXPECT_DOUBLE_EQ(m->dof_damping[0], 5e-4);
   EXPECT_DOUBLE_EQ(m->dof_damping[1], 2e-6);
   EXPECT_STREQ(mj_id2name(m.get(), mjOBJ_CAMERA, 0), "fixed");
+  // DMC's common visual settings and cartpole's energy flag.
+  EXPECT_EQ(m->vis.quality.shadowsize, 2048);
+  EXPECT_TRUE(m->opt.enableflags & mjENBL_ENERGY);
 }
 
 }  // namespace
