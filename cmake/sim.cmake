@@ -5,6 +5,11 @@ add_library(prospec_sim
   src/sim/dmc_physics.cpp
   src/sim/walker_task.cpp
   src/sim/cartpole_task.cpp
+  src/sim/finger_spin_task.cpp
+  src/sim/reacher_task.cpp
+  src/sim/cheetah_run_task.cpp
+  src/sim/ball_in_cup_task.cpp
+  src/sim/randomizers.cpp
   src/sim/offscreen_renderer.cpp
   src/sim/environment.cpp)
 target_include_directories(prospec_sim PUBLIC

@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "prospec/sim/randomizers.h"
 #include "prospec/sim/tolerance.h"
 
 namespace prospec::sim {
@@ -11,12 +12,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kTorso = 1;  // body id of the torso (world is 0)
-
-int require_id(const mjModel* m, mjtObj type, const char* name) {
-  const int id = mj_name2id(m, type, name);
-  if (id < 0) throw std::invalid_argument(std::string("walker model lacks '") + name + "'");
-  return id;
-}
 
 }  // namespace
 
@@ -32,21 +27,15 @@ std::vector<std::string> WalkerTask::probe_bodies() const {
 void WalkerTask::check_model(const mjModel* m) const {
   if (m->nq != 9 || m->nv != 9 || m->nu != 6 || m->nbody != 8)
     throw std::invalid_argument("walker model must have nq = nv = 9, nu = 6 and 8 bodies");
-  if (require_id(m, mjOBJ_BODY, "torso") != kTorso)
+  if (require_model_id(m, mjOBJ_BODY, "torso", "walker") != kTorso)
     throw std::invalid_argument("walker model: torso must be body 1");
-  require_id(m, mjOBJ_SENSOR, "torso_subtreelinvel");
+  require_model_id(m, mjOBJ_SENSOR, "torso_subtreelinvel", "walker");
 }
 
-// DMC's randomize_limited_and_rotational_joints for a planar walker: every hinge, in joint
-// order, uniform in its range (limited) or in [-pi, pi] (the free rooty); slides keep 0.
+// DMC's randomize_limited_and_rotational_joints: rooty ~ U(-pi, pi), each leg hinge ~ U(its
+// range), in joint order; the root slides keep 0.
 void WalkerTask::initialize_episode(mjModel* m, mjData* d, std::mt19937_64& rng) const {
-  for (int j = 0; j < m->njnt; ++j) {
-    if (m->jnt_type[j] != mjJNT_HINGE) continue;
-    const bool limited = m->jnt_limited[j];
-    const double lo = limited ? m->jnt_range[2 * j] : -M_PI;
-    const double hi = limited ? m->jnt_range[2 * j + 1] : M_PI;
-    d->qpos[m->jnt_qposadr[j]] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
+  randomize_limited_and_rotational_joints(m, d, rng);
   mju_zero(d->qvel, m->nv);
 }
 

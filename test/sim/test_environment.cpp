@@ -42,6 +42,25 @@ TEST(Environment, SpecOfEachTask) {
   EXPECT_EQ(cartpole.spec().action_repeat, 8);
   EXPECT_DOUBLE_EQ(cartpole.spec().control_timestep, 0.08);
   EXPECT_EQ(cartpole.spec().episode_length, 125);
+  // DMC's control timesteps (finger and cup .02 s, reacher and cheetah one model timestep:
+  // .02 s and .01 s) times the PlaNet / CURL action repeats; 1000 env steps an episode.
+  struct Expected {
+    const char* task;
+    int state_dim, action_dim, repeat;
+    double control_timestep;
+    int episode_length;
+  };
+  for (const Expected& x :
+       {Expected{"finger_spin", 9, 2, 2, 0.04, 500}, Expected{"reacher_easy", 6, 2, 4, 0.08, 250},
+        Expected{"cheetah_run", 17, 6, 4, 0.04, 250},
+        Expected{"ball_in_cup_catch", 8, 2, 4, 0.08, 250}}) {
+    Environment env(state_only(x.task));
+    EXPECT_EQ(env.spec().state_dim, x.state_dim) << x.task;
+    EXPECT_EQ(env.spec().action_dim, x.action_dim) << x.task;
+    EXPECT_EQ(env.spec().action_repeat, x.repeat) << x.task;
+    EXPECT_NEAR(env.spec().control_timestep, x.control_timestep, 1e-12) << x.task;
+    EXPECT_EQ(env.spec().episode_length, x.episode_length) << x.task;
+  }
 }
 
 TEST(Environment, BadOptionsThrow) {

@@ -115,4 +115,110 @@ TEST(CartpoleModel, Facts) {
   EXPECT_TRUE(m->opt.enableflags & mjENBL_ENERGY);
 }
 
+// The four DMC-100k models added for issue 15, against dm_control/suite/*.xml's facts.
+int id(const ModelPtr& m, mjtObj type, const char* name) {
+  const int i = mj_name2id(m.get(), type, name);
+  EXPECT_GE(i, 0) << name;
+  return i;
+}
+
+TEST(FingerModel, Facts) {
+  auto m = load("finger.xml");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->nq, 3);
+  EXPECT_EQ(m->nu, 2);
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.01);
+  EXPECT_EQ(m->opt.cone, mjCONE_ELLIPTIC);
+  EXPECT_EQ(m->opt.iterations, 200);
+  EXPECT_TRUE(m->opt.disableflags & mjDSBL_GRAVITY);
+  const int proximal = id(m, mjOBJ_JOINT, "proximal");
+  EXPECT_NEAR(m->qpos0[m->jnt_qposadr[proximal]], deg(-90), 1e-12);  // ref -90
+  EXPECT_NEAR(m->jnt_range[2 * proximal + 1], deg(110), 1e-9);
+  EXPECT_DOUBLE_EQ(m->jnt_axis[3 * proximal + 1], -1);
+  EXPECT_DOUBLE_EQ(m->dof_damping[m->jnt_dofadr[proximal]], 2.5);
+  const int hinge = id(m, mjOBJ_JOINT, "hinge");
+  EXPECT_FALSE(m->jnt_limited[hinge]);
+  EXPECT_DOUBLE_EQ(m->dof_frictionloss[m->jnt_dofadr[hinge]], 0.1);
+  EXPECT_DOUBLE_EQ(m->dof_damping[m->jnt_dofadr[hinge]], 0.5);  // spin sets .03 per episode
+  EXPECT_DOUBLE_EQ(m->actuator_gear[0], 30);
+  EXPECT_DOUBLE_EQ(m->actuator_gear[6], 15);
+  EXPECT_EQ(m->nsensor, 12);
+  EXPECT_EQ(m->sensor_type[id(m, mjOBJ_SENSOR, "touchtop")], mjSENS_TOUCH);
+  EXPECT_STREQ(mj_id2name(m.get(), mjOBJ_CAMERA, 0), "cam0");
+  // Only the distal link's capsule is contact-free (the fingertip is not).
+  EXPECT_EQ(m->geom_contype[id(m, mjOBJ_GEOM, "distal")], 0);
+  EXPECT_EQ(m->geom_contype[id(m, mjOBJ_GEOM, "fingertip")], 1);
+}
+
+TEST(ReacherModel, Facts) {
+  auto m = load("reacher.xml");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->nq, 2);
+  EXPECT_EQ(m->nu, 2);
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.02);
+  EXPECT_TRUE(m->opt.disableflags & mjDSBL_CONTACT);
+  EXPECT_FALSE(m->jnt_limited[id(m, mjOBJ_JOINT, "shoulder")]);
+  const int wrist = id(m, mjOBJ_JOINT, "wrist");
+  EXPECT_NEAR(m->jnt_range[2 * wrist], deg(-160), 1e-9);
+  EXPECT_DOUBLE_EQ(m->dof_damping[m->jnt_dofadr[wrist]], 0.01);
+  EXPECT_DOUBLE_EQ(m->actuator_gear[0], 0.05);
+  EXPECT_DOUBLE_EQ(m->geom_size[3 * id(m, mjOBJ_GEOM, "target")], 0.05);
+  EXPECT_DOUBLE_EQ(m->geom_size[3 * id(m, mjOBJ_GEOM, "finger")], 0.01);
+  EXPECT_DOUBLE_EQ(m->body_pos[3 * id(m, mjOBJ_BODY, "finger")], 0.12);
+  EXPECT_STREQ(mj_id2name(m.get(), mjOBJ_CAMERA, 0), "fixed");
+}
+
+TEST(CheetahModel, Facts) {
+  auto m = load("cheetah.xml");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->nq, 9);
+  EXPECT_EQ(m->nu, 6);
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.01);
+  EXPECT_EQ(m->opt.integrator, mjINT_EULER);
+  double total = 0;
+  for (int b = 1; b < m->nbody; ++b) total += m->body_mass[b];
+  EXPECT_NEAR(total, 14.0, 1e-9);  // settotalmass
+  const char* joints[] = {"rootx", "rootz",  "rooty", "bthigh", "bshin",
+                          "bfoot", "fthigh", "fshin", "ffoot"};
+  for (int j = 0; j < 9; ++j) EXPECT_STREQ(mj_id2name(m.get(), mjOBJ_JOINT, j), joints[j]);
+  const double gears[] = {120, 90, 60, 90, 60, 30};
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(m->actuator_gear[6 * i], gears[i]);
+  const int bthigh = id(m, mjOBJ_JOINT, "bthigh");
+  EXPECT_DOUBLE_EQ(m->jnt_stiffness[bthigh], 240);
+  EXPECT_DOUBLE_EQ(m->dof_damping[m->jnt_dofadr[bthigh]], 6);
+  EXPECT_DOUBLE_EQ(m->dof_armature[m->jnt_dofadr[bthigh]], 0.1);
+  EXPECT_NEAR(m->jnt_range[2 * id(m, mjOBJ_JOINT, "fthigh") + 1], deg(0.4), 1e-12);
+  EXPECT_NEAR(m->jnt_range[2 * id(m, mjOBJ_JOINT, "bfoot")], deg(-230), 1e-9);
+  const int rooty = id(m, mjOBJ_JOINT, "rooty");
+  EXPECT_FALSE(m->jnt_limited[rooty]);
+  EXPECT_DOUBLE_EQ(m->jnt_stiffness[rooty], 0);
+  EXPECT_DOUBLE_EQ(m->geom_friction[3 * id(m, mjOBJ_GEOM, "torso")], 0.4);
+  EXPECT_STREQ(mj_id2name(m.get(), mjOBJ_CAMERA, 0), "side");
+  EXPECT_EQ(m->sensor_type[0], mjSENS_SUBTREELINVEL);
+}
+
+TEST(BallInCupModel, Facts) {
+  auto m = load("ball_in_cup.xml");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->nq, 4);
+  EXPECT_EQ(m->nu, 2);
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.002);  // MuJoCo's default
+  const char* joints[] = {"cup_x", "cup_z", "ball_x", "ball_z"};
+  for (int j = 0; j < 4; ++j) EXPECT_STREQ(mj_id2name(m.get(), mjOBJ_JOINT, j), joints[j]);
+  const int cup_x = id(m, mjOBJ_JOINT, "cup_x");
+  EXPECT_DOUBLE_EQ(m->jnt_stiffness[cup_x], 20);
+  EXPECT_DOUBLE_EQ(m->dof_damping[m->jnt_dofadr[cup_x]], 3);
+  EXPECT_DOUBLE_EQ(m->dof_damping[m->jnt_dofadr[id(m, mjOBJ_JOINT, "ball_x")]], 0);
+  EXPECT_DOUBLE_EQ(m->actuator_gear[0], 5);
+  ASSERT_EQ(m->ntendon, 1);
+  EXPECT_TRUE(m->tendon_limited[0]);
+  EXPECT_DOUBLE_EQ(m->tendon_range[1], 0.3);  // the string's length
+  const int target = id(m, mjOBJ_SITE, "target");
+  EXPECT_DOUBLE_EQ(m->site_size[3 * target], 0.05);
+  EXPECT_DOUBLE_EQ(m->site_size[3 * target + 2], 0.05);
+  EXPECT_DOUBLE_EQ(m->site_pos[3 * target + 2], -0.05);
+  EXPECT_DOUBLE_EQ(m->geom_size[3 * id(m, mjOBJ_GEOM, "ball")], 0.025);
+  EXPECT_STREQ(mj_id2name(m.get(), mjOBJ_CAMERA, 0), "cam0");
+}
+
 }  // namespace

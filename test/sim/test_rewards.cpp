@@ -3,8 +3,12 @@
 
 #include <cmath>
 
+#include "prospec/sim/ball_in_cup_task.h"
 #include "prospec/sim/cartpole_task.h"
+#include "prospec/sim/cheetah_run_task.h"
 #include "prospec/sim/environment.h"
+#include "prospec/sim/finger_spin_task.h"
+#include "prospec/sim/reacher_task.h"
 #include "prospec/sim/walker_task.h"
 
 namespace prospec::sim {
@@ -57,6 +61,41 @@ TEST(CartpoleReward, Swingup) {
   EXPECT_NEAR(CartpoleTask::reward_from(0, 0, 0, 0.5), 0.475, 1e-12);
 }
 
+TEST(FingerSpinReward, SparseOnHingeVelocity) {
+  // 1 when the hinge turns at -15 rad/s or faster (the negative sense), the bound included.
+  EXPECT_EQ(FingerSpinTask::reward_from(-15.0), 1.0);
+  EXPECT_EQ(FingerSpinTask::reward_from(-40.0), 1.0);
+  EXPECT_EQ(FingerSpinTask::reward_from(-14.99), 0.0);
+  EXPECT_EQ(FingerSpinTask::reward_from(20.0), 0.0);  // fast, but the wrong way round
+}
+
+TEST(ReacherReward, TouchingTheTarget) {
+  // Easy: radii = target .05 + fingertip .01 = .06; no margin: an indicator of [0, .06].
+  EXPECT_EQ(ReacherTask::reward_from(0.0, 0.06), 1.0);
+  EXPECT_EQ(ReacherTask::reward_from(0.06, 0.06), 1.0);  // the bound is inside
+  EXPECT_EQ(ReacherTask::reward_from(0.0601, 0.06), 0.0);
+  EXPECT_EQ(ReacherTask::reward_from(0.2, 0.06), 0.0);
+}
+
+TEST(CheetahReward, LinearUpToRunSpeed) {
+  // bounds (10, inf), margin 10, linear, value_at_margin 0: below 10, d = (10 - v) / 10 and
+  // s = d * (1 - 0) = d, reward 1 - s while s < 1: so v / 10 for 0 < v < 10.
+  EXPECT_NEAR(CheetahRunTask::reward_from(10.0), 1.0, 1e-12);
+  EXPECT_NEAR(CheetahRunTask::reward_from(14.0), 1.0, 1e-12);
+  EXPECT_NEAR(CheetahRunTask::reward_from(5.0), 0.5, 1e-12);
+  EXPECT_NEAR(CheetahRunTask::reward_from(2.5), 0.25, 1e-12);
+  EXPECT_NEAR(CheetahRunTask::reward_from(0.0), 0.0, 1e-12);  // d = 1: s = 1 is not < 1
+  EXPECT_NEAR(CheetahRunTask::reward_from(-3.0), 0.0, 1e-12);
+}
+
+TEST(BallInCupReward, BallInsideTheTargetBox) {
+  // Target box half sizes .05 (x, z), ball radius .025: |dx|, |dz| < .025, strictly.
+  EXPECT_EQ(BallInCupTask::reward_from(0.0, 0.0, 0.05, 0.05, 0.025), 1.0);
+  EXPECT_EQ(BallInCupTask::reward_from(0.02, -0.02, 0.05, 0.05, 0.025), 1.0);
+  EXPECT_EQ(BallInCupTask::reward_from(0.025, 0.0, 0.05, 0.05, 0.025), 0.0);
+  EXPECT_EQ(BallInCupTask::reward_from(0.0, -0.03, 0.05, 0.05, 0.025), 0.0);
+}
+
 // The same rewards read from the physics: checks the sensor / xpos / xmat wiring.
 TEST(TaskReward, FromPhysicsState) {
   EnvironmentOptions o;
@@ -82,6 +121,43 @@ TEST(TaskReward, FromPhysicsState) {
   ASSERT_EQ(obs.size(), 5u);
   EXPECT_NEAR(obs[1], -1.0, 1e-6);  // cosine
   EXPECT_NEAR(obs[2], 0.0, 1e-6);   // sine
+}
+
+TEST(TaskReward, FromPhysicsStateNewTasks) {
+  EnvironmentOptions o;
+  o.render = false;
+  o.task = "finger_spin";
+  Environment finger(o);
+  finger.reset(0);
+  // Finger hanging straight down (proximal at its reference -pi/2), spinner turning at -20.
+  finger.set_physics_state({-M_PI / 2, 0, 0, 0, 0, -20});
+  EXPECT_EQ(finger.current_reward(), 1.0);
+  finger.set_physics_state({-M_PI / 2, 0, 0, 0, 0, -10});
+  EXPECT_EQ(finger.current_reward(), 0.0);
+
+  o.task = "cheetah_run";
+  Environment cheetah(o);
+  cheetah.reset(0);
+  // Every body moving at rootx velocity 5: subtree linear velocity x = 5, reward 5 / 10.
+  std::vector<double> state(18, 0.0);
+  state[9] = 5.0;
+  cheetah.set_physics_state(state);
+  EXPECT_NEAR(cheetah.current_reward(), 0.5, 1e-9);
+
+  o.task = "ball_in_cup_catch";
+  Environment cup(o);
+  cup.reset(0);
+  // The cup at rest: its target box centre at (0, .6 - .05) = (0, .55). The ball body starts at
+  // z = .2, so ball_z = .35 puts it at the centre; .03 higher is outside (.03 > .025).
+  cup.set_physics_state({0, 0, 0, 0.35, 0, 0, 0, 0});
+  EXPECT_EQ(cup.current_reward(), 1.0);
+  cup.set_physics_state({0, 0, 0.02, 0.35, 0, 0, 0, 0});
+  EXPECT_EQ(cup.current_reward(), 1.0);
+  cup.set_physics_state({0, 0, 0, 0.38, 0, 0, 0, 0});
+  EXPECT_EQ(cup.current_reward(), 0.0);
+  // Moving the cup moves the target: cup_x = .1 with the ball at x = .1 is inside again.
+  cup.set_physics_state({0.1, 0, 0.1, 0.35, 0, 0, 0, 0});
+  EXPECT_EQ(cup.current_reward(), 1.0);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// A DeepMind-Control-style task (walker stand/walk/run, cartpole swingup) on MuJoCo, with
+// A DeepMind-Control-style task (walker stand/walk/run, cartpole swingup, finger spin, reacher
+// easy, cheetah run, ball_in_cup catch; make_task / task_names in task.h) on MuJoCo, with
 // optional OSMesa pixel rendering. No ROS, no torch: the ROS node and the headless trainer both
 // drive this class. Not thread-safe: use one Environment from one thread at a time (several
 // Environments in one process are fine; each has its own GL context).
@@ -18,14 +19,17 @@
 namespace prospec::sim {
 
 struct EnvironmentOptions {
-  std::string task = "walker_walk";  // walker_stand | walker_walk | walker_run | cartpole_swingup
-  int action_repeat = 0;             // 0 = the task's benchmark default (walker 2, cartpole 8)
-  bool render = true;                // false: state only (no GL context at all)
+  std::string task = "walker_walk";  // one of task_names() (task.h)
+  // 0 = the task's benchmark default (PlaNet / CURL: walker and finger 2, cartpole 8, reacher,
+  // cheetah and ball_in_cup 4).
+  int action_repeat = 0;
+  bool render = true;  // false: state only (no GL context at all)
   int image_width = 84, image_height = 84;
   int camera = 0;
   uint64_t seed = 0;
-  // Directory holding walker.xml / cartpole.xml. Empty: $PROSPEC_MODEL_DIR if set, else the
-  // source tree's models/ (PROSPEC_SOURCE_DIR, known at compile time).
+  // Directory holding the tasks' MJCF files (walker.xml, cartpole.xml, ...). Empty:
+  // $PROSPEC_MODEL_DIR if set, else the source tree's models/ (PROSPEC_SOURCE_DIR, known at compile
+  // time).
   std::string model_dir;
 };
 

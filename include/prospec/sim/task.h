@@ -1,5 +1,6 @@
 // What makes a MuJoCo model a task: episode initialisation, reward, observation and timing.
-// One Task per DMC domain (WalkerTask, CartpoleTask); Environment owns the physics.
+// One Task class per DMC domain (WalkerTask, CartpoleTask, FingerSpinTask, ReacherTask,
+// CheetahRunTask, BallInCupTask); Environment owns the physics.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -34,7 +35,15 @@ class Task {
   virtual void check_model(const mjModel* model) const = 0;
 };
 
+// Every task name make_task knows, in the order the documentation lists them.
+const std::vector<std::string>& task_names();
+
 // Throws std::invalid_argument naming the known tasks when `name` is not one of them.
 std::unique_ptr<Task> make_task(const std::string& name);
+
+// The id of a named model element; throws std::invalid_argument naming `model_name` (e.g.
+// "finger") when the model lacks it. For the tasks' check_model and lookups.
+int require_model_id(const mjModel* model, mjtObj type, const char* name,
+                     const std::string& model_name);
 
 }  // namespace prospec::sim
