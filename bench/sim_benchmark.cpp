@@ -1,13 +1,17 @@
-// Raw in-process throughput of the simulator on one model (walker_walk, action repeat 2):
-// agent steps/s without and with 84x84 rendering, and render+readback frames/s alone.
+// Raw in-process throughput of the simulator on one task (default walker_walk, action repeat
+// 2) or on every task ("all"): agent steps/s without and with 84x84 rendering, and
+// render+readback frames/s alone, each task at its benchmark action repeat.
+//   prospec_sim_benchmark [state_only_steps] [render_steps] [task | all]
 // scripts/bench_sim.sh compares the node's lock-step rate over ROS against these numbers.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "prospec/sim/environment.h"
+#include "prospec/sim/task.h"
 
 namespace {
 
@@ -18,9 +22,9 @@ double seconds_since(Clock::time_point start) {
 }
 
 // Agent steps per second over `steps` steps with random actions (resets included, as in use).
-double agent_steps_per_second(bool render, int steps) {
+double agent_steps_per_second(const std::string& task, bool render, int steps) {
   prospec::sim::EnvironmentOptions o;
-  o.task = "walker_walk";
+  o.task = task;
   o.render = render;
   prospec::sim::Environment env(o);
   std::mt19937_64 rng(1);
@@ -35,9 +39,9 @@ double agent_steps_per_second(bool render, int steps) {
   return steps / seconds_since(start);
 }
 
-double render_frames_per_second(int frames) {
+double render_frames_per_second(const std::string& task, int frames) {
   prospec::sim::EnvironmentOptions o;
-  o.task = "walker_walk";
+  o.task = task;
   prospec::sim::Environment env(o);
   env.reset();
   size_t checksum = 0;  // keeps the frames observably used
@@ -53,13 +57,37 @@ double render_frames_per_second(int frames) {
 int main(int argc, char** argv) {
   const int steps = argc > 1 ? std::atoi(argv[1]) : 20000;
   const int render_steps = argc > 2 ? std::atoi(argv[2]) : 1000;
+  const std::string which = argc > 3 ? argv[3] : "walker_walk";
   if (steps <= 0 || render_steps <= 0) {
-    std::fprintf(stderr, "usage: %s [state_only_steps > 0] [render_steps > 0]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s [state_only_steps > 0] [render_steps > 0] [task | all]\n",
+                 argv[0]);
     return 2;
   }
-  std::printf("raw walker_walk (action repeat 2, 20 physics steps per agent step)\n");
-  std::printf("raw_state_only_agent_steps_per_s %.1f\n", agent_steps_per_second(false, steps));
-  std::printf("raw_render84_agent_steps_per_s %.1f\n", agent_steps_per_second(true, render_steps));
-  std::printf("raw_render84_frames_per_s %.1f\n", render_frames_per_second(render_steps));
+  const std::vector<std::string> tasks =
+      which == "all" ? prospec::sim::task_names() : std::vector<std::string>{which};
+  for (const auto& task : tasks) {
+    prospec::sim::EnvironmentOptions o;
+    o.task = task;
+    o.render = false;
+    const auto spec = prospec::sim::Environment(o).spec();  // throws on an unknown task
+    const int physics_steps =
+        prospec::sim::make_task(task)->physics_steps_per_env_step() * spec.action_repeat;
+    const double state = agent_steps_per_second(task, false, steps);
+    const double rendered = agent_steps_per_second(task, true, render_steps);
+    const double fps = render_frames_per_second(task, render_steps);
+    // The first task's lines keep the keys scripts/bench_sim.sh reads.
+    if (task == tasks.front()) {
+      std::printf("raw %s (action repeat %d, %d physics steps per agent step)\n", task.c_str(),
+                  spec.action_repeat, physics_steps);
+      std::printf("raw_state_only_agent_steps_per_s %.1f\n", state);
+      std::printf("raw_render84_agent_steps_per_s %.1f\n", rendered);
+      std::printf("raw_render84_frames_per_s %.1f\n", fps);
+    }
+    if (tasks.size() > 1)
+      std::printf(
+          "raw_task %s repeat %d physics_steps %d state_only %.1f render84 %.1f "
+          "frames %.1f\n",
+          task.c_str(), spec.action_repeat, physics_steps, state, rendered, fps);
+  }
   return 0;
 }

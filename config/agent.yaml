@@ -19,7 +19,8 @@ probe_hidden: 128
 probe_lr: 0.001
 probe_batch: 64
 probe_every_updates: 1
-probe_body: torso
+probe_body: ""              # "": the task's first body (walker and cheetah torso, cartpole
+                            # cart, finger distal, reacher finger, ball_in_cup ball)
 eval_every_env_steps: -1    # -1: the config's train.eval_every_env_steps
 eval_episodes: -1           # -1: the config's train.eval_episodes
 describe_service: /mujoco_sim/describe

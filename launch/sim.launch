@@ -1,7 +1,9 @@
 <launch>
   <!-- The MuJoCo simulator node alone. Parameters (all private to mujoco_sim):
-       task            walker_stand | walker_walk | walker_run | cartpole_swingup
-       action_repeat   0 = the task's benchmark default (walker 2, cartpole 8)
+       task            walker_stand | walker_walk | walker_run | cartpole_swingup |
+                       finger_spin | reacher_easy | cheetah_run | ball_in_cup_catch
+       action_repeat   0 = the task's benchmark default (walker, finger 2; cartpole 8;
+                       reacher, cheetah, ball_in_cup 4)
        render          false: state only, empty images, no GL context
        image_width/height, camera (MJCF camera id; 0 = DMC's benchmark camera)
        seed            initial seed of the simulator's random stream (std::mt19937_64)
@@ -10,7 +12,8 @@
        publish_clock   publish /clock from sim time (use_sim_time below follows it)
        publish_tf      /tf of every body + joint_states
        publish_body_tf false: joint_states and the camera's tf only, for robot_state_publisher
-       model_dir, urdf MJCF directory and URDF (robot_description) for walker tasks
+       model_dir, urdf MJCF directory and URDF (robot_description; default: models/<model>.urdf
+                       where it exists, the walker's)
        Actions outside the bounds are clipped (throttled warning); wrong length or NaN/inf is
        refused (throttled error), as are stale or future seqs, and nothing is stepped. -->
   <arg name="task" default="walker_walk"/>

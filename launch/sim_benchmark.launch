@@ -3,7 +3,9 @@
        observation at once; the responder prints agent-steps/s and ends the launch. -->
   <arg name="render" default="true"/>
   <arg name="steps" default="2000"/>
+  <arg name="task" default="walker_walk"/>
   <include file="$(find prospec)/launch/sim.launch">
+    <arg name="task" value="$(arg task)"/>
     <arg name="render" value="$(arg render)"/>
     <arg name="output" value="log"/>
   </include>

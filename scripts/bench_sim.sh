@@ -2,10 +2,13 @@
 # Simulator benchmark (docs/BENCHMARKS.md, "Simulator"): raw in-process agent-steps/s and
 # render frames/s (prospec_sim_benchmark), then the mujoco_sim node in lock-step over ROS
 # against a responder that answers each observation at once, with and without 84x84 images,
-# and the ratio node / raw for the same render setting.
+# and the ratio node / raw for the same render setting: ROUNDS rounds on walker_walk, then one
+# round on each of TASKS (the DMC-100k six by default), each at its benchmark action repeat.
 #   usage: scripts/bench_sim.sh            (uses build_dev; BUILD_DIR=... to change)
 #   env:   RAW_STEPS (20000) RAW_RENDER_STEPS (500) NODE_STEPS (5000) NODE_RENDER_STEPS (500)
-#          ROUNDS (3)
+#          ROUNDS (3) TASKS ("finger_spin cartpole_swingup reacher_easy cheetah_run
+#          walker_walk ball_in_cup_catch"; empty: walker_walk rounds only) TASK_STEPS (5000)
+#          TASK_RENDER_STEPS (200)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # shellcheck disable=SC1091
@@ -16,6 +19,9 @@ RAW_RENDER_STEPS="${RAW_RENDER_STEPS:-500}"
 NODE_STEPS="${NODE_STEPS:-5000}"
 NODE_RENDER_STEPS="${NODE_RENDER_STEPS:-500}"
 ROUNDS="${ROUNDS:-3}"
+TASKS="${TASKS-finger_spin cartpole_swingup reacher_easy cheetah_run walker_walk ball_in_cup_catch}"
+TASK_STEPS="${TASK_STEPS:-5000}"
+TASK_RENDER_STEPS="${TASK_RENDER_STEPS:-200}"
 
 if [ ! -f "$BUILD_DIR/devel/setup.sh" ]; then
   echo "bench_sim.sh: $BUILD_DIR/devel/setup.sh missing: build first (targets mujoco_sim," \
@@ -31,8 +37,9 @@ export ROS_PACKAGE_PATH="$PWD:${ROS_PACKAGE_PATH:-}"
 # A private master port: other people's roscore on 11311 must not see (or disturb) this.
 port=$((12000 + RANDOM % 2000))
 export ROS_MASTER_URI="http://localhost:$port"
-node_rate() {  # $1 = render true|false, $2 = steps; prints agent-steps/s
-  nice -n 10 roslaunch -p "$port" prospec sim_benchmark.launch render:="$1" steps:="$2" 2>&1 |
+node_rate() {  # $1 = render true|false, $2 = steps, $3 = task; prints agent-steps/s
+  nice -n 10 roslaunch -p "$port" prospec sim_benchmark.launch render:="$1" steps:="$2" \
+    task:="${3:-walker_walk}" 2>&1 |
     awk '/^node lock-step:/ {sub(/.*= /, ""); print $1; found = 1} END {exit !found}'
 }
 raw_field() { awk -v k="$1" '$1 == k {print $2}' <<<"$2"; }
@@ -67,4 +74,23 @@ printf "%s\n" "${results[@]}" | awk '
     printf "median node lock-step agent-steps/s:  state only %.1f, 84x84 rgb %.1f\n", ns, nr
     printf "ratio node/raw: state only %.1f%%, 84x84 rgb %.1f%%\n", 100 * ns / rs, 100 * nr / rr
   }'
+
+# Each task once, at its benchmark action repeat (raw: prospec_sim_benchmark's keys for it).
+if [ -n "$TASKS" ]; then
+  printf "\n%-18s %7s %8s %12s %12s %12s %12s %12s\n" task repeat physics raw_state \
+    node_state raw_render84 node_render84 render_fps
+  for task in $TASKS; do
+    raw="$(nice -n 10 "$BUILD_DIR/devel/lib/prospec/prospec_sim_benchmark" "$TASK_STEPS" \
+      "$TASK_RENDER_STEPS" "$task")"
+    header="$(head -n 1 <<<"$raw")"  # raw <task> (action repeat R, P physics steps ...)
+    repeat="$(sed -E 's/.*action repeat ([0-9]+).*/\1/' <<<"$header")"
+    physics="$(sed -E 's/.*, ([0-9]+) physics steps.*/\1/' <<<"$header")"
+    printf "%-18s %7s %8s %12s %12s %12s %12s %12s\n" "$task" "$repeat" "$physics" \
+      "$(raw_field raw_state_only_agent_steps_per_s "$raw")" \
+      "$(node_rate false "$TASK_STEPS" "$task")" \
+      "$(raw_field raw_render84_agent_steps_per_s "$raw")" \
+      "$(node_rate true "$TASK_RENDER_STEPS" "$task")" \
+      "$(raw_field raw_render84_frames_per_s "$raw")"
+  done
+fi
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -474,7 +474,11 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
   use_torch_threads(config.system.acting_threads);
   check_fit(config, task);
   if (options.probe) {
-    auto it = std::find(task.body_names.begin(), task.body_names.end(), options.probe_body);
+    if (task.body_names.empty())
+      throw std::invalid_argument("probe: the simulator reports no bodies (set probe: false)");
+    auto it = options.probe_body.empty()
+                  ? task.body_names.begin()
+                  : std::find(task.body_names.begin(), task.body_names.end(), options.probe_body);
     if (it == task.body_names.end()) {
       throw std::invalid_argument("probe_body '" + options.probe_body +
                                   "' is not among the simulator's bodies");

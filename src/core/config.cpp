@@ -199,10 +199,13 @@ void apply_overrides(Config& config, const std::vector<std::string>& assignments
 }
 
 void validate(const Config& c) {
-  static const std::set<std::string> tasks = {"walker_stand", "walker_walk", "walker_run",
-                                              "cartpole_swingup"};
+  // The names of prospec::sim::task_names() (the core does not link the simulator).
+  static const std::set<std::string> tasks = {
+      "walker_stand", "walker_walk",  "walker_run",  "cartpole_swingup",
+      "finger_spin",  "reacher_easy", "cheetah_run", "ball_in_cup_catch"};
   require(tasks.count(c.env.task) > 0, "env.task",
-          "must be walker_stand, walker_walk, walker_run or cartpole_swingup");
+          "must be walker_stand, walker_walk, walker_run, cartpole_swingup, finger_spin, "
+          "reacher_easy, cheetah_run or ball_in_cup_catch");
   require(c.env.action_repeat >= 1, "env.action_repeat", "must be >= 1");
   require(c.env.observation == "pixels" || c.env.observation == "state", "env.observation",
           "must be 'pixels' or 'state'");

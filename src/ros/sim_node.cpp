@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "prospec/ros/sim_conversions.h"
+#include "prospec/sim/task.h"
 
 namespace prospec::ros_bridge {
 namespace {
@@ -51,8 +52,13 @@ SimNodeOptions read_sim_node_options(const ros::NodeHandle& pnh) {
   e.camera = int_param(pnh, "camera", e.camera, 0);
   e.seed = static_cast<uint64_t>(int_param(pnh, "seed", 0, 0));
   pnh.param<std::string>("model_dir", e.model_dir, sim::default_model_dir());
-  const bool walker = e.task.rfind("walker_", 0) == 0;
-  pnh.param<std::string>("urdf", o.urdf_path, walker ? e.model_dir + "/walker.urdf" : "");
+  // Default robot_description: the URDF next to the task's MJCF (walker.xml -> walker.urdf)
+  // when there is one; models without one (cartpole and the other DMC tasks for now) get their
+  // tf from MuJoCo's bodies directly (publish_body_tf). make_task throws on an unknown task.
+  const std::string model_file = sim::make_task(e.task)->model_file();
+  const std::string urdf =
+      e.model_dir + "/" + model_file.substr(0, model_file.rfind('.')) + ".urdf";
+  pnh.param<std::string>("urdf", o.urdf_path, std::ifstream(urdf).good() ? urdf : "");
   pnh.param("lock_step", o.lock_step, o.lock_step);
   pnh.param("real_time_factor", o.real_time_factor, o.real_time_factor);
   if (!(o.real_time_factor > 0))

@@ -2,6 +2,8 @@
 // shipped config files.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "prospec/core/config.h"
 
 namespace prospec::core {
@@ -83,6 +85,15 @@ TEST(ConfigTest, ShippedConfigsParseWithTheirActionRepeats) {
   const Config cartpole = load_config_file(dir + "cartpole_swingup.yaml");
   EXPECT_EQ(cartpole.env.action_repeat, 8);
   EXPECT_EQ(cartpole.env.task, "cartpole_swingup");
+  // Table 14: "2 finger spin and walker walk; 8 cartpole swingup; 4 otherwise".
+  const std::pair<const char*, int> others[] = {
+      {"finger_spin", 2}, {"reacher_easy", 4}, {"cheetah_run", 4}, {"ball_in_cup_catch", 4}};
+  for (const auto& [task, repeat] : others) {
+    const Config c = load_config_file(dir + task + ".yaml");
+    EXPECT_EQ(c.env.task, task);
+    EXPECT_EQ(c.env.action_repeat, repeat) << task;
+  }
+  EXPECT_THROW(parse_config("env: {task: finger_turn_hard}"), ConfigError);
 }
 
 }  // namespace

@@ -52,7 +52,10 @@ struct RuntimeOptions {
   double probe_lr = 1e-3;
   int probe_batch = 64;
   int probe_every_updates = 1;
-  std::string probe_body = "torso";
+  // The body the probe decodes; empty: the simulator's first body (each task lists its main
+  // moving body first: walker / cheetah torso, cartpole cart, finger distal, reacher finger,
+  // ball_in_cup ball).
+  std::string probe_body;
   int64_t eval_every_env_steps = -1;  // -1: config train.eval_every_env_steps; 0 = never
   int eval_episodes = -1;             // -1: config train.eval_episodes
 };

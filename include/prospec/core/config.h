@@ -20,8 +20,10 @@ class ConfigError : public std::invalid_argument {
 };
 
 struct EnvConfig {
-  std::string task = "walker_walk";    // walker_stand | walker_walk | walker_run | cartpole_swingup
-  int action_repeat = 2;               // Table 14: 2 walker walk, 8 cartpole swingup, 4 otherwise
+  // walker_stand | walker_walk | walker_run | cartpole_swingup | finger_spin | reacher_easy |
+  // cheetah_run | ball_in_cup_catch
+  std::string task = "walker_walk";
+  int action_repeat = 2;  // Table 14: 2 finger spin and walker walk, 8 cartpole, 4 otherwise
   std::string observation = "pixels";  // pixels | state
   int render_size = 100;  // rendered frame side; CURL renders 100 and crops 84 (not in Table 14)
   int image_size = 84;    // Table 14 "observation downsampling (84, 84)": the encoder's input side

@@ -12,7 +12,8 @@
 //                 image header frame: the camera.
 //   ~instabilities std_msgs/UInt64, latched: episodes ended because MuJoCo went unstable
 // Services: ~reset (prospec/ResetEpisode), ~describe (prospec/DescribeTask).
-// Parameter robot_description: models/walker.urdf (walker tasks), checked with urdfdom first.
+// Parameter robot_description: the URDF beside the task's MJCF when there is one
+// (models/walker.urdf for the walker tasks; ~urdf overrides), checked with urdfdom first.
 // Body frames: with publish_body_tf (the default) the node publishes world -> every body from
 // MuJoCo itself, and no robot_state_publisher must run (it would publish the same frames a
 // second time). With publish_body_tf false it publishes joint_states (and the camera) only, and

@@ -14,7 +14,7 @@ class BallInCupTask : public Task {
   std::string model_file() const override { return "ball_in_cup.xml"; }
   int default_action_repeat() const override { return 4; }
   int physics_steps_per_env_step() const override { return 10; }  // 0.02 s / 0.002 s
-  std::vector<std::string> probe_bodies() const override { return {"cup", "ball"}; }
+  std::vector<std::string> probe_bodies() const override { return {"ball", "cup"}; }
   // ball_x ~ U(-.2, .2), ball_z ~ U(.2, .5), drawn again while the ball touches anything
   // (std::runtime_error after kMaxResetAttempts; DMC would loop on).
   void initialize_episode(mjModel* model, mjData* data, std::mt19937_64& rng) const override;

@@ -17,7 +17,7 @@ class FingerSpinTask : public Task {
   int default_action_repeat() const override { return 2; }
   int physics_steps_per_env_step() const override { return 2; }  // 0.02 s / 0.01 s
   std::vector<std::string> probe_bodies() const override {
-    return {"proximal", "distal", "spinner"};
+    return {"distal", "proximal", "spinner"};
   }
   // Spin's episode start: hides the target and tip sites, sets the hinge damping to 0.03, then
   // draws joint angles until the finger does not touch the spinner (std::runtime_error after

@@ -17,7 +17,7 @@ class ReacherTask : public Task {
   std::string model_file() const override { return "reacher.xml"; }
   int default_action_repeat() const override { return 4; }
   int physics_steps_per_env_step() const override { return 1; }  // DMC's default: one timestep
-  std::vector<std::string> probe_bodies() const override { return {"arm", "hand", "finger"}; }
+  std::vector<std::string> probe_bodies() const override { return {"finger", "hand", "arm"}; }
   // Target radius, joint angles (shoulder ~ U(-pi, pi), wrist ~ U(its range)), then the
   // target at angle ~ U(0, 2 pi), radius ~ U(.05, .2): x = r sin, y = r cos.
   void initialize_episode(mjModel* model, mjData* data, std::mt19937_64& rng) const override;

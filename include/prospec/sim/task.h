@@ -20,7 +20,8 @@ class Task {
   virtual int default_action_repeat() const = 0;  // the pixel benchmarks' action repeat
   virtual int physics_steps_per_env_step() const = 0;
   virtual int env_steps_per_episode() const { return 1000; }
-  // Bodies whose world positions go into TimeStep::body_positions.
+  // Bodies whose world positions go into TimeStep::body_positions; the first is the task's
+  // main moving body (the agent's probe follows it unless told otherwise).
   virtual std::vector<std::string> probe_bodies() const = 0;
   // dm_control's Task.initialize_episode: called after mj_resetData and a forward pass without
   // actuation; the Environment runs another one afterwards (dmc_physics.h). The model is not

@@ -1,0 +1,67 @@
+<launch>
+  <!-- roslaunch prospec train.launch [task:=walker_walk] [obs:=pixels|state] [rviz:=false]
+       [device:=cpu] [seed:=1] [resume:=<checkpoint dir>|latest] [k:=3] [t:=6] [config:=...]
+       task: walker_stand | walker_walk | walker_run | cartpole_swingup | finger_spin |
+       reacher_easy | cheetah_run | ball_in_cup_catch (config/<task>.yaml: the paper's settings).
+       Starts the MuJoCo simulator (lock-step, /clock), robot_state_publisher for tasks with a
+       URDF (the walker's tf from robot_description and the simulator's joint_states), the
+       prospec agent (node /prospec) and, with rviz:=true, rviz with the robot, its camera and
+       the imagined trajectories. Tasks without a URDF, and robot_state_publisher:=false: the
+       simulator publishes every body's tf from MuJoCo directly instead.
+       Headless by default; progress is printed every 10 s. train_walker.launch is this file
+       under its old name. -->
+  <arg name="task" default="walker_walk"/>
+  <arg name="obs" default="pixels"/>
+  <arg name="rviz" default="false"/>
+  <arg name="robot_state_publisher" default="true"/>
+  <arg name="device" default="cpu"/>
+  <arg name="seed" default="1"/>
+  <arg name="resume" default=""/>
+  <arg name="k" default="-1"/>   <!-- -1: the config's planner_candidates (Table 14: 3) -->
+  <arg name="t" default="-1"/>   <!-- -1: the config's planner_horizon (Table 14: 6) -->
+  <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
+  <arg name="overrides" default="[]"/>
+  <arg name="mode" default="reproducible"/>
+  <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)_$(arg obs)_seed$(arg seed)"/>
+  <!-- The simulator renders env.render_size (config/<task>.yaml: 100) for the agent. -->
+  <arg name="render_size" default="100"/>
+  <!-- The task's URDF, empty where there is none yet (only the walker has one). -->
+  <arg name="urdf" default="$(eval find('prospec') + '/models/walker.urdf' if arg('task').startswith('walker_') else '')"/>
+
+  <include file="$(find prospec)/launch/sim.launch">
+    <arg name="task" value="$(arg task)"/>
+    <arg name="render" value="$(eval arg('obs') == 'pixels' or arg('rviz'))"/>
+    <arg name="image_width" value="$(arg render_size)"/>
+    <arg name="image_height" value="$(arg render_size)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="lock_step" value="true"/>
+    <arg name="publish_clock" value="true"/>
+    <arg name="publish_body_tf"
+         value="$(eval not (arg('robot_state_publisher') and arg('urdf') != ''))"/>
+  </include>
+
+  <!-- robot_state_publisher reads robot_description once, at its start: set it here rather
+       than wait for the simulator to (the simulator sets the same file, checked by urdfdom). -->
+  <group if="$(eval arg('robot_state_publisher') and arg('urdf') != '')">
+    <param name="robot_description" textfile="$(arg urdf)"/>
+    <node pkg="robot_state_publisher" type="robot_state_publisher"
+          name="robot_state_publisher"/>
+  </group>
+
+  <include file="$(find prospec)/launch/agent.launch">
+    <arg name="task" value="$(arg task)"/>
+    <arg name="obs" value="$(arg obs)"/>
+    <arg name="device" value="$(arg device)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="k" value="$(arg k)"/>
+    <arg name="t" value="$(arg t)"/>
+    <arg name="config" value="$(arg config)"/>
+    <arg name="overrides" value="$(arg overrides)"/>
+    <arg name="resume" value="$(arg resume)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="run_dir" value="$(arg run_dir)"/>
+  </include>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find prospec)/rviz/prospec.rviz"/>
+</launch>
