@@ -37,7 +37,7 @@ target_include_directories(prospec_ros_agent PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(prospec_ros_agent SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(prospec_ros_agent PUBLIC prospec_agent_runtime prospec_core
-  ${catkin_LIBRARIES})
+  prospec_ros_common ${catkin_LIBRARIES})
 target_compile_options(prospec_ros_agent PRIVATE ${PROSPEC_WARNINGS})
 add_dependencies(prospec_ros_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -66,6 +66,15 @@ if(CATKIN_ENABLE_TESTING)
       prospec_agent)
   endif()
 endif()
+  # Stray observations and actions from a foreign node against a real lock-step run (issue 12).
+  add_rostest_gtest(agent_fuzz_test_node test/ros/agent_fuzz.test
+    test/ros/agent_fuzz_test_node.cpp)
+  if(TARGET agent_fuzz_test_node)
+    target_link_libraries(agent_fuzz_test_node prospec_sim ${catkin_LIBRARIES})
+    target_compile_options(agent_fuzz_test_node PRIVATE ${PROSPEC_WARNINGS})
+    add_dependencies(agent_fuzz_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
+      prospec_agent)
+  endif()
 
 # Benchmark helper: observation -> action latency and step rate of a running pair
 # (scripts/bench_agent.sh, docs/BENCHMARKS.md "Agent node").

@@ -1,4 +1,16 @@
 # ros_sim component: the mujoco_sim node (thin ROS plumbing over prospec_sim). Catkin only.
+
+# Shared by both nodes: who may publish to them (caller id filter) and its parameter.
+add_library(prospec_ros_common STATIC
+  src/ros/publisher_filter.cpp
+  src/ros/name_list_param.cpp)
+target_include_directories(prospec_ros_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(prospec_ros_common SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(prospec_ros_common PUBLIC ${catkin_LIBRARIES})
+target_compile_options(prospec_ros_common PRIVATE ${PROSPEC_WARNINGS})
+set_target_properties(prospec_ros_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(prospec_ros_sim
   src/ros/sim_lock_step.cpp
   src/ros/sim_conversions.cpp
@@ -6,7 +18,8 @@ add_library(prospec_ros_sim
 target_include_directories(prospec_ros_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(prospec_ros_sim SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(prospec_ros_sim PUBLIC prospec_sim prospec_sim_urdf ${catkin_LIBRARIES})
+target_link_libraries(prospec_ros_sim PUBLIC prospec_sim prospec_sim_urdf prospec_ros_common
+  ${catkin_LIBRARIES})
 target_compile_options(prospec_ros_sim PRIVATE ${PROSPEC_WARNINGS})
 add_dependencies(prospec_ros_sim ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -19,13 +32,15 @@ add_executable(prospec_sim_responder bench/sim_responder.cpp)
 target_link_libraries(prospec_sim_responder prospec_ros_sim)
 target_compile_options(prospec_sim_responder PRIVATE ${PROSPEC_WARNINGS})
 
-install(TARGETS prospec_ros_sim
+install(TARGETS prospec_ros_common prospec_ros_sim
   ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
   LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION})
 install(TARGETS mujoco_sim prospec_sim_responder RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
 
 # Tests.
 prospec_add_gtest(sim_test_lock_step SOURCES test/ros/sim_test_lock_step.cpp LIBS prospec_ros_sim)
+prospec_add_gtest(publisher_filter_test SOURCES test/ros/publisher_filter_test.cpp
+  LIBS prospec_ros_common)
 if(CATKIN_ENABLE_TESTING)
   # rostest comes with the catkin components found in CMakeLists.txt
   add_rostest_gtest(sim_test_node test/ros/sim_node.test test/ros/sim_test_node.cpp)

@@ -32,3 +32,5 @@ marker_width: 0.01
 chosen_marker_width: 0.03
 exit_when_done: true        # stop after train.total_env_steps with run_dir/final
 resend_after: 5.0           # s without a new observation after an answer: send it once more
+allowed_observation_publishers: []  # observations only from the node behind describe_service
+                            # (the simulator) and these node names; "*" = from anyone

@@ -16,6 +16,9 @@
   <arg name="sim" default="mujoco_sim"/>
   <arg name="output" default="screen"/>
   <arg name="required" default="true"/>
+  <!-- Observations are taken from the node behind $(arg sim)/describe only; more node names
+       (e.g. a real robot driver) here, "*" = anyone. -->
+  <arg name="allowed_observation_publishers" default="[]"/>
 
   <node pkg="prospec" type="prospec_agent" name="prospec" output="$(arg output)"
         required="$(arg required)">
@@ -32,6 +35,7 @@
     <param name="mode" value="$(arg mode)"/>
     <param name="run_dir" value="$(arg run_dir)"/>
     <param name="describe_service" value="/$(arg sim)/describe"/>
+    <rosparam param="allowed_observation_publishers" subst_value="true">$(arg allowed_observation_publishers)</rosparam>
     <remap from="observation" to="/$(arg sim)/observation"/>
     <remap from="action" to="/$(arg sim)/action"/>
   </node>

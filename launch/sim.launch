@@ -11,6 +11,11 @@
        publish_tf      /tf of every body + joint_states
        publish_body_tf false: joint_states and the camera's tf only, for robot_state_publisher
        model_dir, urdf MJCF directory and URDF (robot_description) for walker tasks
+       agent           allowed_action_publishers: the node(s) whose actions step the simulator
+                       (names resolved in this namespace, a list or "a, b"; "*" = anyone);
+                       actions from any other node are refused (throttled warning naming it)
+       republish_after lock-step: an observation without a valid answer for this long (s, wall)
+                       is published again, same seq, until answered (0 = never)
        Actions outside the bounds are clipped (throttled warning); wrong length or NaN/inf is
        refused (throttled error), as are stale or future seqs, and nothing is stepped. -->
   <arg name="task" default="walker_walk"/>
@@ -25,6 +30,8 @@
   <arg name="publish_clock" default="true"/>
   <arg name="publish_tf" default="true"/>
   <arg name="publish_body_tf" default="true"/>
+  <arg name="agent" default="prospec"/>
+  <arg name="republish_after" default="2.0"/>
   <arg name="output" default="screen"/>
 
   <param name="use_sim_time" value="$(arg publish_clock)"/>
@@ -42,5 +49,7 @@
     <param name="publish_tf" value="$(arg publish_tf)"/>
     <param name="publish_body_tf" value="$(arg publish_body_tf)"/>
     <param name="model_dir" value="$(find prospec)/models"/>
+    <param name="allowed_action_publishers" value="$(arg agent)"/>
+    <param name="republish_after" value="$(arg republish_after)"/>
   </node>
 </launch>

@@ -6,6 +6,7 @@
   <include file="$(find prospec)/launch/sim.launch">
     <arg name="render" value="$(arg render)"/>
     <arg name="output" value="log"/>
+    <arg name="agent" value="sim_responder"/>
   </include>
   <node pkg="prospec" type="prospec_sim_responder" name="sim_responder" output="screen"
         required="true">

@@ -93,10 +93,10 @@ struct AgentRuntime::Impl {
   // Acting state (the acting thread, under acting_mutex).
   std::mutex acting_mutex;
   bool have_seq = false;
-  uint64_t last_seq = 0;
-  static constexpr int kResyncAfter = 3;
-  int behind_count = 0;       // observations in a row at or below last_seq (stream_restarted)
-  uint64_t behind_seq = 0;    // the latest of them
+  uint64_t last_seq = 0;     // the latest observation taken as data
+  bool have_answer = false;  // the latest answer, sent again when its observation comes again
+  uint64_t answered_seq = 0;
+  std::vector<double> answered_action;
   bool segment_open = false;  // the replay / frame stack hold this episode's previous step
   bool evaluating = false;    // the current episode is an evaluation episode
   int eval_pending = 0;       // evaluation episodes still to run
@@ -392,42 +392,49 @@ struct AgentRuntime::Impl {
 
   Decision refusal(uint64_t seq, const std::string& problem) {
     // Not stored, and the step chain is broken: the next good observation starts a new
-    // segment. A newer one is still answered (neutral action) so a lock-step simulator never
-    // waits for an answer that will not come.
+    // segment. It is still answered (neutral action) so a lock-step simulator never waits for
+    // an answer that will not come.
     Decision refused;
     refused.seq = seq;
     segment_open = false;
     refused.problem = "refused observation " + std::to_string(seq) + ": " + problem;
-    // last_seq stays: a bogus message must not make the real stream look out of order.
-    if (!have_seq || seq > last_seq) {
-      refused.answer = true;
-      refused.action = neutral_action();
-    }
+    // last_seq stays: a bad observation's seq is no evidence of where the stream is.
+    refused.answer = true;
+    refused.action = neutral_action();
+    remember_answer(refused);
     return refused;
   }
-
-  // An observation at or below the latest seq is normally a stale duplicate and is dropped.
-  // But if kResyncAfter of them arrive in a row, none going backwards, the stream itself is
-  // below us: one bogus huge seq was accepted earlier, or the publisher restarted without
-  // marking a first step. Follow the stream again rather than drop it forever.
-  bool stream_restarted(uint64_t seq) {
-    if (behind_count == 0 || seq < behind_seq) behind_count = 0;
-    behind_seq = seq;
-    return ++behind_count >= kResyncAfter;
+  // The simulator publishes an unanswered observation again after a while (its answer or the
+  // observation itself may have been lost): one we answered already gets the same answer again,
+  // and nothing else happens (no transition, no learning, no statistics).
+  std::optional<Decision> repeat_of_answered(uint64_t seq) const {
+    if (!have_answer || seq != answered_seq) return std::nullopt;
+    Decision d;
+    d.answer = true;
+    d.repeated = true;
+    d.seq = seq;
+    d.action = answered_action;
+    return d;
   }
 
+  void remember_answer(const Decision& d) {
+    if (!d.answer) return;
+    have_answer = true;
+    answered_seq = d.seq;
+    answered_action = d.action;
+  }
+
+
+    if (auto again = repeat_of_answered(seq)) return *again;
   Decision observe(const AgentInput& in) {
     const auto start = Clock::now();
-    Decision refused;
-    refused.seq = in.seq;
+    if (auto again = repeat_of_answered(in.seq)) return *again;
     if (auto problem = check_input(in, task, config.pixels())) return refusal(in.seq, *problem);
     std::string note;
     if (have_seq && in.seq <= last_seq) {
-      if (!in.first && !stream_restarted(in.seq)) {
-        refused.problem = "dropped observation " + std::to_string(in.seq) +
-                          ": out of order (latest was " + std::to_string(last_seq) + ")";
-        return refused;
-      }
+      // Not the one answered last, so not a repeat: the simulator restarted (seq from 0), or
+      // a seq taken earlier was bogus. Follow the simulator's stream from here, at once: a
+      // lock-step simulator publishes nothing new until this one is answered.
       note = (in.first ? "simulator restarted (seq " : "sequence re-synchronised (seq ") +
              std::to_string(in.seq) + " after " + std::to_string(last_seq) + "): new " +
              (in.first ? "episode" : "segment");
@@ -441,7 +448,6 @@ struct AgentRuntime::Impl {
     }
     have_seq = true;
     last_seq = in.seq;
-    behind_count = 0;
     // The updates started after the previous answer finish before this step is stored.
     if (overlapping()) catch_up_learner();
     if (auto bad_reward = reward_problem(in)) {
@@ -478,6 +484,7 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
     if (it == task.body_names.end()) {
       throw std::invalid_argument("probe_body '" + options.probe_body +
                                   "' is not among the simulator's bodies");
+    remember_answer(d);
     }
     m.torso_index = static_cast<int>(it - task.body_names.begin());
     m.config.replay.store_body_positions = true;

@@ -7,6 +7,7 @@
 
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
+#include "prospec/ros/name_list_param.h"
 
 namespace prospec::ros_bridge {
 namespace {
@@ -98,6 +99,9 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
   nh.param("exit_when_done", o.exit_when_done, o.exit_when_done);
   o.resend_after = checked_param(nh, "resend_after", o.resend_after, 0.1);
   return o;
+  o.allowed_observation_publishers =
+      read_name_list_param(nh, "allowed_observation_publishers", ros::NodeHandle())
+          .value_or(std::vector<std::string>{});
 }
 
 namespace {
@@ -117,6 +121,27 @@ agent::TaskDescription describe_task(ros::NodeHandle& nh, const std::string& ser
 }
 
 std::string resolve_resume(const std::string& resume, const std::string& run_dir) {
+// The node that provides `service` (resolved), from the master's system state; "" if unknown.
+std::string service_provider(const std::string& service) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", args, result, payload, true)) return "";
+  if (payload.getType() != XmlRpc::XmlRpcValue::TypeArray || payload.size() < 3) return "";
+  XmlRpc::XmlRpcValue& services = payload[2];
+  for (int i = 0; i < services.size(); ++i) {
+    if (services[i].size() < 2 || static_cast<std::string>(services[i][0]) != service) continue;
+    XmlRpc::XmlRpcValue& providers = services[i][1];
+    if (providers.size() > 0) return static_cast<std::string>(providers[0]);
+  }
+  return "";
+}
+
+std::vector<std::string> observation_publishers(const std::string& simulator,
+                                                std::vector<std::string> extra) {
+  if (!simulator.empty()) extra.insert(extra.begin(), simulator);
+  return extra;
+}
+
   if (resume != "latest") return resume;
   const auto autosave = std::filesystem::path(run_dir) / "autosave";
   if (std::filesystem::exists(autosave / "state.pt")) return autosave.string();
@@ -132,6 +157,19 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   service_nh_.setCallbackQueue(&service_queue_);
   task_ = describe_task(nh_, options_.describe_service, options_.describe_timeout);
   const auto resume = resolve_resume(options_.resume, options_.runtime.run_dir);
+  const std::string simulator = service_provider(nh_.resolveName(options_.describe_service));
+  if (simulator.empty()) {
+    ROS_WARN("prospec_agent: cannot tell which node provides %s: observations only from %s",
+             nh_.resolveName(options_.describe_service).c_str(),
+             PublisherFilter(options_.allowed_observation_publishers).allowed_list().c_str());
+  }
+  observation_filter_ =
+      PublisherFilter(observation_publishers(simulator, options_.allowed_observation_publishers));
+  ROS_INFO("prospec_agent: observations taken from %s (the simulator%s)",
+           observation_filter_.allowed_list().c_str(),
+           options_.allowed_observation_publishers.empty()
+               ? "; more: ~allowed_observation_publishers"
+               : " and ~allowed_observation_publishers");
   runtime_ =
       std::make_unique<agent::AgentRuntime>(options_.config, task_, options_.runtime, resume);
   if (!resume.empty()) {
@@ -241,7 +279,16 @@ void AgentNode::neutral_answer(const prospec::Observation& msg) {
   answer(msg, action);
 }
 
-void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
+void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation const>& event) {
+  const prospec::Observation::ConstPtr msg = event.getConstMessage();
+  const std::string& publisher = event.getPublisherName();
+  if (!observation_filter_.allows(publisher)) {  // before anything: it changes nothing
+    const std::string line =                     // counted whether or not the throttle prints it
+        observation_filter_.refuse("observation " + std::to_string(msg->seq), publisher,
+                                   private_nh_.resolveName("allowed_observation_publishers"));
+    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", line.c_str());
+    return;
+  }
   {
     // Something came after the last answer: it was not lost (answering may take long while
     // the learner catches up, which is no reason to resend).
@@ -254,7 +301,7 @@ void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
       // Unusable as data, but a lock-step simulator waits for an answer: the runtime breaks
       // the episode segment and answers with a neutral action.
       auto d = runtime_->refuse(msg->seq, *problem);
-      report_problem(d.problem);
+      if (!d.problem.empty()) report_problem(d.problem);
       if (d.answer) answer(*msg, d.action);
       return;
     }
@@ -278,6 +325,13 @@ void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
   last_stamp_nsec_ = msg->header.stamp.toNSec();
   if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
       marker_pub_.getNumSubscribers() > 0) {
+  if (d.repeated) {
+    // The simulator had no answer in time and published it again: answered again, the same.
+    ROS_DEBUG("prospec_agent: observation %lu came again: the same answer again",
+              static_cast<unsigned long>(msg->seq));
+    if (d.answer) answer(*msg, d.action);
+    return;
+  }
     marker_pub_.publish(to_marker_array(d.candidates, msg->header.stamp, options_.markers));
   }
   finish_if_done(runtime_->agent_steps() * task_.action_repeat);

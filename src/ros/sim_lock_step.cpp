@@ -16,6 +16,8 @@ const char* to_string(ActionVerdict verdict) {
       return "future seq (no such observation yet)";
     case ActionVerdict::kAfterLast:
       return "answers the last observation of an episode";
+    case ActionVerdict::kDuplicate:
+      return "answers the observation stepped last once more";
   }
   return "?";
 }
@@ -35,12 +37,17 @@ ActionVerdict LockStepGate::check(uint64_t action_seq) const {
   if (!published_) return ActionVerdict::kNoObservation;
   if (action_seq > latest_seq_) return ActionVerdict::kFuture;
   if (have_episode_end_ && action_seq == episode_end_seq_) return ActionVerdict::kAfterLast;
+  if (have_stepped_ && action_seq == stepped_seq_) return ActionVerdict::kDuplicate;
   if (action_seq < latest_seq_ || answered_) return ActionVerdict::kStale;
   if (latest_last_) return ActionVerdict::kAfterLast;
   return ActionVerdict::kAccept;
 }
 
-void LockStepGate::consume() { answered_ = true; }
+void LockStepGate::consume() {
+  answered_ = true;
+  have_stepped_ = true;
+  stepped_seq_ = latest_seq_;
+}
 
 std::string action_problem(const std::vector<float>& values, const sim::EnvironmentSpec& spec) {
   if (values.size() != static_cast<size_t>(spec.action_dim))

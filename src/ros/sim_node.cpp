@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "prospec/ros/name_list_param.h"
 #include "prospec/ros/sim_conversions.h"
 
 namespace prospec::ros_bridge {
@@ -61,11 +62,23 @@ SimNodeOptions read_sim_node_options(const ros::NodeHandle& pnh) {
   pnh.param("publish_tf", o.publish_tf, o.publish_tf);
   pnh.param("publish_body_tf", o.publish_body_tf, o.publish_body_tf);
   pnh.param<std::string>("world_frame", o.world_frame, o.world_frame);
+  const ros::NodeHandle ns;  // the node's namespace: "prospec" is the agent next to it
+  o.allowed_action_publishers =
+      read_name_list_param(pnh, "allowed_action_publishers", ns)
+          .value_or(std::vector<std::string>{ns.resolveName("prospec", false)});
+  pnh.param("republish_after", o.republish_after, o.republish_after);
+  if (!(o.republish_after >= 0))
+    throw std::invalid_argument("parameter ~republish_after must be >= 0 (0 = never), got " +
+                                std::to_string(o.republish_after));
   return o;
 }
 
 MujocoSimNode::MujocoSimNode(ros::NodeHandle nh, ros::NodeHandle private_nh, SimNodeOptions options)
-    : options_(std::move(options)), nh_(nh), private_nh_(private_nh), env_(options_.environment) {
+    : options_(std::move(options)),
+      nh_(nh),
+      private_nh_(private_nh),
+      env_(options_.environment),
+      action_filter_(options_.allowed_action_publishers) {
   if (!options_.urdf_path.empty()) {
     urdf_ = sim::UrdfKinematics::from_file(options_.urdf_path);  // throws with urdfdom's reason
     nh_.setParam("robot_description", read_file(options_.urdf_path));
@@ -90,13 +103,28 @@ void MujocoSimNode::start() {
   ROS_INFO("mujoco_sim: %s, %s, %dx%d images, action repeat %d, %.3f s per agent step",
            spec.task.c_str(), options_.lock_step ? "lock-step" : "free-running", spec.image_width,
            spec.image_height, spec.action_repeat, spec.control_timestep);
-  if (!options_.lock_step)
+  ROS_INFO("mujoco_sim: actions taken from %s (~allowed_action_publishers)",
+           action_filter_.allowed_list().c_str());
+  if (!options_.lock_step) {
     timer_ =
         nh_.createWallTimer(ros::WallDuration(spec.control_timestep / options_.real_time_factor),
                             &MujocoSimNode::on_timer, this);
+  } else if (options_.republish_after > 0) {
+    republish_timer_ = nh_.createWallTimer(ros::WallDuration(options_.republish_after / 4),
+                                           &MujocoSimNode::on_republish_timer, this);
+  }
 }
 
-void MujocoSimNode::on_action(const prospec::Action::ConstPtr& action) {
+void MujocoSimNode::on_action(const ros::MessageEvent<prospec::Action const>& event) {
+  const prospec::Action::ConstPtr action = event.getConstMessage();
+  const std::string& publisher = event.getPublisherName();
+  if (!action_filter_.allows(publisher)) {
+    const std::string line =  // counted whether or not the throttle prints it
+        action_filter_.refuse("action for seq " + std::to_string(action->seq), publisher,
+                              private_nh_.resolveName("allowed_action_publishers"));
+    ROS_WARN_THROTTLE(kLogThrottleSeconds, "mujoco_sim: %s", line.c_str());
+    return;
+  }
   const std::string problem = action_problem(action->values, env_.spec());
   if (!problem.empty()) {
     ROS_ERROR_THROTTLE(kLogThrottleSeconds, "mujoco_sim: refused action for seq %lu: %s",
@@ -112,7 +140,11 @@ void MujocoSimNode::on_action(const prospec::Action::ConstPtr& action) {
     return;
   }
   const ActionVerdict verdict = gate_.check(action->seq);
-  if (verdict == ActionVerdict::kAfterLast) return;  // the next episode is already out
+  if (verdict == ActionVerdict::kAfterLast || verdict == ActionVerdict::kDuplicate) {
+    ROS_DEBUG("mujoco_sim: action for seq %lu not stepped: %s",
+              static_cast<unsigned long>(action->seq), to_string(verdict));
+    return;  // nothing to do: the next observation is already out
+  }
   if (verdict != ActionVerdict::kAccept) {
     ROS_ERROR_THROTTLE(kLogThrottleSeconds,
                        "mujoco_sim: ignored action for seq %lu (latest observation %lu): %s",
@@ -125,6 +157,20 @@ void MujocoSimNode::on_action(const prospec::Action::ConstPtr& action) {
 }
 
 void MujocoSimNode::on_timer(const ros::WallTimerEvent&) { step_and_publish(latest_action_); }
+
+// Lock-step recovery: the latest observation, still unanswered after republish_after seconds,
+// goes out again with its seq (an agent that answered it already answers it again, the same).
+void MujocoSimNode::on_republish_timer(const ros::WallTimerEvent&) {
+  if (!gate_.waiting_for_action() || !latest_observation_ ||
+      (ros::WallTime::now() - latest_published_).toSec() < options_.republish_after) {
+    return;
+  }
+  ROS_WARN_THROTTLE(
+      10.0, "mujoco_sim: no valid answer to observation %lu for %.1f s: publishing it again",
+      static_cast<unsigned long>(latest_observation_->seq), options_.republish_after);
+  observation_pub_.publish(latest_observation_);
+  latest_published_ = ros::WallTime::now();
+}
 
 bool MujocoSimNode::on_reset(prospec::ResetEpisode::Request& req,
                              prospec::ResetEpisode::Response& res) {
@@ -167,8 +213,11 @@ void MujocoSimNode::publish(sim::TimeStep&& ts) {
   if (options_.publish_tf) publish_transforms(stamp);
   const uint64_t seq = next_seq_++;
   gate_.observation_published(seq, ts.last);
-  observation_pub_.publish(
-      to_observation_msg(std::move(ts), seq, env_.spec(), options_.world_frame, camera_frame_));
+  // Kept (shared, never changed): republishing it sends the same message again.
+  latest_observation_ =
+      to_observation_msg(std::move(ts), seq, env_.spec(), options_.world_frame, camera_frame_);
+  latest_published_ = ros::WallTime::now();
+  observation_pub_.publish(latest_observation_);
 }
 
 void MujocoSimNode::publish_transforms(const ros::Time& stamp) {

@@ -243,8 +243,9 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   auto old = in;
   old.seq = 3;
   d = agent.on_observation(old);
-  EXPECT_FALSE(d.answer);
-  EXPECT_NE(d.problem.find("out of order"), std::string::npos) << d.problem;
+  EXPECT_TRUE(d.answer);
+  EXPECT_NE(d.problem.find("re-synchronised (seq 3 after"), std::string::npos) << d.problem;
+  EXPECT_EQ(agent.agent_steps(), steps);
 
   auto nan_reward = driver.next_input();
   nan_reward.reward = NAN;
@@ -270,19 +271,24 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   restarted.run(agent, 5);
   EXPECT_EQ(agent.agent_steps(), steps + 1 + 5);
 
-  // A well-formed observation with a bogus huge seq is taken; the real stream then looks out
-  // of order. Its first observations are dropped, then the agent follows it again.
+  // A well-formed observation with a bogus huge seq is taken; the simulator's next one is
+  // followed at once (the issue-12 wedge: the answer to 2^63 was never stepped).
   auto bogus = restarted.next_input();
-  bogus.seq += 1000000000;
+  bogus.seq = uint64_t{1} << 63;
   d = agent.on_observation(bogus);
   EXPECT_TRUE(d.answer);
-  for (int i = 0; i < 2; ++i) {
-    d = agent.on_observation(restarted.next_input());
-    EXPECT_FALSE(d.answer);
-    EXPECT_NE(d.problem.find("out of order"), std::string::npos) << d.problem;
-  }
   d = agent.on_observation(restarted.next_input());
   EXPECT_TRUE(d.answer);
+  // The refused one comes again (the simulator republishes what it had no answer to): the
+  // same answer again, nothing else.
+  const auto neutral = d.action;
+  d = agent.on_observation(wrong);
+  EXPECT_TRUE(d.answer);
+  EXPECT_TRUE(d.repeated);
+  EXPECT_EQ(d.action, neutral);
+
+  // An older seq from the simulator that is not the one answered last: followed at once (a new
+  // segment, no transition), never dropped: a lock-step simulator would wait for its answer.
   EXPECT_NE(d.problem.find("re-synchronised"), std::string::npos) << d.problem;
   restarted.answer(d);
   const auto before = agent.agent_steps();
@@ -326,6 +332,7 @@ TEST(AgentRuntime, AsynchronousModeLearnsAndLoadsWhileRunning) {
   o.mode = LearnerMode::kAsynchronous;
   o.sync_every_updates = 5;
   sim::Environment env(state_env());
+  EXPECT_FALSE(d.repeated);
   AgentRuntime agent(small_config(6), describe(env), o);
   LockStepDriver driver(env, 40);
   driver.run(agent, 80);
@@ -333,6 +340,37 @@ TEST(AgentRuntime, AsynchronousModeLearnsAndLoadsWhileRunning) {
   ASSERT_TRUE(saved.success) << saved.message;
   driver.run(agent, 40);
   EXPECT_GT(agent.updates(), 0u);
+TEST(AgentRuntime, AnObservationAnsweredLastGetsTheSameAnswerAndChangesNothing) {
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(4), describe(env), options_in(fresh_dir("repeat")));
+  LockStepDriver driver(env, 1000);
+  driver.run(agent, 30);  // past the random steps: acting is stochastic
+  const auto in = driver.next_input();
+  const auto first = agent.on_observation(in);
+  ASSERT_TRUE(first.answer);
+  EXPECT_FALSE(first.repeated);
+  agent.settle();
+  const auto steps = agent.agent_steps();
+  const auto updates = agent.updates();
+  for (int i = 0; i < 3; ++i) {
+    const auto again = agent.on_observation(in);
+    EXPECT_TRUE(again.answer);
+    EXPECT_TRUE(again.repeated);
+    EXPECT_EQ(again.seq, in.seq);
+    EXPECT_EQ(again.action, first.action);  // a fresh draw would differ
+    EXPECT_TRUE(again.problem.empty()) << again.problem;
+  }
+  agent.settle();
+  EXPECT_EQ(agent.agent_steps(), steps);
+  EXPECT_EQ(agent.updates(), updates);
+  driver.answer(first);
+  const auto next = agent.on_observation(driver.next_input());
+  EXPECT_TRUE(next.answer);
+  EXPECT_FALSE(next.repeated);
+  EXPECT_TRUE(next.problem.empty()) << next.problem;
+  EXPECT_EQ(agent.agent_steps(), steps + 1);
+}
+
   auto loaded = agent.load_checkpoint(dir + "/mid");
   ASSERT_TRUE(loaded.success) << loaded.message;
   EXPECT_EQ(loaded.agent_steps, 80u - 2u);  // 80 observations, 2 episode starts

@@ -208,22 +208,24 @@ TEST(AgentNode, CheckpointsSaveLoadAndRefuseBadFiles) {
   ASSERT_TRUE(client->wait_for_steps(saved_steps + 20, 30));
 }
 
-TEST(AgentNode, BadObservationsAreRefusedAndTheRunGoesOn) {
+TEST(AgentNode, ObservationsFromOtherNodesAreRefusedAndTheRunGoesOn) {
+  // Well-formed or not, newer or older: from a node that is not the simulator, refused by name
+  // (bad observations from the simulator itself: test_agent_runtime).
   prospec::Observation bad;
-  bad.seq = 1000000000;    // newer than anything real: it is answered, the run must go on
+  bad.seq = 1000000000;
   bad.state = {1.f, 2.f};  // wrong length
   client->wait([] { return client->bogus_pub_.getNumSubscribers() > 0; }, 10);
   client->bogus_pub_.publish(bad);
-  prospec::Observation stale;  // an old seq, not the first of an episode: dropped unanswered
-  stale.seq = 1;
-  stale.state.assign(24, 0.f);
-  stale.body_positions.resize(7);
-  stale.discount = 1;
-  client->bogus_pub_.publish(stale);
-  EXPECT_TRUE(client->wait([] { return client->logged("refused observation 1000000000"); }, 10));
-  EXPECT_TRUE(client->logged("state has 2 values"));
-  EXPECT_TRUE(
-      client->wait([] { return client->logged("dropped observation 1: out of order"); }, 10));
+  prospec::Observation good;  // an old seq, but a good shape and a first observation
+  good.seq = 1;
+  good.first = true;
+  good.state.assign(24, 0.f);
+  good.body_positions.resize(7);
+  good.discount = 1;
+  client->bogus_pub_.publish(good);
+  EXPECT_TRUE(client->wait(
+      [] { return client->logged("refused observation 1000000000 from /agent_test_node"); }, 10));
+  EXPECT_TRUE(client->logged("only /mujoco_sim may publish it"));
   const auto steps = client->agent_steps();
   EXPECT_TRUE(client->wait_for_steps(steps + 30, 30)) << "the agent stopped after bad input";
 }

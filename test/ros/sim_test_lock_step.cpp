@@ -17,9 +17,9 @@ TEST(LockStepGate, AcceptsOnlyTheAnswerToTheLatestObservationOnce) {
   EXPECT_EQ(gate.check(0), ActionVerdict::kAccept);
   gate.consume();
   EXPECT_FALSE(gate.waiting_for_action());
-  EXPECT_EQ(gate.check(0), ActionVerdict::kStale);  // a doubled action
+  EXPECT_EQ(gate.check(0), ActionVerdict::kDuplicate);  // a doubled action: not stepped
   gate.observation_published(1, false);
-  EXPECT_EQ(gate.check(0), ActionVerdict::kStale);
+  EXPECT_EQ(gate.check(0), ActionVerdict::kDuplicate);  // the answer to a republished 0
   EXPECT_EQ(gate.check(1), ActionVerdict::kAccept);
   gate.observation_published(2, true);
   EXPECT_EQ(gate.check(2), ActionVerdict::kAfterLast);
@@ -27,6 +27,13 @@ TEST(LockStepGate, AcceptsOnlyTheAnswerToTheLatestObservationOnce) {
   EXPECT_EQ(gate.check(2), ActionVerdict::kAfterLast);  // a late answer to it: not an error
   EXPECT_EQ(gate.check(1), ActionVerdict::kStale);
   EXPECT_EQ(gate.check(3), ActionVerdict::kAccept);
+  gate.consume();
+  gate.observation_published(4, false);
+  EXPECT_EQ(gate.check(3), ActionVerdict::kDuplicate);
+  EXPECT_EQ(gate.check(2), ActionVerdict::kAfterLast);
+  EXPECT_EQ(gate.check(1), ActionVerdict::kStale);
+  EXPECT_EQ(gate.check(std::numeric_limits<uint64_t>::max()), ActionVerdict::kFuture);
+  EXPECT_EQ(gate.check(4), ActionVerdict::kAccept);
 }
 
 TEST(ActionProblem, LengthAndFiniteness) {

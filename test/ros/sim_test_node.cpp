@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <deque>
 #include <limits>
+#include <map>
 
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
@@ -67,6 +68,7 @@ class SimClient {
   // registers (both the registration reply and the master's update open a link): a lock-step
   // client drops observations whose seq it has seen. Only the latched first one may repeat.
   void on_observation(const prospec::Observation::ConstPtr& obs) {
+    ++copies_[obs->seq];
     if (any_ && obs->seq <= newest_seq_) {
       if (obs->seq != first_seq_) ++repeated_after_start;
       return;
@@ -78,9 +80,21 @@ class SimClient {
   }
   bool any_ = false;
   uint64_t first_seq_ = 0, newest_seq_ = 0;
+  std::map<uint64_t, int> copies_;
 
  public:
   int repeated_after_start = 0;
+  int copies(uint64_t seq) const {
+    auto it = copies_.find(seq);
+    return it == copies_.end() ? 0 : it->second;
+  }
+  void spin_for(double seconds) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+    while (ros::WallTime::now() < end && ros::ok()) {
+      ros::spinOnce();
+      ros::WallDuration(0.001).sleep();
+    }
+  }
 
  private:
   void on_clock(const rosgraph_msgs::Clock::ConstPtr& c) {
@@ -183,6 +197,26 @@ TEST(MujocoSimNode, BadActionsAreRefusedWithoutAStep) {
   const auto clipped = answer({5, -5, 5, -5, 5, -5});
   ASSERT_FALSE(clipped.empty());
   EXPECT_EQ(clipped.front()->seq, before->seq + 2);
+}
+
+// sim_node.test sets republish_after 1 s: an observation without a valid answer goes out again
+// (same seq, same content) until answered; then it stops, and a second answer to it is ignored.
+TEST(MujocoSimNode, AnUnansweredObservationIsPublishedAgainUntilAnswered) {
+  const auto waiting = latest;
+  const int before = client->copies(waiting->seq);
+  client->spin_for(2.6);
+  EXPECT_GE(client->copies(waiting->seq), before + 2) << "not published again";
+  while (client->queued() > 0) client->pop();
+  const auto produced = answer(kGoodAction);
+  ASSERT_FALSE(produced.empty());
+  EXPECT_EQ(produced.front()->seq, waiting->seq + 1);
+  client->send(waiting->seq, kGoodAction);  // the answer to a republished copy: ignored
+  const int after = client->copies(waiting->seq);
+  client->spin_for(0.3);
+  EXPECT_EQ(client->queued(), 0u) << "a second answer was stepped";
+  EXPECT_EQ(client->copies(waiting->seq), after) << "published again after its answer";
+  ASSERT_FALSE(answer(kGoodAction).empty());  // answered promptly: no republish in between
+  EXPECT_EQ(latest->seq, waiting->seq + 2);
 }
 
 TEST(MujocoSimNode, ResetServiceStartsANewEpisode) {

@@ -61,7 +61,8 @@ struct Decision {
   bool answer = false;  // publish `action` as the answer to `seq`
   uint64_t seq = 0;
   std::vector<double> action;
-  std::string problem;  // non-empty: why the observation was refused or handled specially
+  std::string problem;    // non-empty: why the observation was refused or handled specially
+  bool repeated = false;  // the observation answered last, again: the same answer, nothing else
   bool evaluation = false;
   bool random = false;                          // an initial uniform random step
   std::vector<CandidateTrajectory> candidates;  // the planner's tracks (empty without probe)
@@ -101,8 +102,13 @@ class AgentRuntime {
   AgentRuntime& operator=(const AgentRuntime&) = delete;
 
   Decision on_observation(const AgentInput& input);
+  // Observations come in seq order from one simulator, which publishes an unanswered one again
+  // after a while. The one answered last, again, gets the same answer again (`repeated`) and
+  // changes nothing; any other seq is taken: a lower one starts a new segment (the simulator
+  // restarted, or an earlier seq was bogus), so no seq ever seen can stall the pair. Bad data
+  // is refused but answered (neutral action) so that a lock-step simulator goes on.
   // An observation that could not even be converted (e.g. a wrong image encoding): refused
-  // like a bad one (answered with a neutral action when newer, the episode segment broken).
+  // like a bad one (answered with a neutral action, the episode segment broken).
   Decision refuse(uint64_t seq, const std::string& problem);
 
   ServiceResult save_checkpoint(const std::string& path, bool include_replay);

@@ -9,6 +9,11 @@
 //   ~camera      sensor_msgs/Image: the observation's image (only while someone listens)
 // Services (private, node name prospec: /prospec/...): save_checkpoint, load_checkpoint,
 //   set_planner_params, get_planner_params.
+// Who may publish observations: the node that answered the simulator's describe service (found
+// from the master's system state), plus the nodes in ~allowed_observation_publishers (node
+// names, resolved in the node's namespace; "*" = anyone, e.g. a real robot driver). Others are
+// refused by the caller id of the message's connection header with a throttled line naming
+// them, and change nothing (no answer, no state, no statistics).
 // Threads: observations are handled on the main thread (the acting thread, ros::spin); services
 // and timers on a second callback queue with its own spinner, so a service answers while an
 // action is being computed; the learner has its own std::thread inside the runtime.
@@ -33,6 +38,7 @@
 #include "prospec/core/config.h"
 #include "prospec/ros/agent_conversions.h"
 
+#include "prospec/ros/publisher_filter.h"
 namespace prospec::ros_bridge {
 
 struct AgentNodeOptions {
@@ -48,6 +54,7 @@ struct AgentNodeOptions {
   bool exit_when_done = true;  // shut down after train.total_env_steps (final checkpoint)
   double resend_after = 5.0;   // s (wall) without a new observation: resend the last answer
 };
+  std::vector<std::string> allowed_observation_publishers;  // besides the simulator; resolved
 
 // Reads the private parameters (documented in config/agent.yaml and launch/agent.launch):
 // the core config file and overrides, then node settings. Throws std::invalid_argument or
@@ -65,7 +72,7 @@ class AgentNode {
   void spin();
 
  private:
-  void on_observation(const prospec::Observation::ConstPtr& msg);
+  void on_observation(const ros::MessageEvent<prospec::Observation const>& event);
   void answer(const prospec::Observation& msg, const std::vector<double>& action);
   void neutral_answer(const prospec::Observation& msg);
   void report_problem(const std::string& problem);
@@ -86,6 +93,7 @@ class AgentNode {
   agent::TaskDescription task_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
   ros::Subscriber observation_sub_;
+  PublisherFilter observation_filter_;
   ros::Publisher action_pub_, marker_pub_, stats_pub_, camera_pub_;
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
   ros::WallTimer stats_timer_, progress_timer_, resend_timer_;

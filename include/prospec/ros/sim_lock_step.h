@@ -17,6 +17,8 @@ enum class ActionVerdict {
   kStale,          // answers an older observation (or the latest was answered already)
   kFuture,         // names an observation not published yet
   kAfterLast,      // answers the episode's last observation: nothing to step (not an error)
+  kDuplicate,      // answers the observation stepped last once more (the agent answers an
+                   // observation published again a second time): nothing to do, not an error
 };
 
 const char* to_string(ActionVerdict verdict);
@@ -37,6 +39,9 @@ class LockStepGate {
   // seq of the most recent episode-ending observation (the node resets right after it).
   bool have_episode_end_ = false;
   uint64_t episode_end_seq_ = 0;
+  // seq of the observation whose action was stepped last.
+  bool have_stepped_ = false;
+  uint64_t stepped_seq_ = 0;
 };
 
 // "" when `values` is a valid action for `spec` (right length, all finite), else why not.

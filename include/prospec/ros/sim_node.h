@@ -21,6 +21,14 @@
 //
 // Episode ends: after an observation with last = true the node resets at once and publishes
 // the first observation of the next episode; an action answering the last one is ignored.
+//
+// Who may step it: actions are taken only from the nodes in ~allowed_action_publishers (a list
+// or one string of node names, resolved in the node's namespace; "*" = anyone; default
+// "prospec", the agent of agent.launch in the same namespace), by the caller id of the message's
+// connection header. Others are refused with a throttled line naming them, and change nothing.
+// Lock-step recovery: when the latest observation has had no valid answer for ~republish_after
+// seconds (wall; 0 = never), it is published again, same seq, until answered: an answer or an
+// observation lost on the way, or an agent that restarted, can never stall the pair.
 #pragma once
 
 #include <ros/ros.h>
@@ -32,7 +40,9 @@
 
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
+#include "prospec/Observation.h"
 #include "prospec/ResetEpisode.h"
+#include "prospec/ros/publisher_filter.h"
 #include "prospec/ros/sim_lock_step.h"
 #include "prospec/sim/environment.h"
 #include "prospec/sim/urdf_kinematics.h"
@@ -48,6 +58,8 @@ struct SimNodeOptions {
   bool publish_tf = true;       // tf and joint_states
   bool publish_body_tf = true;  // false: joint_states and the camera only (see above)
   std::string world_frame = "world";
+  std::vector<std::string> allowed_action_publishers;  // resolved; "*" = anyone
+  double republish_after = 2.0;                        // s (wall), lock-step; 0 = never
 };
 
 // Reads the node's private parameters (documented in launch/sim.launch). Throws
@@ -63,8 +75,9 @@ class MujocoSimNode {
   void start();
 
  private:
-  void on_action(const prospec::Action::ConstPtr& action);
+  void on_action(const ros::MessageEvent<prospec::Action const>& event);
   void on_timer(const ros::WallTimerEvent&);
+  void on_republish_timer(const ros::WallTimerEvent&);
   bool on_reset(prospec::ResetEpisode::Request& req, prospec::ResetEpisode::Response& res);
   bool on_describe(prospec::DescribeTask::Request& req, prospec::DescribeTask::Response& res);
 
@@ -79,6 +92,9 @@ class MujocoSimNode {
   sim::Environment env_;
   std::optional<sim::UrdfKinematics> urdf_;
   LockStepGate gate_;
+  PublisherFilter action_filter_;
+  prospec::Observation::ConstPtr latest_observation_;  // lock-step: republished when unanswered
+  ros::WallTime latest_published_;
   uint64_t next_seq_ = 0;
   std::vector<float> latest_action_;  // free-running: the action applied at each tick
   std::string camera_frame_;          // MJCF name of the rendering camera (its tf frame)
@@ -86,7 +102,7 @@ class MujocoSimNode {
   ros::Publisher observation_pub_, clock_pub_, joint_state_pub_, instability_pub_;
   ros::Subscriber action_sub_;
   ros::ServiceServer reset_srv_, describe_srv_;
-  ros::WallTimer timer_;
+  ros::WallTimer timer_, republish_timer_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
 };
 
