@@ -10,6 +10,7 @@ set(PROSPEC_CORE_SOURCES
   src/core/acting_model.cpp
   src/core/checkpoint.cpp
   src/core/agent.cpp
+  src/core/error_text.cpp
 )
 
 # ---- PROSPEC block (flow dynamics, planner, ProSpec losses; owned by PROSPEC) ----

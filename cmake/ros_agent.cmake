@@ -11,6 +11,7 @@ add_library(prospec_agent_runtime STATIC
   src/agent/agent_input.cpp
   src/agent/candidate_trajectories.cpp
   src/agent/training_stats.cpp
+  src/agent/progress_report.cpp
   src/agent/background_learner.cpp
   src/agent/probe_head.cpp
   src/agent/agent_runtime.cpp)
@@ -65,7 +66,6 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(agent_reproducible_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
       prospec_agent)
   endif()
-endif()
   # Stray observations and actions from a foreign node against a real lock-step run (issue 12).
   add_rostest_gtest(agent_fuzz_test_node test/ros/agent_fuzz.test
     test/ros/agent_fuzz_test_node.cpp)
@@ -75,6 +75,7 @@ endif()
     add_dependencies(agent_fuzz_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
       prospec_agent)
   endif()
+endif()
 
 # Benchmark helper: observation -> action latency and step rate of a running pair
 # (scripts/bench_agent.sh, docs/BENCHMARKS.md "Agent node").

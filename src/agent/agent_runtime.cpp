@@ -18,6 +18,7 @@
 #include "prospec/agent/probe_head.h"
 #include "prospec/core/agent.h"
 #include "prospec/core/checkpoint.h"
+#include "prospec/core/error_text.h"
 #include "prospec/core/prospec_config.h"
 
 namespace prospec::agent {
@@ -32,6 +33,20 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr const char* kProbeFile = "probe.pt";
+
+// Reads the probe head's file of a checkpoint; a file that cannot be read is a CheckpointError
+// naming it (libtorch's own message carries a backtrace).
+void load_probe(ProbeHead& probe, const std::filesystem::path& file) {
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(file.string());
+    probe.load(archive);
+  } catch (const std::exception&) {
+    throw core::CheckpointError("checkpoint '" + file.parent_path().string() +
+                                "': " + file.filename().string() +
+                                " cannot be read (truncated or corrupt)");
+  }
+}
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -390,20 +405,6 @@ struct AgentRuntime::Impl {
     return d;
   }
 
-  Decision refusal(uint64_t seq, const std::string& problem) {
-    // Not stored, and the step chain is broken: the next good observation starts a new
-    // segment. It is still answered (neutral action) so a lock-step simulator never waits for
-    // an answer that will not come.
-    Decision refused;
-    refused.seq = seq;
-    segment_open = false;
-    refused.problem = "refused observation " + std::to_string(seq) + ": " + problem;
-    // last_seq stays: a bad observation's seq is no evidence of where the stream is.
-    refused.answer = true;
-    refused.action = neutral_action();
-    remember_answer(refused);
-    return refused;
-  }
   // The simulator publishes an unanswered observation again after a while (its answer or the
   // observation itself may have been lost): one we answered already gets the same answer again,
   // and nothing else happens (no transition, no learning, no statistics).
@@ -424,8 +425,22 @@ struct AgentRuntime::Impl {
     answered_action = d.action;
   }
 
-
+  Decision refusal(uint64_t seq, const std::string& problem) {
     if (auto again = repeat_of_answered(seq)) return *again;
+    // Not stored, and the step chain is broken: the next good observation starts a new
+    // segment. It is still answered (neutral action) so a lock-step simulator never waits for
+    // an answer that will not come.
+    Decision refused;
+    refused.seq = seq;
+    segment_open = false;
+    refused.problem = "refused observation " + std::to_string(seq) + ": " + problem;
+    // last_seq stays: a bad observation's seq is no evidence of where the stream is.
+    refused.answer = true;
+    refused.action = neutral_action();
+    remember_answer(refused);
+    return refused;
+  }
+
   Decision observe(const AgentInput& in) {
     const auto start = Clock::now();
     if (auto again = repeat_of_answered(in.seq)) return *again;
@@ -469,6 +484,7 @@ struct AgentRuntime::Impl {
     start_due_updates();
     if (auto failure = learner->error()) note += (note.empty() ? "" : "; ") + *failure;
     d.problem = note;
+    remember_answer(d);
     return d;
   }
 };
@@ -484,7 +500,6 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
     if (it == task.body_names.end()) {
       throw std::invalid_argument("probe_body '" + options.probe_body +
                                   "' is not among the simulator's bodies");
-    remember_answer(d);
     }
     m.torso_index = static_cast<int>(it - task.body_names.begin());
     m.config.replay.store_body_positions = true;
@@ -502,9 +517,7 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
     m.agent->load_checkpoint(resume);  // CheckpointError propagates: nothing started yet
     const auto probe_file = std::filesystem::path(resume) / kProbeFile;
     if (m.training_probe && std::filesystem::exists(probe_file)) {
-      torch::serialize::InputArchive archive;
-      archive.load_from(probe_file.string());
-      m.training_probe->load(archive);
+      load_probe(*m.training_probe, probe_file);
       m.acting_probe->copy_from(*m.training_probe);
     }
   }
@@ -564,7 +577,8 @@ ServiceResult AgentRuntime::save_checkpoint(const std::string& path, bool includ
                      (include_replay ? " and the replay" : " (no replay)");
   } catch (const std::exception& e) {
     result.success = false;
-    result.message = std::string("save failed: ") + e.what();
+    result.message = "save to '" + result.path + "' failed: " + core::error_text(e);
+    result.detail = core::error_detail(e);
   }
   m.learner->resume();
   return result;
@@ -588,14 +602,13 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
       // Read the probe first into a fresh head, so a bad probe file changes nothing either.
       probe = std::make_unique<ProbeHead>(m.config.network.latent_dim, m.options.probe_hidden,
                                           m.options.probe_lr, m.config.system.seed);
-      torch::serialize::InputArchive archive;
-      archive.load_from(probe_file.string());
-      probe->load(archive);
+      load_probe(*probe, probe_file);
     }
     m.agent->load_checkpoint(path);
   } catch (const std::exception& e) {
     m.learner->resume();
-    result.message = std::string("load failed, nothing changed: ") + e.what();
+    result.message = "load failed, nothing changed: " + core::error_text(e);
+    result.detail = core::error_detail(e);
     return result;
   }
   const bool probe_restored = probe != nullptr;

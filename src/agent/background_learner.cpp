@@ -4,6 +4,8 @@
 
 #include <exception>
 
+#include "prospec/core/error_text.h"
+
 namespace prospec::agent {
 
 BackgroundLearner::BackgroundLearner(std::function<void()> update, int torch_threads,
@@ -31,7 +33,7 @@ void BackgroundLearner::run(int torch_threads) {
     try {
       update_();
     } catch (const std::exception& e) {
-      failure = std::string("learner update failed: ") + e.what();
+      failure = "learner update failed: " + core::error_text(e);
     }
     lock.lock();
     busy_ = false;

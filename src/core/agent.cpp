@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "prospec/core/error_text.h"
+
 namespace prospec::core {
 namespace {
 
@@ -206,7 +208,7 @@ void Agent::load_checkpoint(const std::string& dir) {
   } catch (const CheckpointError&) {
     throw;
   } catch (const std::exception& e) {
-    throw CheckpointError("checkpoint '" + dir + "' cannot be loaded: " + e.what());
+    throw CheckpointError("checkpoint '" + dir + "' cannot be loaded: " + error_text(e));
   }
   acting->sync_from(*learner);
   std::lock_guard<std::mutex> lock(acting_mutex_);

@@ -1,11 +1,13 @@
 // mujoco_sim: the MuJoCo task simulator as a ROS node (see prospec/ros/sim_node.h).
 #include <ros/ros.h>
 
+#include <cstdio>
 #include <exception>
 
 #include "prospec/ros/sim_node.h"
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each log line as it comes, also into a file
   ros::init(argc, argv, "mujoco_sim");
   ros::NodeHandle nh, private_nh("~");
   try {

@@ -1,14 +1,19 @@
 // prospec_agent: learns and acts on the simulator's observations (see prospec/ros/agent_node.h).
 #include <ros/ros.h>
 
+#include <csignal>
+#include <cstdio>
 #include <exception>
 
+#include "prospec/core/error_text.h"
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/ros/agent_node.h"
 
 int main(int argc, char** argv) {
   // As in prospec_train: big blocks stay in the heap, not mmap/munmap on every update.
   prospec::core::keep_freed_memory_in_process();
+  // Each log line as it comes, also when stdout is a file or a pipe (roslaunch > run.log).
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "prospec");
   ros::NodeHandle nh, private_nh("~");
   try {
@@ -16,7 +21,8 @@ int main(int argc, char** argv) {
     prospec::ros_bridge::AgentNode node(nh, private_nh, std::move(options));
     node.spin();
   } catch (const std::exception& e) {
-    ROS_FATAL("prospec_agent: %s", e.what());
+    ROS_DEBUG("prospec_agent: %s", prospec::core::error_detail(e).c_str());
+    ROS_FATAL("prospec_agent: %s", prospec::core::error_text(e).c_str());
     return 1;
   }
   return 0;

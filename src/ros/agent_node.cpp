@@ -7,6 +7,7 @@
 
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
+#include "prospec/core/error_text.h"
 #include "prospec/ros/name_list_param.h"
 
 namespace prospec::ros_bridge {
@@ -98,10 +99,10 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
   o.markers.chosen_width = checked_param(nh, "chosen_marker_width", o.markers.chosen_width, 0.0);
   nh.param("exit_when_done", o.exit_when_done, o.exit_when_done);
   o.resend_after = checked_param(nh, "resend_after", o.resend_after, 0.1);
-  return o;
   o.allowed_observation_publishers =
       read_name_list_param(nh, "allowed_observation_publishers", ros::NodeHandle())
           .value_or(std::vector<std::string>{});
+  return o;
 }
 
 namespace {
@@ -120,7 +121,6 @@ agent::TaskDescription describe_task(ros::NodeHandle& nh, const std::string& ser
   return to_task_description(srv.response);
 }
 
-std::string resolve_resume(const std::string& resume, const std::string& run_dir) {
 // The node that provides `service` (resolved), from the master's system state; "" if unknown.
 std::string service_provider(const std::string& service) {
   XmlRpc::XmlRpcValue args, result, payload;
@@ -142,6 +142,7 @@ std::vector<std::string> observation_publishers(const std::string& simulator,
   return extra;
 }
 
+std::string resolve_resume(const std::string& resume, const std::string& run_dir) {
   if (resume != "latest") return resume;
   const auto autosave = std::filesystem::path(run_dir) / "autosave";
   if (std::filesystem::exists(autosave / "state.pt")) return autosave.string();
@@ -156,7 +157,6 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
     : options_(std::move(options)), nh_(nh), private_nh_(private_nh), service_nh_(private_nh) {
   service_nh_.setCallbackQueue(&service_queue_);
   task_ = describe_task(nh_, options_.describe_service, options_.describe_timeout);
-  const auto resume = resolve_resume(options_.resume, options_.runtime.run_dir);
   const std::string simulator = service_provider(nh_.resolveName(options_.describe_service));
   if (simulator.empty()) {
     ROS_WARN("prospec_agent: cannot tell which node provides %s: observations only from %s",
@@ -170,6 +170,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
            options_.allowed_observation_publishers.empty()
                ? "; more: ~allowed_observation_publishers"
                : " and ~allowed_observation_publishers");
+  const auto resume = resolve_resume(options_.resume, options_.runtime.run_dir);
   runtime_ =
       std::make_unique<agent::AgentRuntime>(options_.config, task_, options_.runtime, resume);
   if (!resume.empty()) {
@@ -196,8 +197,14 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
                                              &AgentNode::on_stats_timer, this);
   progress_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.progress_period),
                                                 &AgentNode::on_progress_timer, this);
-  last_progress_time_ = ros::WallTime::now();
-  last_progress_env_steps_ = runtime_->agent_steps() * task_.action_repeat;
+  agent::ProgressContext progress;
+  progress.total_env_steps = static_cast<uint64_t>(options_.config.train.total_env_steps);
+  progress.pixels = options_.config.pixels();
+  progress.device = options_.config.system.device;
+  progress_ = std::make_unique<agent::ProgressReporter>(
+      progress,
+      agent::ProgressSample{ros::WallTime::now().toSec(),
+                            runtime_->agent_steps() * task_.action_repeat, runtime_->updates()});
   // A message published before the simulator's subscription is connected is lost, and a
   // lock-step simulator would then wait for it forever: wait for the connection first.
   const auto deadline = ros::WallTime::now() + ros::WallDuration(options_.describe_timeout);
@@ -311,9 +318,18 @@ void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation cons
   try {
     d = runtime_->on_observation(input);
   } catch (const std::exception& e) {
+    ROS_DEBUG("prospec_agent: observation %lu failed: %s", static_cast<unsigned long>(msg->seq),
+              core::error_detail(e).c_str());
     ROS_ERROR_THROTTLE(2.0, "prospec_agent: observation %lu failed: %s",
-                       static_cast<unsigned long>(msg->seq), e.what());
+                       static_cast<unsigned long>(msg->seq), core::error_text(e).c_str());
     neutral_answer(*msg);
+    return;
+  }
+  if (d.repeated) {
+    // The simulator had no answer in time and published it again: answered again, the same.
+    ROS_DEBUG("prospec_agent: observation %lu came again: the same answer again",
+              static_cast<unsigned long>(msg->seq));
+    if (d.answer) answer(*msg, d.action);
     return;
   }
   if (!d.problem.empty()) report_problem(d.problem);
@@ -325,13 +341,6 @@ void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation cons
   last_stamp_nsec_ = msg->header.stamp.toNSec();
   if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
       marker_pub_.getNumSubscribers() > 0) {
-  if (d.repeated) {
-    // The simulator had no answer in time and published it again: answered again, the same.
-    ROS_DEBUG("prospec_agent: observation %lu came again: the same answer again",
-              static_cast<unsigned long>(msg->seq));
-    if (d.answer) answer(*msg, d.action);
-    return;
-  }
     marker_pub_.publish(to_marker_array(d.candidates, msg->header.stamp, options_.markers));
   }
   finish_if_done(runtime_->agent_steps() * task_.action_repeat);
@@ -359,7 +368,8 @@ bool AgentNode::on_save(prospec::SaveCheckpoint::Request& req,
   if (r.success) {
     ROS_INFO("prospec_agent: %s to %s", r.message.c_str(), r.path.c_str());
   } else {
-    ROS_WARN("prospec_agent: %s", r.message.c_str());
+    ROS_DEBUG("prospec_agent: save_checkpoint: %s", r.detail.c_str());
+    ROS_WARN("prospec_agent: save_checkpoint: %s", r.message.c_str());
   }
   return true;
 }
@@ -373,7 +383,8 @@ bool AgentNode::on_load(prospec::LoadCheckpoint::Request& req,
   if (r.success) {
     ROS_INFO("prospec_agent: %s from %s", r.message.c_str(), req.path.c_str());
   } else {
-    ROS_WARN("prospec_agent: %s", r.message.c_str());
+    ROS_DEBUG("prospec_agent: load_checkpoint: %s", r.detail.c_str());
+    ROS_WARN("prospec_agent: load_checkpoint: %s", r.message.c_str());
   }
   return true;
 }
@@ -410,23 +421,17 @@ void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {
 }
 
 void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {
-  const auto steps = runtime_->agent_steps();
-  const uint64_t env_steps = steps * task_.action_repeat;
-  const ros::WallTime now = ros::WallTime::now();
-  const double seconds = (now - last_progress_time_).toSec();
-  const double rate = seconds > 0 ? (env_steps - last_progress_env_steps_) / seconds : 0;
-  last_progress_time_ = now;
-  last_progress_env_steps_ = env_steps;
-  const auto total = static_cast<uint64_t>(options_.config.train.total_env_steps);
-  const double eta_min = rate > 0 && total > env_steps ? (total - env_steps) / rate / 60 : 0;
   const auto returns = runtime_->episode_returns();
   const auto evals = runtime_->evaluation_returns();
-  ROS_INFO(
-      "prospec_agent: env steps %lu/%lu | episodes %zu, last return %.1f | last eval %.1f | "
-      "%lu updates | %.1f env steps/s | ETA %.0f min",
-      static_cast<unsigned long>(env_steps), static_cast<unsigned long>(total), returns.size(),
-      returns.empty() ? NAN : returns.back(), evals.empty() ? NAN : evals.back(),
-      static_cast<unsigned long>(runtime_->updates()), rate, eta_min);
+  auto& context = progress_->context();
+  context.episodes = returns.size();
+  context.last_return = returns.empty() ? NAN : returns.back();
+  context.last_eval = evals.empty() ? NAN : evals.back();
+  const agent::ProgressSample now{ros::WallTime::now().toSec(),
+                                  runtime_->agent_steps() * task_.action_repeat,
+                                  runtime_->updates()};
+  ROS_INFO("prospec_agent: %s", progress_->line(now).c_str());
+  if (auto estimate = progress_->estimate()) ROS_INFO("prospec_agent: %s", estimate->c_str());
 }
 
 }  // namespace prospec::ros_bridge

@@ -21,6 +21,7 @@
 #include "prospec/core/config.h"
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/sim/environment.h"
+#include "prospec/core/error_text.h"
 
 namespace {
 
@@ -296,8 +297,9 @@ int main(int argc, char** argv) {
     if (!o.resume.empty()) trainer.resume(o.resume);
     trainer.run();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "prospec_train: %s\n", e.what());
+    std::fprintf(stderr, "prospec_train: %s\n", prospec::core::error_text(e).c_str());
     return 1;
   }
   return 0;
 }
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, also into a file

@@ -1,5 +1,6 @@
 // Unit tests of the agent runtime's ROS-free pieces: input checks, candidate ranking and track
-// integration, the background learner's pause / limit / wait protocol, the statistics CSV.
+// integration, the background learner's pause / limit / wait protocol, the statistics CSV, the
+// progress lines.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -13,6 +14,7 @@
 #include "prospec/agent/agent_input.h"
 #include "prospec/agent/background_learner.h"
 #include "prospec/agent/candidate_trajectories.h"
+#include "prospec/agent/progress_report.h"
 #include "prospec/agent/training_stats.h"
 
 namespace prospec::agent {
@@ -187,6 +189,60 @@ TEST(TrainingStatsCsv, WritesAHeaderOnceAndOneRowPerRecord) {
   EXPECT_NE(row1.find(",12,"), std::string::npos);
   EXPECT_NE(row1.find("1.5;2.5"), std::string::npos);
   EXPECT_THROW(TrainingStatsCsv("/nonexistent_dir/x.csv"), std::runtime_error);
+}
+
+TEST(ProgressReport, AnIntervalWithoutStepsSaysSoInsteadOfAZeroEta) {
+  ProgressContext c;
+  c.total_env_steps = 500000;
+  c.last_return = NAN;
+  c.last_eval = NAN;
+  const auto line = format_progress({0, 1000, 50}, {10, 1000, 50}, c);
+  EXPECT_NE(line.find("no env step in the last 10 s"), std::string::npos) << line;
+  EXPECT_EQ(line.find("ETA"), std::string::npos) << line;
+  EXPECT_EQ(line.find("0.0 env steps/s"), std::string::npos) << line;
+  EXPECT_EQ(line.find('\n'), std::string::npos);
+}
+
+TEST(ProgressReport, RateAndEtaOverTheInterval) {
+  ProgressContext c;
+  c.total_env_steps = 500000;
+  const auto line = format_progress({0, 1000, 50}, {10, 1200, 150}, c);
+  EXPECT_NE(line.find("env steps 1200/500000"), std::string::npos) << line;
+  EXPECT_NE(line.find("150 updates"), std::string::npos) << line;
+  EXPECT_NE(line.find("20.0 env steps/s | ETA 6h55m"), std::string::npos) << line;
+  EXPECT_EQ(format_duration(45), "45 s");
+  EXPECT_EQ(format_duration(600), "10 min");
+  EXPECT_EQ(format_duration(3 * 86400), "3.0 days");
+  EXPECT_EQ(format_duration(NAN), "?");
+}
+
+TEST(ProgressReport, EstimatesTheRunOnceFromTheFirstLearningIntervalWithAdviceForPixelsOnCpu) {
+  ProgressContext c;
+  c.total_env_steps = 500000;
+  c.pixels = true;
+  c.device = "cpu";
+  ProgressReporter r(c, {0, 0, 0});
+  r.line({10, 1000, 0});  // random steps: fast, no learning: no estimate from these
+  EXPECT_FALSE(r.estimate());
+  r.line({20, 1500, 100});  // learning started inside this interval
+  EXPECT_FALSE(r.estimate());
+  r.line({30, 1700, 300});  // all learning: 20 env steps/s
+  const auto estimate = r.estimate();
+  ASSERT_TRUE(estimate);
+  EXPECT_NE(estimate->find("20.0 env steps/s, pixels on cpu"), std::string::npos) << *estimate;
+  EXPECT_NE(estimate->find("498300 env steps of this run take about 6h55m"), std::string::npos)
+      << *estimate;
+  EXPECT_NE(estimate->find("obs:=state"), std::string::npos) << *estimate;
+  EXPECT_NE(estimate->find("device:=cuda"), std::string::npos) << *estimate;
+  r.line({40, 1900, 500});
+  EXPECT_FALSE(r.estimate()) << "said twice";
+
+  c.pixels = false;
+  ProgressReporter state(c, {0, 0, 10});
+  state.line({10, 400, 200});
+  const auto plain = state.estimate();
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->find("obs:=state"), std::string::npos) << *plain;
 }
 
 }  // namespace

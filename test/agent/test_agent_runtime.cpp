@@ -176,6 +176,49 @@ TEST(AgentRuntime, CheckpointRoundTripAndBadFiles) {
   EXPECT_EQ(agent.agent_steps(), before_bad);
   driver.run(agent, 5);  // still acting normally
 
+  // Each a user can cause reads as one line naming the file and what is wrong: no libtorch
+  // internals, no backtrace.
+  auto one_line = [](const std::string& message) {
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_EQ(message.find("Exception raised from"), std::string::npos) << message;
+    EXPECT_EQ(message.find("PytorchStreamReader"), std::string::npos) << message;
+    EXPECT_LT(message.size(), 300u) << message;
+  };
+  bad = agent.load_checkpoint(dir + "/does_not_exist");
+  one_line(bad.message);
+  EXPECT_NE(bad.message.find(dir + "/does_not_exist"), std::string::npos) << bad.message;
+  const auto steps_now = agent.agent_steps();
+  auto truncated_copy = [&](const std::string& name, const std::string& file) {
+    const auto copy = dir + "/" + name;
+    fs::copy(saved.path, copy, fs::copy_options::recursive);
+    fs::resize_file(copy + "/" + file, fs::file_size(copy + "/" + file) / 2);
+    return copy;
+  };
+  for (const std::string file : {"state.pt", "probe.pt", "replay.pt"}) {
+    const auto copy = truncated_copy("truncated_" + file, file);
+    bad = agent.load_checkpoint(copy);
+    EXPECT_FALSE(bad.success) << file;
+    one_line(bad.message);
+    EXPECT_NE(bad.message.find(file), std::string::npos) << bad.message;
+    EXPECT_NE(bad.message.find("truncated or corrupt"), std::string::npos) << bad.message;
+    EXPECT_NE(bad.message.find(copy), std::string::npos) << bad.message;
+    EXPECT_FALSE(bad.detail.empty());
+    EXPECT_EQ(agent.agent_steps(), steps_now);
+  }
+  // A truncated checkpoint is refused as a resume too, with the same one line.
+  try {
+    AgentRuntime broken(small_config(3), describe(env), options_in(fresh_dir("ckpt_broken")),
+                        dir + "/truncated_state.pt");
+    ADD_FAILURE() << "resumed from a truncated checkpoint";
+  } catch (const std::exception& e) {
+    one_line(e.what());
+    EXPECT_NE(std::string(e.what()).find("state.pt cannot be read"), std::string::npos) << e.what();
+  }
+  auto unwritable = agent.save_checkpoint("/proc/prospec_no", false);
+  EXPECT_FALSE(unwritable.success);
+  one_line(unwritable.message);
+  EXPECT_NE(unwritable.message.find("/proc/prospec_no"), std::string::npos) << unwritable.message;
+
   auto loaded = agent.load_checkpoint(saved.path);
   ASSERT_TRUE(loaded.success) << loaded.message;
   EXPECT_EQ(loaded.agent_steps, steps);
@@ -240,6 +283,16 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   EXPECT_NE(d.problem.find("state has"), std::string::npos) << d.problem;
   EXPECT_EQ(agent.agent_steps(), steps);  // nothing stored
 
+  // The refused one comes again (the simulator republishes what it had no answer to): the
+  // same answer again, nothing else.
+  const auto neutral = d.action;
+  d = agent.on_observation(wrong);
+  EXPECT_TRUE(d.answer);
+  EXPECT_TRUE(d.repeated);
+  EXPECT_EQ(d.action, neutral);
+
+  // An older seq from the simulator that is not the one answered last: followed at once (a new
+  // segment, no transition), never dropped: a lock-step simulator would wait for its answer.
   auto old = in;
   old.seq = 3;
   d = agent.on_observation(old);
@@ -279,21 +332,43 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   EXPECT_TRUE(d.answer);
   d = agent.on_observation(restarted.next_input());
   EXPECT_TRUE(d.answer);
-  // The refused one comes again (the simulator republishes what it had no answer to): the
-  // same answer again, nothing else.
-  const auto neutral = d.action;
-  d = agent.on_observation(wrong);
-  EXPECT_TRUE(d.answer);
-  EXPECT_TRUE(d.repeated);
-  EXPECT_EQ(d.action, neutral);
-
-  // An older seq from the simulator that is not the one answered last: followed at once (a new
-  // segment, no transition), never dropped: a lock-step simulator would wait for its answer.
+  EXPECT_FALSE(d.repeated);
   EXPECT_NE(d.problem.find("re-synchronised"), std::string::npos) << d.problem;
   restarted.answer(d);
   const auto before = agent.agent_steps();
   restarted.run(agent, 4);
   EXPECT_EQ(agent.agent_steps(), before + 4);
+}
+
+TEST(AgentRuntime, AnObservationAnsweredLastGetsTheSameAnswerAndChangesNothing) {
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(4), describe(env), options_in(fresh_dir("repeat")));
+  LockStepDriver driver(env, 1000);
+  driver.run(agent, 30);  // past the random steps: acting is stochastic
+  const auto in = driver.next_input();
+  const auto first = agent.on_observation(in);
+  ASSERT_TRUE(first.answer);
+  EXPECT_FALSE(first.repeated);
+  agent.settle();
+  const auto steps = agent.agent_steps();
+  const auto updates = agent.updates();
+  for (int i = 0; i < 3; ++i) {
+    const auto again = agent.on_observation(in);
+    EXPECT_TRUE(again.answer);
+    EXPECT_TRUE(again.repeated);
+    EXPECT_EQ(again.seq, in.seq);
+    EXPECT_EQ(again.action, first.action);  // a fresh draw would differ
+    EXPECT_TRUE(again.problem.empty()) << again.problem;
+  }
+  agent.settle();
+  EXPECT_EQ(agent.agent_steps(), steps);
+  EXPECT_EQ(agent.updates(), updates);
+  driver.answer(first);
+  const auto next = agent.on_observation(driver.next_input());
+  EXPECT_TRUE(next.answer);
+  EXPECT_FALSE(next.repeated);
+  EXPECT_TRUE(next.problem.empty()) << next.problem;
+  EXPECT_EQ(agent.agent_steps(), steps + 1);
 }
 
 TEST(AgentRuntime, EvaluationEpisodesNeitherLearnNorStore) {
@@ -332,7 +407,6 @@ TEST(AgentRuntime, AsynchronousModeLearnsAndLoadsWhileRunning) {
   o.mode = LearnerMode::kAsynchronous;
   o.sync_every_updates = 5;
   sim::Environment env(state_env());
-  EXPECT_FALSE(d.repeated);
   AgentRuntime agent(small_config(6), describe(env), o);
   LockStepDriver driver(env, 40);
   driver.run(agent, 80);
@@ -340,37 +414,6 @@ TEST(AgentRuntime, AsynchronousModeLearnsAndLoadsWhileRunning) {
   ASSERT_TRUE(saved.success) << saved.message;
   driver.run(agent, 40);
   EXPECT_GT(agent.updates(), 0u);
-TEST(AgentRuntime, AnObservationAnsweredLastGetsTheSameAnswerAndChangesNothing) {
-  sim::Environment env(state_env());
-  AgentRuntime agent(small_config(4), describe(env), options_in(fresh_dir("repeat")));
-  LockStepDriver driver(env, 1000);
-  driver.run(agent, 30);  // past the random steps: acting is stochastic
-  const auto in = driver.next_input();
-  const auto first = agent.on_observation(in);
-  ASSERT_TRUE(first.answer);
-  EXPECT_FALSE(first.repeated);
-  agent.settle();
-  const auto steps = agent.agent_steps();
-  const auto updates = agent.updates();
-  for (int i = 0; i < 3; ++i) {
-    const auto again = agent.on_observation(in);
-    EXPECT_TRUE(again.answer);
-    EXPECT_TRUE(again.repeated);
-    EXPECT_EQ(again.seq, in.seq);
-    EXPECT_EQ(again.action, first.action);  // a fresh draw would differ
-    EXPECT_TRUE(again.problem.empty()) << again.problem;
-  }
-  agent.settle();
-  EXPECT_EQ(agent.agent_steps(), steps);
-  EXPECT_EQ(agent.updates(), updates);
-  driver.answer(first);
-  const auto next = agent.on_observation(driver.next_input());
-  EXPECT_TRUE(next.answer);
-  EXPECT_FALSE(next.repeated);
-  EXPECT_TRUE(next.problem.empty()) << next.problem;
-  EXPECT_EQ(agent.agent_steps(), steps + 1);
-}
-
   auto loaded = agent.load_checkpoint(dir + "/mid");
   ASSERT_TRUE(loaded.success) << loaded.message;
   EXPECT_EQ(loaded.agent_steps, 80u - 2u);  // 80 observations, 2 episode starts

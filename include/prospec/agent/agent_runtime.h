@@ -74,7 +74,8 @@ struct Decision {
 
 struct ServiceResult {
   bool success = false;
-  std::string message;
+  std::string message;       // one line for the user (no backtrace)
+  std::string detail;        // failure: the whole error text (libtorch's backtrace), for debug logs
   std::string path;          // save: the directory written
   uint64_t agent_steps = 0;  // load: the step count restored
 };
@@ -101,12 +102,12 @@ class AgentRuntime {
   AgentRuntime(const AgentRuntime&) = delete;
   AgentRuntime& operator=(const AgentRuntime&) = delete;
 
-  Decision on_observation(const AgentInput& input);
   // Observations come in seq order from one simulator, which publishes an unanswered one again
   // after a while. The one answered last, again, gets the same answer again (`repeated`) and
   // changes nothing; any other seq is taken: a lower one starts a new segment (the simulator
   // restarted, or an earlier seq was bogus), so no seq ever seen can stall the pair. Bad data
   // is refused but answered (neutral action) so that a lock-step simulator goes on.
+  Decision on_observation(const AgentInput& input);
   // An observation that could not even be converted (e.g. a wrong image encoding): refused
   // like a bad one (answered with a neutral action, the episode segment broken).
   Decision refuse(uint64_t seq, const std::string& problem);

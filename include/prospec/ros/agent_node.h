@@ -35,10 +35,11 @@
 #include "prospec/SaveCheckpoint.h"
 #include "prospec/SetPlannerParams.h"
 #include "prospec/agent/agent_runtime.h"
+#include "prospec/agent/progress_report.h"
 #include "prospec/core/config.h"
 #include "prospec/ros/agent_conversions.h"
-
 #include "prospec/ros/publisher_filter.h"
+
 namespace prospec::ros_bridge {
 
 struct AgentNodeOptions {
@@ -53,8 +54,8 @@ struct AgentNodeOptions {
   MarkerStyle markers;
   bool exit_when_done = true;  // shut down after train.total_env_steps (final checkpoint)
   double resend_after = 5.0;   // s (wall) without a new observation: resend the last answer
-};
   std::vector<std::string> allowed_observation_publishers;  // besides the simulator; resolved
+};
 
 // Reads the private parameters (documented in config/agent.yaml and launch/agent.launch):
 // the core config file and overrides, then node settings. Throws std::invalid_argument or
@@ -92,8 +93,8 @@ class AgentNode {
   ros::CallbackQueue service_queue_;
   agent::TaskDescription task_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
-  ros::Subscriber observation_sub_;
   PublisherFilter observation_filter_;
+  ros::Subscriber observation_sub_;
   ros::Publisher action_pub_, marker_pub_, stats_pub_, camera_pub_;
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
   ros::WallTimer stats_timer_, progress_timer_, resend_timer_;
@@ -108,8 +109,7 @@ class AgentNode {
   bool finished_ = false;
   // The progress line's rate is over the last interval, not since the start: the random-action
   // phase at the start runs far faster than learning and would make the ETA far too short.
-  ros::WallTime last_progress_time_;
-  uint64_t last_progress_env_steps_ = 0;
+  std::unique_ptr<agent::ProgressReporter> progress_;
 };
 
 }  // namespace prospec::ros_bridge
