@@ -52,6 +52,11 @@ prospec_add_gtest(prospec_core_test
 prospec_add_gtest(prospec_core_learning_test
   SOURCES test/core/learning_test.cpp
   LIBS prospec_core prospec_sim)
+# SIGINT / SIGTERM mid-episode: prospec_train stops within seconds and --resume goes on.
+add_test(NAME prospec_train_signal_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_signal_test.sh
+          $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(prospec_train_signal_test PROPERTIES TIMEOUT 300)
 
 
 install(TARGETS prospec_core prospec_train

@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   // Each log line as it comes, also when stdout is a file or a pipe (roslaunch > run.log).
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "prospec");
+  // SIGTERM as SIGINT (roscpp handles only SIGINT): stop after the step under way and
+  // autosave, well before roslaunch's escalation to SIGKILL.
+  std::signal(SIGTERM, [](int) { ros::requestShutdown(); });
   ros::NodeHandle nh, private_nh("~");
   try {
     auto options = prospec::ros_bridge::read_agent_node_options(private_nh);

@@ -17,11 +17,13 @@
 #include <iostream>
 #include <numeric>
 
+#include <unistd.h>
+
 #include "prospec/core/agent.h"
 #include "prospec/core/config.h"
+#include "prospec/core/error_text.h"
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/sim/environment.h"
-#include "prospec/core/error_text.h"
 
 namespace {
 
@@ -31,8 +33,16 @@ using prospec::core::AgentSpec;
 using prospec::core::Config;
 namespace fs = std::filesystem;
 
+// SIGINT / SIGTERM: stop after the agent step (or evaluation step) under way, save the
+// checkpoint and exit; a second signal exits at once (the last checkpoint stays as it was).
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  if (g_stop) std::_Exit(130);
+  g_stop = 1;
+  const char note[] =
+      "prospec_train: stopping after this step (checkpoint follows; again: quit now)\n";
+  [[maybe_unused]] auto written = write(STDERR_FILENO, note, sizeof note - 1);
+}
 
 struct Options {
   std::string config_path, out_dir, resume, obs;
@@ -123,6 +133,7 @@ class Trainer {
     while (agent_.progress().env_steps < t.total_env_steps && !g_stop) {
       if (agent_.progress().env_steps >= next_eval_) {
         evaluate();
+        if (g_stop) break;
         next_eval_ += t.eval_every_env_steps;
       }
       train_episode();
@@ -182,7 +193,7 @@ class Trainer {
     std::map<std::string, double> stats;
     const auto episode_start = std::chrono::steady_clock::now();
     int64_t steps = 0;
-    while (!ts.last) {
+    while (!ts.last && !g_stop) {  // a signal ends the episode here; its steps are kept
       auto action = act(false);
       ts = env_.step(action);
       episode_return += ts.reward;
@@ -192,6 +203,7 @@ class Trainer {
       agent_.sync();  // reproducible mode: the acting copy follows every update
       ++steps;
     }
+    if (!ts.last) return;  // cut by a signal: no episode row
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - episode_start).count();
     log_episode(episode_return, steps / std::max(seconds, 1e-9), stats);
@@ -233,11 +245,12 @@ class Trainer {
       auto ts = env_.reset(eval_seed(config_, eval_round_, k));
       agent_.begin_evaluation_episode(observation(ts, extras));
       double total = 0;
-      while (!ts.last) {
+      while (!ts.last && !g_stop) {
         ts = env_.step(act(true));
         total += ts.reward;
         agent_.observe_evaluation(observation(ts, extras));
       }
+      if (g_stop) return;  // cut by a signal: no evaluation row
       returns.push_back(total);
     }
     ++eval_round_;
@@ -291,6 +304,7 @@ int main(int argc, char** argv) {
                       : "runs/" + config.env.task + "_s" + std::to_string(config.system.seed);
     }
     torch::set_num_threads(config.system.learner_threads);
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, also into a file
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     Trainer trainer(config, o.out_dir);
@@ -302,4 +316,3 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
-    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, also into a file
