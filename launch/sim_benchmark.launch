@@ -8,6 +8,7 @@
     <arg name="task" value="$(arg task)"/>
     <arg name="render" value="$(arg render)"/>
     <arg name="output" value="log"/>
+    <arg name="agent" value="sim_responder"/>
   </include>
   <node pkg="prospec" type="prospec_sim_responder" name="sim_responder" output="screen"
         required="true">

@@ -19,6 +19,7 @@
 #include "prospec/agent/probe_head.h"
 #include "prospec/core/agent.h"
 #include "prospec/core/checkpoint.h"
+#include "prospec/core/error_text.h"
 #include "prospec/core/prospec_config.h"
 
 namespace prospec::agent {
@@ -33,6 +34,20 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr const char* kProbeFile = "probe.pt";
+
+// Reads the probe head's file of a checkpoint; a file that cannot be read is a CheckpointError
+// naming it (libtorch's own message carries a backtrace).
+void load_probe(ProbeHead& probe, const std::filesystem::path& file) {
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(file.string());
+    probe.load(archive);
+  } catch (const std::exception&) {
+    throw core::CheckpointError("checkpoint '" + file.parent_path().string() +
+                                "': " + file.filename().string() +
+                                " cannot be read (truncated or corrupt)");
+  }
+}
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -94,10 +109,10 @@ struct AgentRuntime::Impl {
   // Acting state (the acting thread, under acting_mutex).
   std::mutex acting_mutex;
   bool have_seq = false;
-  uint64_t last_seq = 0;
-  static constexpr int kResyncAfter = 3;
-  int behind_count = 0;       // observations in a row at or below last_seq (stream_restarted)
-  uint64_t behind_seq = 0;    // the latest of them
+  uint64_t last_seq = 0;     // the latest observation taken as data
+  bool have_answer = false;  // the latest answer, sent again when its observation comes again
+  uint64_t answered_seq = 0;
+  std::vector<double> answered_action;
   bool segment_open = false;  // the replay / frame stack hold this episode's previous step
   bool evaluating = false;    // the current episode is an evaluation episode
   bool eval_planner = false;  // ... acting with the planner (else the policy mean)
@@ -415,44 +430,51 @@ struct AgentRuntime::Impl {
     return d;
   }
 
+  // The simulator publishes an unanswered observation again after a while (its answer or the
+  // observation itself may have been lost): one we answered already gets the same answer again,
+  // and nothing else happens (no transition, no learning, no statistics).
+  std::optional<Decision> repeat_of_answered(uint64_t seq) const {
+    if (!have_answer || seq != answered_seq) return std::nullopt;
+    Decision d;
+    d.answer = true;
+    d.repeated = true;
+    d.seq = seq;
+    d.action = answered_action;
+    return d;
+  }
+
+  void remember_answer(const Decision& d) {
+    if (!d.answer) return;
+    have_answer = true;
+    answered_seq = d.seq;
+    answered_action = d.action;
+  }
+
   Decision refusal(uint64_t seq, const std::string& problem) {
+    if (auto again = repeat_of_answered(seq)) return *again;
     // Not stored, and the step chain is broken: the next good observation starts a new
-    // segment. A newer one is still answered (neutral action) so a lock-step simulator never
-    // waits for an answer that will not come.
+    // segment. It is still answered (neutral action) so a lock-step simulator never waits for
+    // an answer that will not come.
     Decision refused;
     refused.seq = seq;
     segment_open = false;
     refused.problem = "refused observation " + std::to_string(seq) + ": " + problem;
-    // last_seq stays: a bogus message must not make the real stream look out of order.
-    if (!have_seq || seq > last_seq) {
-      refused.answer = true;
-      refused.action = neutral_action();
-    }
+    // last_seq stays: a bad observation's seq is no evidence of where the stream is.
+    refused.answer = true;
+    refused.action = neutral_action();
+    remember_answer(refused);
     return refused;
-  }
-
-  // An observation at or below the latest seq is normally a stale duplicate and is dropped.
-  // But if kResyncAfter of them arrive in a row, none going backwards, the stream itself is
-  // below us: one bogus huge seq was accepted earlier, or the publisher restarted without
-  // marking a first step. Follow the stream again rather than drop it forever.
-  bool stream_restarted(uint64_t seq) {
-    if (behind_count == 0 || seq < behind_seq) behind_count = 0;
-    behind_seq = seq;
-    return ++behind_count >= kResyncAfter;
   }
 
   Decision observe(const AgentInput& in) {
     const auto start = Clock::now();
-    Decision refused;
-    refused.seq = in.seq;
+    if (auto again = repeat_of_answered(in.seq)) return *again;
     if (auto problem = check_input(in, task, config.pixels())) return refusal(in.seq, *problem);
     std::string note;
     if (have_seq && in.seq <= last_seq) {
-      if (!in.first && !stream_restarted(in.seq)) {
-        refused.problem = "dropped observation " + std::to_string(in.seq) +
-                          ": out of order (latest was " + std::to_string(last_seq) + ")";
-        return refused;
-      }
+      // Not the one answered last, so not a repeat: the simulator restarted (seq from 0), or
+      // a seq taken earlier was bogus. Follow the simulator's stream from here, at once: a
+      // lock-step simulator publishes nothing new until this one is answered.
       note = (in.first ? "simulator restarted (seq " : "sequence re-synchronised (seq ") +
              std::to_string(in.seq) + " after " + std::to_string(last_seq) + "): new " +
              (in.first ? "episode" : "segment");
@@ -466,7 +488,6 @@ struct AgentRuntime::Impl {
     }
     have_seq = true;
     last_seq = in.seq;
-    behind_count = 0;
     // The updates started after the previous answer finish before this step is stored.
     if (overlapping()) catch_up_learner();
     if (auto bad_reward = reward_problem(in)) {
@@ -488,6 +509,7 @@ struct AgentRuntime::Impl {
     start_due_updates();
     if (auto failure = learner->error()) note += (note.empty() ? "" : "; ") + *failure;
     d.problem = note;
+    remember_answer(d);
     return d;
   }
 };
@@ -524,9 +546,7 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
     m.agent->load_checkpoint(resume);  // CheckpointError propagates: nothing started yet
     const auto probe_file = std::filesystem::path(resume) / kProbeFile;
     if (m.training_probe && std::filesystem::exists(probe_file)) {
-      torch::serialize::InputArchive archive;
-      archive.load_from(probe_file.string());
-      m.training_probe->load(archive);
+      load_probe(*m.training_probe, probe_file);
       m.acting_probe->copy_from(*m.training_probe);
     }
   }
@@ -586,7 +606,8 @@ ServiceResult AgentRuntime::save_checkpoint(const std::string& path, bool includ
                      (include_replay ? " and the replay" : " (no replay)");
   } catch (const std::exception& e) {
     result.success = false;
-    result.message = std::string("save failed: ") + e.what();
+    result.message = "save to '" + result.path + "' failed: " + core::error_text(e);
+    result.detail = core::error_detail(e);
   }
   m.learner->resume();
   return result;
@@ -610,14 +631,13 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
       // Read the probe first into a fresh head, so a bad probe file changes nothing either.
       probe = std::make_unique<ProbeHead>(m.config.network.latent_dim, m.options.probe_hidden,
                                           m.options.probe_lr, m.config.system.seed);
-      torch::serialize::InputArchive archive;
-      archive.load_from(probe_file.string());
-      probe->load(archive);
+      load_probe(*probe, probe_file);
     }
     m.agent->load_checkpoint(path);
   } catch (const std::exception& e) {
     m.learner->resume();
-    result.message = std::string("load failed, nothing changed: ") + e.what();
+    result.message = "load failed, nothing changed: " + core::error_text(e);
+    result.detail = core::error_detail(e);
     return result;
   }
   const bool probe_restored = probe != nullptr;

@@ -7,6 +7,8 @@
 
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
+#include "prospec/core/error_text.h"
+#include "prospec/ros/name_list_param.h"
 
 namespace prospec::ros_bridge {
 namespace {
@@ -97,6 +99,9 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
   o.markers.chosen_width = checked_param(nh, "chosen_marker_width", o.markers.chosen_width, 0.0);
   nh.param("exit_when_done", o.exit_when_done, o.exit_when_done);
   o.resend_after = checked_param(nh, "resend_after", o.resend_after, 0.1);
+  o.allowed_observation_publishers =
+      read_name_list_param(nh, "allowed_observation_publishers", ros::NodeHandle())
+          .value_or(std::vector<std::string>{});
   return o;
 }
 
@@ -116,6 +121,27 @@ agent::TaskDescription describe_task(ros::NodeHandle& nh, const std::string& ser
   return to_task_description(srv.response);
 }
 
+// The node that provides `service` (resolved), from the master's system state; "" if unknown.
+std::string service_provider(const std::string& service) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", args, result, payload, true)) return "";
+  if (payload.getType() != XmlRpc::XmlRpcValue::TypeArray || payload.size() < 3) return "";
+  XmlRpc::XmlRpcValue& services = payload[2];
+  for (int i = 0; i < services.size(); ++i) {
+    if (services[i].size() < 2 || static_cast<std::string>(services[i][0]) != service) continue;
+    XmlRpc::XmlRpcValue& providers = services[i][1];
+    if (providers.size() > 0) return static_cast<std::string>(providers[0]);
+  }
+  return "";
+}
+
+std::vector<std::string> observation_publishers(const std::string& simulator,
+                                                std::vector<std::string> extra) {
+  if (!simulator.empty()) extra.insert(extra.begin(), simulator);
+  return extra;
+}
+
 std::string resolve_resume(const std::string& resume, const std::string& run_dir) {
   if (resume != "latest") return resume;
   const auto autosave = std::filesystem::path(run_dir) / "autosave";
@@ -131,6 +157,19 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
     : options_(std::move(options)), nh_(nh), private_nh_(private_nh), service_nh_(private_nh) {
   service_nh_.setCallbackQueue(&service_queue_);
   task_ = describe_task(nh_, options_.describe_service, options_.describe_timeout);
+  const std::string simulator = service_provider(nh_.resolveName(options_.describe_service));
+  if (simulator.empty()) {
+    ROS_WARN("prospec_agent: cannot tell which node provides %s: observations only from %s",
+             nh_.resolveName(options_.describe_service).c_str(),
+             PublisherFilter(options_.allowed_observation_publishers).allowed_list().c_str());
+  }
+  observation_filter_ =
+      PublisherFilter(observation_publishers(simulator, options_.allowed_observation_publishers));
+  ROS_INFO("prospec_agent: observations taken from %s (the simulator%s)",
+           observation_filter_.allowed_list().c_str(),
+           options_.allowed_observation_publishers.empty()
+               ? "; more: ~allowed_observation_publishers"
+               : " and ~allowed_observation_publishers");
   const auto resume = resolve_resume(options_.resume, options_.runtime.run_dir);
   runtime_ =
       std::make_unique<agent::AgentRuntime>(options_.config, task_, options_.runtime, resume);
@@ -158,8 +197,14 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
                                              &AgentNode::on_stats_timer, this);
   progress_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.progress_period),
                                                 &AgentNode::on_progress_timer, this);
-  last_progress_time_ = ros::WallTime::now();
-  last_progress_env_steps_ = runtime_->agent_steps() * task_.action_repeat;
+  agent::ProgressContext progress;
+  progress.total_env_steps = static_cast<uint64_t>(options_.config.train.total_env_steps);
+  progress.pixels = options_.config.pixels();
+  progress.device = options_.config.system.device;
+  progress_ = std::make_unique<agent::ProgressReporter>(
+      progress,
+      agent::ProgressSample{ros::WallTime::now().toSec(),
+                            runtime_->agent_steps() * task_.action_repeat, runtime_->updates()});
   // A message published before the simulator's subscription is connected is lost, and a
   // lock-step simulator would then wait for it forever: wait for the connection first.
   const auto deadline = ros::WallTime::now() + ros::WallDuration(options_.describe_timeout);
@@ -241,7 +286,16 @@ void AgentNode::neutral_answer(const prospec::Observation& msg) {
   answer(msg, action);
 }
 
-void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
+void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation const>& event) {
+  const prospec::Observation::ConstPtr msg = event.getConstMessage();
+  const std::string& publisher = event.getPublisherName();
+  if (!observation_filter_.allows(publisher)) {  // before anything: it changes nothing
+    const std::string line =                     // counted whether or not the throttle prints it
+        observation_filter_.refuse("observation " + std::to_string(msg->seq), publisher,
+                                   private_nh_.resolveName("allowed_observation_publishers"));
+    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", line.c_str());
+    return;
+  }
   {
     // Something came after the last answer: it was not lost (answering may take long while
     // the learner catches up, which is no reason to resend).
@@ -254,7 +308,7 @@ void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
       // Unusable as data, but a lock-step simulator waits for an answer: the runtime breaks
       // the episode segment and answers with a neutral action.
       auto d = runtime_->refuse(msg->seq, *problem);
-      report_problem(d.problem);
+      if (!d.problem.empty()) report_problem(d.problem);
       if (d.answer) answer(*msg, d.action);
       return;
     }
@@ -264,9 +318,18 @@ void AgentNode::on_observation(const prospec::Observation::ConstPtr& msg) {
   try {
     d = runtime_->on_observation(input);
   } catch (const std::exception& e) {
+    ROS_DEBUG("prospec_agent: observation %lu failed: %s", static_cast<unsigned long>(msg->seq),
+              core::error_detail(e).c_str());
     ROS_ERROR_THROTTLE(2.0, "prospec_agent: observation %lu failed: %s",
-                       static_cast<unsigned long>(msg->seq), e.what());
+                       static_cast<unsigned long>(msg->seq), core::error_text(e).c_str());
     neutral_answer(*msg);
+    return;
+  }
+  if (d.repeated) {
+    // The simulator had no answer in time and published it again: answered again, the same.
+    ROS_DEBUG("prospec_agent: observation %lu came again: the same answer again",
+              static_cast<unsigned long>(msg->seq));
+    if (d.answer) answer(*msg, d.action);
     return;
   }
   if (!d.problem.empty()) report_problem(d.problem);
@@ -305,7 +368,8 @@ bool AgentNode::on_save(prospec::SaveCheckpoint::Request& req,
   if (r.success) {
     ROS_INFO("prospec_agent: %s to %s", r.message.c_str(), r.path.c_str());
   } else {
-    ROS_WARN("prospec_agent: %s", r.message.c_str());
+    ROS_DEBUG("prospec_agent: save_checkpoint: %s", r.detail.c_str());
+    ROS_WARN("prospec_agent: save_checkpoint: %s", r.message.c_str());
   }
   return true;
 }
@@ -319,7 +383,8 @@ bool AgentNode::on_load(prospec::LoadCheckpoint::Request& req,
   if (r.success) {
     ROS_INFO("prospec_agent: %s from %s", r.message.c_str(), req.path.c_str());
   } else {
-    ROS_WARN("prospec_agent: %s", r.message.c_str());
+    ROS_DEBUG("prospec_agent: load_checkpoint: %s", r.detail.c_str());
+    ROS_WARN("prospec_agent: load_checkpoint: %s", r.message.c_str());
   }
   return true;
 }
@@ -356,23 +421,17 @@ void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {
 }
 
 void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {
-  const auto steps = runtime_->agent_steps();
-  const uint64_t env_steps = steps * task_.action_repeat;
-  const ros::WallTime now = ros::WallTime::now();
-  const double seconds = (now - last_progress_time_).toSec();
-  const double rate = seconds > 0 ? (env_steps - last_progress_env_steps_) / seconds : 0;
-  last_progress_time_ = now;
-  last_progress_env_steps_ = env_steps;
-  const auto total = static_cast<uint64_t>(options_.config.train.total_env_steps);
-  const double eta_min = rate > 0 && total > env_steps ? (total - env_steps) / rate / 60 : 0;
   const auto returns = runtime_->episode_returns();
   const auto evals = runtime_->evaluation_returns();
-  ROS_INFO(
-      "prospec_agent: env steps %lu/%lu | episodes %zu, last return %.1f | last eval %.1f | "
-      "%lu updates | %.1f env steps/s | ETA %.0f min",
-      static_cast<unsigned long>(env_steps), static_cast<unsigned long>(total), returns.size(),
-      returns.empty() ? NAN : returns.back(), evals.empty() ? NAN : evals.back(),
-      static_cast<unsigned long>(runtime_->updates()), rate, eta_min);
+  auto& context = progress_->context();
+  context.episodes = returns.size();
+  context.last_return = returns.empty() ? NAN : returns.back();
+  context.last_eval = evals.empty() ? NAN : evals.back();
+  const agent::ProgressSample now{ros::WallTime::now().toSec(),
+                                  runtime_->agent_steps() * task_.action_repeat,
+                                  runtime_->updates()};
+  ROS_INFO("prospec_agent: %s", progress_->line(now).c_str());
+  if (auto estimate = progress_->estimate()) ROS_INFO("prospec_agent: %s", estimate->c_str());
 }
 
 }  // namespace prospec::ros_bridge

@@ -20,8 +20,11 @@
 #include <numeric>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "prospec/core/agent.h"
 #include "prospec/core/config.h"
+#include "prospec/core/error_text.h"
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/sim/environment.h"
 
@@ -33,8 +36,16 @@ using prospec::core::AgentSpec;
 using prospec::core::Config;
 namespace fs = std::filesystem;
 
+// SIGINT / SIGTERM: stop after the agent step (or evaluation step) under way, save the
+// checkpoint and exit; a second signal exits at once (the last checkpoint stays as it was).
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  if (g_stop) std::_Exit(130);
+  g_stop = 1;
+  const char note[] =
+      "prospec_train: stopping after this step (checkpoint follows; again: quit now)\n";
+  [[maybe_unused]] auto written = write(STDERR_FILENO, note, sizeof note - 1);
+}
 
 struct Options {
   std::string config_path, out_dir, resume, obs;
@@ -130,6 +141,7 @@ class Trainer {
     while (agent_.progress().env_steps < t.total_env_steps && !g_stop) {
       if (agent_.progress().env_steps >= next_eval_) {
         evaluate();
+        if (g_stop) break;
         next_eval_ += t.eval_every_env_steps;
       }
       train_episode();
@@ -212,7 +224,7 @@ class Trainer {
     std::map<std::string, double> stats;
     const auto episode_start = std::chrono::steady_clock::now();
     int64_t steps = 0;
-    while (!ts.last) {
+    while (!ts.last && !g_stop) {  // a signal ends the episode here; its steps are kept
       auto action = act(false);
       ts = env_.step(action);
       episode_return += ts.reward;
@@ -222,6 +234,7 @@ class Trainer {
       agent_.sync();  // reproducible mode: the acting copy follows every update
       ++steps;
     }
+    if (!ts.last) return;  // cut by a signal: no episode row
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - episode_start).count();
     log_episode(episode_return, steps / std::max(seconds, 1e-9), stats);
@@ -268,11 +281,12 @@ class Trainer {
       auto ts = env_.reset(eval_seed(config_, eval_round_, k));
       agent_.begin_evaluation_episode(observation(ts, extras));
       double total = 0;
-      while (!ts.last) {
+      while (!ts.last && !g_stop) {
         ts = env_.step(act(true, with_planner));
         total += ts.reward;
         agent_.observe_evaluation(observation(ts, extras));
       }
+      if (g_stop) return {};  // cut by a signal: evaluate() writes no row
       returns.push_back(total);
     }
     EvalSummary r;
@@ -295,6 +309,7 @@ class Trainer {
     const bool protocol_planner = planner && config_.train.eval_with_planner;
     const EvalSummary main = run_evaluation(protocol_planner);
     const EvalSummary other = planner ? run_evaluation(!protocol_planner) : EvalSummary{};
+    if (g_stop) return;  // cut by a signal: no row, the resumed run evaluates this step again
     const EvalSummary& policy = protocol_planner ? other : main;
     const EvalSummary& with_planner = protocol_planner ? main : other;
     ++eval_round_;
@@ -352,13 +367,14 @@ int main(int argc, char** argv) {
                       : "runs/" + config.env.task + "_s" + std::to_string(config.system.seed);
     }
     torch::set_num_threads(config.system.learner_threads);
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, also into a file
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     Trainer trainer(config, o.out_dir);
     if (!o.resume.empty()) trainer.resume(o.resume);
     trainer.run();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "prospec_train: %s\n", e.what());
+    std::fprintf(stderr, "prospec_train: %s\n", prospec::core::error_text(e).c_str());
     return 1;
   }
   return 0;

@@ -9,6 +9,11 @@
 //   ~camera      sensor_msgs/Image: the observation's image (only while someone listens)
 // Services (private, node name prospec: /prospec/...): save_checkpoint, load_checkpoint,
 //   set_planner_params, get_planner_params.
+// Who may publish observations: the node that answered the simulator's describe service (found
+// from the master's system state), plus the nodes in ~allowed_observation_publishers (node
+// names, resolved in the node's namespace; "*" = anyone, e.g. a real robot driver). Others are
+// refused by the caller id of the message's connection header with a throttled line naming
+// them, and change nothing (no answer, no state, no statistics).
 // Threads: observations are handled on the main thread (the acting thread, ros::spin); services
 // and timers on a second callback queue with its own spinner, so a service answers while an
 // action is being computed; the learner has its own std::thread inside the runtime.
@@ -30,8 +35,10 @@
 #include "prospec/SaveCheckpoint.h"
 #include "prospec/SetPlannerParams.h"
 #include "prospec/agent/agent_runtime.h"
+#include "prospec/agent/progress_report.h"
 #include "prospec/core/config.h"
 #include "prospec/ros/agent_conversions.h"
+#include "prospec/ros/publisher_filter.h"
 
 namespace prospec::ros_bridge {
 
@@ -47,6 +54,7 @@ struct AgentNodeOptions {
   MarkerStyle markers;
   bool exit_when_done = true;  // shut down after train.total_env_steps (final checkpoint)
   double resend_after = 5.0;   // s (wall) without a new observation: resend the last answer
+  std::vector<std::string> allowed_observation_publishers;  // besides the simulator; resolved
 };
 
 // Reads the private parameters (documented in config/agent.yaml and launch/agent.launch):
@@ -65,7 +73,7 @@ class AgentNode {
   void spin();
 
  private:
-  void on_observation(const prospec::Observation::ConstPtr& msg);
+  void on_observation(const ros::MessageEvent<prospec::Observation const>& event);
   void answer(const prospec::Observation& msg, const std::vector<double>& action);
   void neutral_answer(const prospec::Observation& msg);
   void report_problem(const std::string& problem);
@@ -85,6 +93,7 @@ class AgentNode {
   ros::CallbackQueue service_queue_;
   agent::TaskDescription task_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
+  PublisherFilter observation_filter_;
   ros::Subscriber observation_sub_;
   ros::Publisher action_pub_, marker_pub_, stats_pub_, camera_pub_;
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
@@ -100,8 +109,7 @@ class AgentNode {
   bool finished_ = false;
   // The progress line's rate is over the last interval, not since the start: the random-action
   // phase at the start runs far faster than learning and would make the ETA far too short.
-  ros::WallTime last_progress_time_;
-  uint64_t last_progress_env_steps_ = 0;
+  std::unique_ptr<agent::ProgressReporter> progress_;
 };
 
 }  // namespace prospec::ros_bridge
