@@ -206,6 +206,8 @@ void breakdown(bool pixels, int reps) {
   ProSpecObjective objective(config.prospec, dynamics, 50, 6);
   const int64_t b = 512, u = config.prospec.prediction_steps;
   SequenceBatch batch;
+  batch.first_obs = pixels ? torch::randint(0, 256, {b, 9, 84, 84}, torch::kUInt8)
+                           : torch::randn({b, spec.state_dim});
   batch.future_obs = pixels ? torch::randint(0, 256, {b, u, 9, 84, 84}, torch::kUInt8)
                             : torch::randn({b, u, spec.state_dim});
   batch.actions = torch::rand({b, u, 6}) * 2 - 1;
@@ -223,13 +225,14 @@ void breakdown(bool pixels, int reps) {
       1, reps);
   const auto prediction = time_ms(
       [&] { objective.prediction_loss(z, batch, *target_encoder, stats).backward(); }, 1, reps);
-  const auto cycle = time_ms([&] { objective.cycle_loss(z, stats).backward(); }, 1, reps);
+  const auto cycle =
+      time_ms([&] { objective.cycle_loss(z, batch, *target_encoder, stats).backward(); }, 1, reps);
   std::printf("  %-6s target encoder on U=%lld x 512 future obs: %8.1f ms\n",
               pixels ? "pixels" : "state", static_cast<long long>(u), targets.mean_ms);
   std::printf("  %-6s prediction loss fwd+bwd (incl. targets):    %8.1f ms\n",
               pixels ? "pixels" : "state", prediction.mean_ms);
-  std::printf("  %-6s cycle loss fwd+bwd (128 x M=10, t=6 there and back): %8.1f ms\n",
-              pixels ? "pixels" : "state", cycle.mean_ms);
+  std::printf("  %-6s cycle loss fwd+bwd (128 x M=10, t=6 there and back, %s): %8.1f ms\n",
+              pixels ? "pixels" : "state", config.prospec.cycle_distance.c_str(), cycle.mean_ms);
 }
 
 void update_benchmark(bool pixels, int reps) {

@@ -35,7 +35,7 @@ target_compile_definitions(prospec_core PRIVATE ${PROSPEC_CORE_DEFINITIONS})
 set_target_properties(prospec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Headless trainer: core + sim, no ROS.
-add_executable(prospec_train src/tools/train_main.cpp)
+add_executable(prospec_train src/tools/train_main.cpp src/tools/planner_diagnostics.cpp)
 target_link_libraries(prospec_train prospec_core prospec_sim)
 target_compile_options(prospec_train PRIVATE ${PROSPEC_WARNINGS})
 
@@ -77,3 +77,13 @@ target_link_libraries(prospec_benchmark prospec_core)
 target_compile_options(prospec_benchmark PRIVATE ${PROSPEC_WARNINGS})
 # --- end ProSpec components ---
 
+# The experiment runner: a tiny grid killed half-way resumes and summarises its runs' CSVs.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME prospec_grid_resume
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_prospec_grid.py
+                   --trainer $<TARGET_FILE:prospec_train>)
+  set_tests_properties(prospec_grid_resume PROPERTIES TIMEOUT 900)
+else()
+  message(STATUS "prospec: no python3, the experiment runner's test (prospec_grid_resume) is not registered")
+endif()

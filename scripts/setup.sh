@@ -18,7 +18,7 @@ PACKAGES=(
   rviz xvfb imagemagick xauth
   # python message modules, for rostopic echo, rqt_plot and rosbag on our topics
   python3-sensor-msgs python3-geometry-msgs python3-visualization-msgs python3-tf2-msgs
-  gnuplot-nox
+  gnuplot-nox python3-yaml
 )
 
 SUDO=""

@@ -22,6 +22,7 @@
 
 #include <unistd.h>
 
+#include "planner_diagnostics.h"
 #include "prospec/core/agent.h"
 #include "prospec/core/config.h"
 #include "prospec/core/error_text.h"
@@ -38,6 +39,11 @@ namespace fs = std::filesystem;
 
 // SIGINT / SIGTERM: stop after the agent step (or evaluation step) under way, save the
 // checkpoint and exit; a second signal exits at once (the last checkpoint stays as it was).
+// train.csv's planner columns (PlannerDiagnostics, means over the episode's planned actions).
+constexpr const char* kPlannerColumns[] = {"planner_override_fraction", "planner_cq_spread",
+                                           "planner_action_change", "planner_latent_mse",
+                                           "planner_q_error"};
+
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) {
   if (g_stop) std::_Exit(130);
@@ -198,7 +204,9 @@ class Trainer {
     train_csv_.open(out_ / "train.csv", std::ios::app);
     if (!train_exists) {
       train_csv_ << "episode,env_steps,return,agent_steps_per_s,critic_loss,actor_loss,alpha,"
-                    "entropy,q_mean,aux_loss,wall_s\n";
+                    "entropy,q_mean,aux_loss,wall_s";
+      for (const char* key : kPlannerColumns) train_csv_ << ',' << key;
+      train_csv_ << '\n';
     }
     const bool eval_exists = fs::exists(out_ / "eval.csv");
     eval_csv_.open(out_ / "eval.csv", std::ios::app);
@@ -209,6 +217,12 @@ class Trainer {
   }
 
   // Acting runs with its own thread count (batch 1 is fastest on one thread).
+  prospec::core::ActResult act_result(bool deterministic, bool with_planner = true) {
+    torch::set_num_threads(config_.system.acting_threads);
+    auto result = agent_.act(deterministic, with_planner);
+    torch::set_num_threads(config_.system.learner_threads);
+    return result;
+  }
   std::vector<double> act(bool deterministic, bool with_planner = true) {
     torch::set_num_threads(config_.system.acting_threads);
     auto action = agent_.act(deterministic, with_planner).action;
@@ -225,8 +239,12 @@ class Trainer {
     const auto episode_start = std::chrono::steady_clock::now();
     int64_t steps = 0;
     while (!ts.last && !g_stop) {  // a signal ends the episode here; its steps are kept
-      auto action = act(false);
+      auto result = act_result(false);
+      const auto& action = result.action;
+      if (result.plan) planner_stats_.record_plan(*result.plan);
       ts = env_.step(action);
+      // Before the update: the same weights the plan imagined with.
+      if (result.plan) planner_stats_.record_outcome(agent_, ts.state);
       episode_return += ts.reward;
       agent_.observe(action, ts.reward, ts.discount, observation(ts, extras), ts.last);
       auto s = agent_.update();
@@ -234,7 +252,9 @@ class Trainer {
       agent_.sync();  // reproducible mode: the acting copy follows every update
       ++steps;
     }
+    planner_stats_.end_episode();
     if (!ts.last) return;  // cut by a signal: no episode row
+    for (const auto& [key, value] : planner_stats_.take()) stats[key] = value;
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - episode_start).count();
     log_episode(episode_return, steps / std::max(seconds, 1e-9), stats);
@@ -252,7 +272,9 @@ class Trainer {
     train_csv_ << p.episodes << ',' << p.env_steps << ',' << episode_return << ',' << steps_per_s
                << ',' << stat("critic_loss") << ',' << stat("actor_loss") << ',' << stat("alpha")
                << ',' << stat("entropy") << ',' << stat("q_mean") << ',' << stat("aux_loss") << ','
-               << wall << '\n';
+               << wall;
+    for (const char* key : kPlannerColumns) train_csv_ << ',' << stat(key);
+    train_csv_ << '\n';
     train_csv_.flush();
     if (p.episodes % config_.train.log_every_episodes != 0) return;
     const double env_rate = (p.env_steps - start_steps_) / std::max(wall, 1e-9);
@@ -338,6 +360,7 @@ class Trainer {
   prospec::sim::Environment env_;
   Agent agent_;
   std::ofstream train_csv_, eval_csv_;
+  prospec::tools::PlannerDiagnostics planner_stats_;
   int64_t next_eval_ = 0, next_checkpoint_ = 0, eval_round_ = 0, start_steps_ = 0;
   double last_eval_ = std::nan("");
   std::chrono::steady_clock::time_point start_;

@@ -1,0 +1,11 @@
+# ProSpec against ProSpec-NP on cartpole_swingup and walker_stand from state, 100k env steps,
+# CPU profile (issue 10):  scripts/prospec_grid.py run grids/learning_state_np.yaml --jobs 2
+name: learning_state_np
+obs: state
+profile: config/profiles/cpu_state.yaml
+tasks: [cartpole_swingup, walker_stand]
+seeds: [1, 2, 3]
+set: [train.total_env_steps=100000]
+variants:
+  prospec: []
+  prospec_np: [prospec.planner_enabled=false]

@@ -1,0 +1,490 @@
+#!/usr/bin/env python3
+"""prospec_grid: run a grid of prospec_train runs (tasks x variants x seeds) and summarise it.
+
+  scripts/prospec_grid.py run GRID.yaml [--out DIR] [--jobs N] [--trainer PATH]
+  scripts/prospec_grid.py summarize DIR
+  scripts/prospec_grid.py status DIR
+
+A grid file (see grids/*.yaml) names the runs:
+
+  name: walker_walk_state              # default output: runs/grid_<name>
+  obs: state                           # pixels | state (prospec_train --obs)
+  profile: config/profiles/cpu_state.yaml   # optional, relative to the repository
+  tasks: [walker_walk]                 # each uses config/<task>.yaml
+  seeds: [1, 2, 3]
+  set: [train.total_env_steps=100000]  # overrides for every run
+  variants:                            # name -> overrides
+    prospec: []
+    prospec_np: [prospec.planner_enabled=false]
+
+Each run is one prospec_train process with one libtorch thread, in DIR/<task>/<variant>/s<seed>
+(its eval.csv, train.csv, checkpoint/, run.log, status.json). `--jobs` runs go at once. Runs
+checkpoint every train.checkpoint_every_env_steps (10000 unless the grid sets it) with their
+replay buffer, so a grid stopped by anything, even SIGKILL, loses at most that interval of each
+running run: `run` again and finished runs are skipped, interrupted ones resume from their
+checkpoint (prospec_train drops CSV rows written after it).
+
+`summarize` (also run at the end of `run`) writes DIR/summary.csv (every evaluation of every
+run), DIR/results.csv and DIR/results.md (per task and variant: final return mean, std and per
+seed, returns at 25k and 50k env steps, area under the curve, wall time, agent steps/s) and
+DIR/<task>.png (mean curve per variant with the spread over seeds shaded, by gnuplot).
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import shlex
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEFAULT_SET = ["train.checkpoint_every_env_steps=10000", "train.checkpoint_replay=true",
+               "system.learner_threads=1", "system.acting_threads=1"]
+MILESTONES = (25000, 50000)
+
+
+class GridError(Exception):
+    pass
+
+
+def load_grid(path):
+    try:
+        with open(path) as f:
+            grid = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        raise GridError(f"{path}: cannot read the grid ({e})")
+    if not isinstance(grid, dict):
+        raise GridError(f"{path}: a grid is a map (name, tasks, seeds, variants, ...)")
+    known = {"name", "obs", "profile", "tasks", "seeds", "set", "variants"}
+    unknown = set(grid) - known
+    if unknown:
+        raise GridError(f"{path}: unknown key(s) {sorted(unknown)}; known: {sorted(known)}")
+    for key in ("name", "tasks", "seeds", "variants"):
+        if key not in grid:
+            raise GridError(f"{path}: missing '{key}'")
+    if not isinstance(grid["variants"], dict) or not grid["variants"]:
+        raise GridError(f"{path}: 'variants' must map names to lists of overrides")
+    for name, overrides in grid["variants"].items():
+        if not isinstance(overrides, list):
+            raise GridError(f"{path}: variant '{name}' must be a list of key=value overrides")
+    if grid.get("obs", "state") not in ("state", "pixels"):
+        raise GridError(f"{path}: 'obs' must be state or pixels")
+    grid.setdefault("set", [])
+    grid.setdefault("obs", "state")
+    return grid
+
+
+def runs_of(grid, out):
+    # Seed-major: a grid stopped early has every variant of the first seeds, not every seed of
+    # the first variant.
+    for seed in grid["seeds"]:
+        for task in grid["tasks"]:
+            for variant, overrides in grid["variants"].items():
+                yield {"task": task, "variant": variant, "seed": int(seed),
+                       "overrides": DEFAULT_SET + list(grid["set"]) + list(overrides),
+                       "dir": os.path.join(out, task, variant, f"s{seed}")}
+
+
+def read_status(run_dir):
+    try:
+        with open(os.path.join(run_dir, "status.json")) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+def write_status(run_dir, status):
+    tmp = os.path.join(run_dir, "status.json.tmp")
+    with open(tmp, "w") as f:
+        json.dump(status, f, indent=1)
+    os.replace(tmp, os.path.join(run_dir, "status.json"))
+
+
+def command(grid, run, trainer):
+    checkpoint = os.path.join(run["dir"], "checkpoint")
+    if os.path.isdir(checkpoint):
+        cmd = [trainer, "--resume", checkpoint, "--out", run["dir"]]
+    else:
+        cmd = [trainer, "--config", os.path.join(ROOT, "config", run["task"] + ".yaml"),
+               "--obs", grid["obs"], "--seed", str(run["seed"]), "--out", run["dir"]]
+        if grid.get("profile"):
+            cmd += ["--profile", os.path.join(ROOT, grid["profile"])]
+    for override in run["overrides"]:
+        cmd += ["--set", override]
+    return cmd
+
+
+def last_env_steps(run_dir):
+    """Env steps of the run's latest finished episode (train.csv), 0 before the first."""
+    try:
+        with open(os.path.join(run_dir, "train.csv")) as f:
+            rows = list(csv.DictReader(f))
+        return int(rows[-1]["env_steps"]) if rows else 0
+    except (OSError, KeyError, ValueError, IndexError):
+        return 0
+
+
+def total_env_steps(run):
+    for override in reversed(run["overrides"]):
+        if override.startswith("train.total_env_steps="):
+            return int(override.split("=", 1)[1])
+    return 100000
+
+
+def find_trainer(explicit):
+    if explicit:
+        return explicit
+    for candidate in ("build/prospec/devel/lib/prospec/prospec_train",
+                      "install/lib/prospec/prospec_train", "build_dev/devel/lib/prospec/prospec_train"):
+        path = os.path.join(ROOT, candidate)
+        if os.access(path, os.X_OK):
+            return path
+    found = shutil.which("prospec_train")
+    if found:
+        return found
+    raise GridError("prospec_train not found: build it (scripts/build.sh) or pass --trainer")
+
+
+def format_duration(seconds):
+    if seconds is None or not math.isfinite(seconds):
+        return "?"
+    seconds = int(seconds)
+    return f"{seconds // 3600}h{seconds // 60 % 60:02d}m"
+
+
+def run_grid(args):
+    grid = load_grid(args.grid)
+    out = os.path.abspath(args.out or os.path.join(ROOT, "runs", "grid_" + grid["name"]))
+    trainer = find_trainer(args.trainer)
+    os.makedirs(out, exist_ok=True)
+    shutil.copyfile(args.grid, os.path.join(out, "grid.yaml"))
+    runs = list(runs_of(grid, out))
+    pending = [r for r in runs if read_status(r["dir"]).get("state") != "done"]
+    running = {}  # pid -> (run, Popen, start time, env steps at start)
+    stop = {"now": False}
+
+    def on_signal(signum, _frame):
+        stop["now"] = True
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+
+    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    start = time.time()
+    done_steps_start = sum(last_env_steps(r["dir"]) for r in runs)
+    last_report = 0.0
+    failures = []
+    print(f"[grid {grid['name']}] {len(runs)} runs, {len(runs) - len(pending)} already done, "
+          f"{args.jobs} at once, output {out}", flush=True)
+    while (pending or running) and not stop["now"]:
+        while pending and len(running) < args.jobs and not stop["now"]:
+            run = pending.pop(0)
+            os.makedirs(run["dir"], exist_ok=True)
+            status = read_status(run["dir"])
+            status.update(state="running", task=run["task"], variant=run["variant"],
+                          seed=run["seed"])
+            write_status(run["dir"], status)
+            log = open(os.path.join(run["dir"], "run.log"), "a")
+            # Through scripts/env.sh: its BLAS settings (thread count, kernels) apply to runs too.
+            shell = ". " + os.path.join(ROOT, "scripts", "env.sh") + " && exec " + " ".join(
+                shlex.quote(c) for c in command(grid, run, trainer))
+            proc = subprocess.Popen(["bash", "-c", shell], stdout=log,
+                                    stderr=subprocess.STDOUT, env=env, cwd=ROOT)
+            log.close()
+            running[proc.pid] = (run, proc, time.time())
+        time.sleep(args.poll)
+        for pid, (run, proc, began) in list(running.items()):
+            code = proc.poll()
+            if code is None:
+                continue
+            del running[pid]
+            status = read_status(run["dir"])
+            status["wall_s"] = status.get("wall_s", 0.0) + (time.time() - began)
+            steps = last_env_steps(run["dir"])
+            if code == 0 and steps >= total_env_steps(run):
+                status["state"] = "done"
+            else:
+                status["state"] = "failed" if code != 0 else "stopped"
+                failures.append(f"{run['task']}/{run['variant']}/s{run['seed']} (exit {code}, "
+                                f"see {run['dir']}/run.log)")
+            write_status(run["dir"], status)
+        if time.time() - last_report >= args.report_every or not (pending or running):
+            last_report = time.time()
+            report_progress(grid, runs, running, start, done_steps_start)
+    for run, proc, began in running.values():
+        proc.send_signal(signal.SIGTERM)  # prospec_train saves a checkpoint and stops
+    for run, proc, began in running.values():
+        try:
+            proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        status = read_status(run["dir"])
+        status["wall_s"] = status.get("wall_s", 0.0) + (time.time() - began)
+        status["state"] = "stopped"
+        write_status(run["dir"], status)
+    summarize(out)
+    if stop["now"]:
+        print(f"[grid {grid['name']}] stopped; run the same command again to resume", flush=True)
+        return 130
+    if failures:
+        print(f"[grid {grid['name']}] {len(failures)} run(s) failed: " + "; ".join(failures),
+              file=sys.stderr, flush=True)
+        return 1
+    return 0
+
+
+def report_progress(grid, runs, running, start, done_steps_start):
+    steps = {r["dir"]: last_env_steps(r["dir"]) for r in runs}
+    total = sum(total_env_steps(r) for r in runs)
+    done = sum(min(steps[r["dir"]], total_env_steps(r)) for r in runs)
+    finished = sum(1 for r in runs if read_status(r["dir"]).get("state") == "done")
+    elapsed = time.time() - start
+    rate = (done - done_steps_start) / elapsed if elapsed > 0 else 0
+    eta = (total - done) / rate if rate > 0 else None
+    now = ", ".join(f"{r['task']}/{r['variant']}/s{r['seed']} "
+                    f"{100.0 * steps[r['dir']] / total_env_steps(r):.0f}%"
+                    for r, _, _ in running.values())
+    print(f"[grid {grid['name']}] runs {finished}/{len(runs)} done | env steps "
+          f"{100.0 * done / total:.1f}% | {rate:.0f} env steps/s | ETA {format_duration(eta)}"
+          + (f" | running: {now}" if now else ""), flush=True)
+
+
+def read_evals(run_dir):
+    try:
+        with open(os.path.join(run_dir, "eval.csv")) as f:
+            rows = list(csv.DictReader(f))
+    except OSError:
+        return []
+
+    def number(row, key):
+        try:
+            return float(row.get(key, "nan"))
+        except ValueError:
+            return float("nan")
+    return [{"env_steps": int(row["env_steps"]), "eval_return": number(row, "mean_return"),
+             "policy_return": number(row, "policy_mean_return"),
+             "planner_return": number(row, "planner_mean_return")} for row in rows]
+
+
+def median_steps_per_s(run_dir):
+    try:
+        with open(os.path.join(run_dir, "train.csv")) as f:
+            values = sorted(float(r["agent_steps_per_s"]) for r in csv.DictReader(f))
+    except (OSError, KeyError, ValueError):
+        return float("nan")
+    return values[len(values) // 2] if values else float("nan")
+
+
+PLANNER_COLUMNS = ("planner_override_fraction", "planner_cq_spread", "planner_action_change",
+                   "planner_latent_mse", "planner_q_error")
+
+
+def planner_means(run_dir):
+    """The planner's diagnostics (train.csv, per episode), averaged over the run's second half."""
+    try:
+        with open(os.path.join(run_dir, "train.csv")) as f:
+            rows = list(csv.DictReader(f))
+    except OSError:
+        return {}
+    rows = rows[len(rows) // 2:]
+    out = {}
+    for key in PLANNER_COLUMNS:
+        values = []
+        for r in rows:
+            try:
+                v = float(r.get(key) or "nan")
+            except ValueError:
+                continue
+            if math.isfinite(v):
+                values.append(v)
+        out[key] = sum(values) / len(values) if values else float("nan")
+    return out
+
+
+def mean_std(values):
+    values = [v for v in values if math.isfinite(v)]
+    if not values:
+        return float("nan"), float("nan")
+    mean = sum(values) / len(values)
+    if len(values) < 2:
+        return mean, float("nan")
+    return mean, math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1))
+
+
+def at_step(evals, step):
+    for e in evals:
+        if e["env_steps"] == step:
+            return e["eval_return"]
+    return float("nan")
+
+
+def area_under_curve(evals):
+    """Trapezoid area under the evaluation curve over its env steps, divided by that span: the
+    mean return over training (1000 = at the maximum from the first step)."""
+    if len(evals) < 2:
+        return float("nan")
+    area = sum((b["env_steps"] - a["env_steps"]) * (a["eval_return"] + b["eval_return"]) / 2
+               for a, b in zip(evals, evals[1:]))
+    return area / (evals[-1]["env_steps"] - evals[0]["env_steps"])
+
+
+def summarize(out):
+    grid = load_grid(os.path.join(out, "grid.yaml"))
+    runs = list(runs_of(grid, out))
+    with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["task", "variant", "seed", "env_steps", "eval_return", "policy_return",
+                    "planner_return"])
+        for r in runs:
+            for e in read_evals(r["dir"]):
+                w.writerow([r["task"], r["variant"], r["seed"], e["env_steps"], e["eval_return"],
+                            e["policy_return"], e["planner_return"]])
+    results = []
+    for task in grid["tasks"]:
+        for variant in grid["variants"]:
+            group = [r for r in runs if r["task"] == task and r["variant"] == variant]
+            evals = {r["seed"]: read_evals(r["dir"]) for r in group}
+            complete = [r for r in group if read_status(r["dir"]).get("state") == "done"]
+            finals = {s: (e[-1]["eval_return"] if e else float("nan")) for s, e in evals.items()}
+            final_steps = {s: (e[-1]["env_steps"] if e else 0) for s, e in evals.items()}
+            row = {"task": task, "variant": variant, "seeds": len(group),
+                   "complete": len(complete),
+                   "final_env_steps": min(final_steps.values()) if final_steps else 0}
+            row["final_mean"], row["final_std"] = mean_std(list(finals.values()))
+            row["final_per_seed"] = " ".join(f"{finals[s]:.1f}" for s in sorted(finals))
+            planner_finals = [e[-1]["planner_return"] for e in evals.values() if e]
+            row["final_planner_mean"], row["final_planner_std"] = mean_std(planner_finals)
+            for m in MILESTONES:
+                row[f"at_{m // 1000}k_mean"], row[f"at_{m // 1000}k_std"] = mean_std(
+                    [at_step(e, m) for e in evals.values()])
+            row["auc_mean"], row["auc_std"] = mean_std(
+                [area_under_curve(e) for e in evals.values()])
+            walls = [read_status(r["dir"]).get("wall_s", float("nan")) for r in group]
+            row["wall_s_mean"] = mean_std(walls)[0]
+            row["agent_steps_per_s"] = mean_std([median_steps_per_s(r["dir"]) for r in group])[0]
+            planner = [planner_means(r["dir"]) for r in group]
+            for key in PLANNER_COLUMNS:
+                row[key] = mean_std([p.get(key, float("nan")) for p in planner])[0]
+            results.append(row)
+    keys = list(results[0].keys()) if results else []
+    with open(os.path.join(out, "results.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(results)
+    with open(os.path.join(out, "results.md"), "w") as f:
+        f.write(f"Grid `{grid['name']}` ({grid['obs']}), eval return = the protocol's "
+                "(policy mean, planner off, unless train.eval_with_planner); mean +- std over "
+                "seeds (n-1).\n\n")
+        f.write("| task | variant | seeds done | env steps | final | per seed | final, planner "
+                "on | at 25k | at 50k | AUC | wall/run | agent steps/s |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+
+        def pm(mean, std):
+            if not math.isfinite(mean):
+                return "-"
+            return f"{mean:.1f}" + (f" +- {std:.1f}" if math.isfinite(std) else "")
+        for r in results:
+            f.write(f"| {r['task']} | {r['variant']} | {r['complete']}/{r['seeds']} | "
+                    f"{r['final_env_steps']} | {pm(r['final_mean'], r['final_std'])} | "
+                    f"{r['final_per_seed']} | "
+                    f"{pm(r['final_planner_mean'], r['final_planner_std'])} | "
+                    f"{pm(r['at_25k_mean'], r['at_25k_std'])} | "
+                    f"{pm(r['at_50k_mean'], r['at_50k_std'])} | "
+                    f"{pm(r['auc_mean'], r['auc_std'])} | {format_duration(r['wall_s_mean'])} | "
+                    f"{r['agent_steps_per_s']:.1f} |\n")
+        if any(math.isfinite(r["planner_cq_spread"]) for r in results):
+            f.write("\nThe planner while collecting data (train.csv, means over the second half of "
+                    "each run, then over seeds): how often it overrode the policy's own draw "
+                    "(candidate 0), the CQ spread of the k candidates, how far the executed action "
+                    "moved, the imagined next latent's MSE against the real one, and the critic's "
+                    "error on that imagined latent.\n\n")
+            f.write("| task | variant | override fraction | CQ spread | action change | "
+                    "latent MSE | Q error |\n|---|---|---|---|---|---|---|\n")
+            for r in results:
+                if math.isfinite(r["planner_cq_spread"]):
+                    f.write(f"| {r['task']} | {r['variant']} | "
+                            f"{r['planner_override_fraction']:.3f} | {r['planner_cq_spread']:.3f} | "
+                            f"{r['planner_action_change']:.3f} | {r['planner_latent_mse']:.4f} | "
+                            f"{r['planner_q_error']:.3f} |\n")
+    for task in grid["tasks"]:
+        plot_task(out, grid, task, runs)
+    return results
+
+
+def plot_task(out, grid, task, runs):
+    if not shutil.which("gnuplot"):
+        print("prospec_grid: gnuplot not found, no plots", file=sys.stderr)
+        return
+    plots = []
+    for i, variant in enumerate(grid["variants"]):
+        curves = [read_evals(r["dir"]) for r in runs if r["task"] == task and
+                  r["variant"] == variant]
+        steps = sorted({e["env_steps"] for c in curves for e in c})
+        data = os.path.join(out, f".{task}_{variant}.dat")
+        with open(data, "w") as f:
+            for s in steps:
+                values = [e["eval_return"] for c in curves for e in c if e["env_steps"] == s]
+                mean, std = mean_std(values)
+                std = 0.0 if not math.isfinite(std) else std
+                f.write(f"{s} {mean} {mean - std} {mean + std} {len(values)}\n")
+        if steps:
+            plots.append(f"'{data}' using 1:3:4 with filledcurves fs transparent solid 0.2 "
+                         f"lc {i + 1} notitle, '{data}' using 1:2 with linespoints lc {i + 1} "
+                         f"lw 2 pt 7 ps 0.5 title '{variant}'")
+    if not plots:
+        return
+    script = ("set terminal pngcairo noenhanced size 900,560\n"
+              f"set output '{os.path.join(out, task)}.png'\n"
+              f"set title '{task} ({grid['obs']}): mean eval return, shaded +- 1 std over seeds'\n"
+              "set xlabel 'env steps'\nset ylabel 'return'\nset yrange [0:1000]\n"
+              "set key left top\nset grid\nplot " + ", ".join(plots) + "\n")
+    subprocess.run(["gnuplot"], input=script, text=True, check=False)
+
+
+def status(args):
+    grid = load_grid(os.path.join(args.dir, "grid.yaml"))
+    for r in runs_of(grid, os.path.abspath(args.dir)):
+        s = read_status(r["dir"])
+        print(f"{r['task']}/{r['variant']}/s{r['seed']}: {s.get('state', 'pending')}, "
+              f"{last_env_steps(r['dir'])} env steps, wall {format_duration(s.get('wall_s'))}")
+    return 0
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="verb", required=True)
+    p = sub.add_parser("run", help="run (or resume) a grid")
+    p.add_argument("grid")
+    p.add_argument("--out", help="output directory (default runs/grid_<name>)")
+    p.add_argument("--jobs", type=int, default=1, help="runs at once (one core each)")
+    p.add_argument("--trainer", help="prospec_train binary (default: the build's)")
+    p.add_argument("--poll", type=float, default=2.0, help=argparse.SUPPRESS)
+    p.add_argument("--report-every", type=float, default=60.0, help="seconds between progress lines")
+    p = sub.add_parser("summarize", help="(re)write summary.csv, results.md and the plots")
+    p.add_argument("dir")
+    p = sub.add_parser("status", help="one line per run")
+    p.add_argument("dir")
+    args = parser.parse_args()
+    try:
+        if args.verb == "run":
+            if args.jobs < 1:
+                raise GridError("--jobs must be >= 1")
+            return run_grid(args)
+        if args.verb == "summarize":
+            summarize(os.path.abspath(args.dir))
+            print(open(os.path.join(args.dir, "results.md")).read())
+            return 0
+        return status(args)
+    except GridError as e:
+        print(f"prospec_grid: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

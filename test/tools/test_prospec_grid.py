@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""The experiment runner (scripts/prospec_grid.py) on a tiny grid: killed with SIGKILL while a
+run is half done, it resumes where that run's last checkpoint was; the resumed run's
+evaluations equal an uninterrupted run's, no evaluation row is doubled, and the summary's rows
+are the per-run eval.csv rows.
+
+  test_prospec_grid.py --trainer PATH/prospec_train
+"""
+import argparse
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+GRID = os.path.join(ROOT, "scripts", "prospec_grid.py")
+STEPS = 4000  # cartpole, action repeat 8: 500 agent steps, 4 episodes
+
+
+def write_grid(path, name, variants):
+    lines = [f"name: {name}", "obs: state", "profile: test/tools/tiny_profile.yaml",
+             "tasks: [cartpole_swingup]", "seeds: [3]",
+             f"set: [train.total_env_steps={STEPS}, train.checkpoint_every_env_steps=1000]",
+             "variants:"] + [f"  {v}: {o}" for v, o in variants.items()]
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def run(args, grid, out, **kw):
+    return subprocess.Popen([sys.executable, GRID, "run", grid, "--out", out, "--trainer",
+                             args.trainer, "--poll", "0.2", "--report-every", "5"], **kw)
+
+
+def last_steps(run_dir):
+    try:
+        r = rows(os.path.join(run_dir, "train.csv"))
+        return int(r[-1]["env_steps"]) if r else 0
+    except (OSError, KeyError):
+        return 0
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--trainer", required=True)
+    args = parser.parse_args()
+    tmp = tempfile.mkdtemp(prefix="prospec_grid_test_")
+    failures = []
+
+    def check(ok, what):
+        print(("ok   " if ok else "FAIL ") + what, flush=True)
+        if not ok:
+            failures.append(what)
+
+    # 1. An uninterrupted reference run.
+    ref_grid = os.path.join(tmp, "ref.yaml")
+    write_grid(ref_grid, "ref", {"prospec": "[]"})
+    ref_out = os.path.join(tmp, "ref")
+    check(run(args, ref_grid, ref_out).wait(timeout=600) == 0, "reference grid finishes")
+    ref_eval = rows(os.path.join(ref_out, "cartpole_swingup", "prospec", "s3", "eval.csv"))
+    check(len(ref_eval) == STEPS // 1000 + 1, f"reference has {STEPS // 1000 + 1} evaluations")
+
+    # 2. The same run in a two-run grid, killed (SIGKILL, runner and trainer) half-way.
+    grid = os.path.join(tmp, "grid.yaml")
+    write_grid(grid, "killed", {"prospec": "[]", "prospec_np": "[prospec.planner_enabled=false]"})
+    out = os.path.join(tmp, "killed")
+    first = os.path.join(out, "cartpole_swingup", "prospec", "s3")
+    proc = run(args, grid, out, start_new_session=True)
+    deadline = time.time() + 600
+    while time.time() < deadline and last_steps(first) < 2500 and proc.poll() is None:
+        time.sleep(0.1)
+    check(proc.poll() is None, "the grid was still running when killed")
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed_at = last_steps(first)
+    check(os.path.isdir(os.path.join(first, "checkpoint")) and 0 < killed_at < STEPS,
+          f"killed mid-run at {killed_at} env steps with a checkpoint on disk")
+
+    # 3. Resumed: the same command finishes the grid.
+    check(run(args, grid, out).wait(timeout=600) == 0, "resumed grid finishes")
+    log = open(os.path.join(first, "run.log")).read()
+    check("resumed from" in log, "the killed run resumed from its checkpoint")
+    got = rows(os.path.join(first, "eval.csv"))
+    steps = [int(r["env_steps"]) for r in got]
+    check(steps == sorted(set(steps)), f"no evaluation doubled or out of order: {steps}")
+    check([(r["env_steps"], r["mean_return"]) for r in got] ==
+          [(r["env_steps"], r["mean_return"]) for r in ref_eval],
+          "resumed evaluations equal the uninterrupted run's")
+    for variant in ("prospec", "prospec_np"):
+        d = os.path.join(out, "cartpole_swingup", variant, "s3")
+        status = open(os.path.join(d, "status.json")).read()
+        check('"done"' in status, f"{variant} done")
+
+    # 4. The summary is the per-run CSVs.
+    summary = rows(os.path.join(out, "summary.csv"))
+    for variant in ("prospec", "prospec_np"):
+        mine = [(r["env_steps"], float(r["eval_return"])) for r in summary
+                if r["variant"] == variant]
+        theirs = [(r["env_steps"], float(r["mean_return"]))
+                  for r in rows(os.path.join(out, "cartpole_swingup", variant, "s3", "eval.csv"))]
+        check(mine == theirs, f"summary rows of {variant} equal its eval.csv")
+    results = {r["variant"]: r for r in rows(os.path.join(out, "results.csv"))}
+    check(abs(float(results["prospec"]["final_mean"]) - float(got[-1]["mean_return"])) < 1e-9,
+          "results' final return is the last evaluation's")
+    check(float(results["prospec"]["final_planner_mean"]) ==
+          float(got[-1]["planner_mean_return"]), "the planner-on figure is recorded")
+    if shutil.which("gnuplot"):
+        check(os.path.getsize(os.path.join(out, "cartpole_swingup.png")) > 1000, "curve plotted")
+    if failures:
+        print(f"{len(failures)} check(s) failed; files kept in {tmp}")
+        return 1
+    shutil.rmtree(tmp)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
