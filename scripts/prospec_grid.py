@@ -82,10 +82,10 @@ def load_grid(path):
 
 
 def runs_of(grid, out):
-    # Seed-major: a grid stopped early has every variant of the first seeds, not every seed of
-    # the first variant.
-    for seed in grid["seeds"]:
-        for task in grid["tasks"]:
+    # Task, then seed, then variant: a grid stopped early has whole tasks, each seed with every
+    # variant, rather than every seed of the first variant only.
+    for task in grid["tasks"]:
+        for seed in grid["seeds"]:
             for variant, overrides in grid["variants"].items():
                 yield {"task": task, "variant": variant, "seed": int(seed),
                        "overrides": DEFAULT_SET + list(grid["set"]) + list(overrides),
