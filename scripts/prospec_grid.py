@@ -318,8 +318,12 @@ def mean_std(values):
 
 
 def at_step(evals, step):
+    """The first evaluation at or after `step` and before the next one was due: evaluations run
+    at the first episode end past each multiple of the period, which a resume from a mid-episode
+    checkpoint shifts by up to an episode."""
+    period = evals[1]["env_steps"] - evals[0]["env_steps"] if len(evals) > 1 else 0
     for e in evals:
-        if e["env_steps"] == step:
+        if step <= e["env_steps"] < step + max(period, 1):
             return e["eval_return"]
     return float("nan")
 
@@ -355,7 +359,8 @@ def summarize(out):
             final_steps = {s: (e[-1]["env_steps"] if e else 0) for s, e in evals.items()}
             row = {"task": task, "variant": variant, "seeds": len(group),
                    "complete": len(complete),
-                   "final_env_steps": min(final_steps.values()) if final_steps else 0}
+                   "final_env_steps": min((v for v in final_steps.values() if v > 0),
+                                          default=0)}
             row["final_mean"], row["final_std"] = mean_std(list(finals.values()))
             row["final_per_seed"] = " ".join(f"{finals[s]:.1f}" for s in sorted(finals))
             planner_finals = [e[-1]["planner_return"] for e in evals.values() if e]
