@@ -353,16 +353,23 @@ def summarize(out):
     for task in grid["tasks"]:
         for variant in grid["variants"]:
             group = [r for r in runs if r["task"] == task and r["variant"] == variant]
-            evals = {r["seed"]: read_evals(r["dir"]) for r in group}
+            # Statistics over finished runs only; a run still going is listed, marked, in the
+            # per-seed column with the env steps it has reached.
             complete = [r for r in group if read_status(r["dir"]).get("state") == "done"]
+            evals = {r["seed"]: read_evals(r["dir"]) for r in complete}
             finals = {s: (e[-1]["eval_return"] if e else float("nan")) for s, e in evals.items()}
-            final_steps = {s: (e[-1]["env_steps"] if e else 0) for s, e in evals.items()}
             row = {"task": task, "variant": variant, "seeds": len(group),
                    "complete": len(complete),
-                   "final_env_steps": min((v for v in final_steps.values() if v > 0),
+                   "final_env_steps": min((e[-1]["env_steps"] for e in evals.values() if e),
                                           default=0)}
             row["final_mean"], row["final_std"] = mean_std(list(finals.values()))
-            row["final_per_seed"] = " ".join(f"{finals[s]:.1f}" for s in sorted(finals))
+            per_seed = [f"{finals[s]:.1f}" for s in sorted(finals)]
+            for r in group:
+                partial = read_evals(r["dir"])
+                if r not in complete and partial:
+                    per_seed.append(f"(s{r['seed']}: {partial[-1]['eval_return']:.1f} at "
+                                    f"{partial[-1]['env_steps']}, unfinished)")
+            row["final_per_seed"] = " ".join(per_seed)
             planner_finals = [e[-1]["planner_return"] for e in evals.values() if e]
             row["final_planner_mean"], row["final_planner_std"] = mean_std(planner_finals)
             for m in MILESTONES:
@@ -370,10 +377,10 @@ def summarize(out):
                     [at_step(e, m) for e in evals.values()])
             row["auc_mean"], row["auc_std"] = mean_std(
                 [area_under_curve(e) for e in evals.values()])
-            walls = [read_status(r["dir"]).get("wall_s", float("nan")) for r in group]
+            walls = [read_status(r["dir"]).get("wall_s", float("nan")) for r in complete]
             row["wall_s_mean"] = mean_std(walls)[0]
-            row["agent_steps_per_s"] = mean_std([median_steps_per_s(r["dir"]) for r in group])[0]
-            planner = [planner_means(r["dir"]) for r in group]
+            row["agent_steps_per_s"] = mean_std([median_steps_per_s(r["dir"]) for r in complete])[0]
+            planner = [planner_means(r["dir"]) for r in complete]
             for key in PLANNER_COLUMNS:
                 row[key] = mean_std([p.get(key, float("nan")) for p in planner])[0]
             results.append(row)
