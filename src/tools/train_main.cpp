@@ -133,13 +133,12 @@ class Trainer {
   void run() {
     fs::create_directories(out_);
     std::ofstream(out_ / "config.yaml") << prospec::core::to_yaml(config_);
-    open_csv(agent_.progress().env_steps);
     const auto& t = config_.train;
-    // Evaluations happen at every multiple of eval_every_env_steps, right after the checkpoint
-    // of that step: a resumed run redoes the one at its own step (the same weights and episode
-    // seeds, so the same result) and the rows a killed run wrote after its checkpoint go.
-    const int64_t resumed_at = agent_.progress().env_steps;
-    eval_round_ = (resumed_at + t.eval_every_env_steps - 1) / t.eval_every_env_steps;
+    // An evaluation is due at the first episode end past each multiple of eval_every_env_steps.
+    // A resumed run keeps the evaluations made before its checkpoint and owes the next one,
+    // at once if its step is already past it (a run stopped during an evaluation redoes it,
+    // with the same weights and episode seeds, so the same result).
+    eval_round_ = open_csv(agent_.progress().env_steps);
     next_eval_ = eval_round_ * t.eval_every_env_steps;
     next_checkpoint_ = next_multiple(agent_.progress().env_steps, t.checkpoint_every_env_steps);
     start_ = std::chrono::steady_clock::now();
@@ -179,26 +178,36 @@ class Trainer {
   }
 
   // Keeps the header and the rows whose `column` (env steps) passes `keep`.
-  static void keep_rows(const fs::path& path, int column,
-                        const std::function<bool(int64_t)>& keep) {
+  // Returns the number of data rows kept.
+  static int64_t keep_rows(const fs::path& path, int column,
+                           const std::function<bool(int64_t)>& keep) {
     std::ifstream in(path);
-    if (!in) return;
+    if (!in) return 0;
+    int64_t count = 0;
     std::string line, kept;
     for (bool header = true; std::getline(in, line); header = false) {
       std::stringstream fields(line);
       std::string field;
       for (int i = 0; i <= column && std::getline(fields, field, ','); ++i) {
       }
-      if (header || keep(std::strtoll(field.c_str(), nullptr, 10))) kept += line + '\n';
+      if (header || keep(std::strtoll(field.c_str(), nullptr, 10))) {
+        kept += line + '\n';
+        count += header ? 0 : 1;
+      }
     }
     in.close();
     std::ofstream(path, std::ios::trunc) << kept;
+    return count;
   }
 
-  void open_csv(int64_t resumed_at) {
+  // Opens the CSVs for appending; on a resume first drops the rows written after the
+  // checkpoint. Returns the number of evaluations kept.
+  int64_t open_csv(int64_t resumed_at) {
+    int64_t evaluations = 0;
     if (resumed_at > 0) {
       keep_rows(out_ / "train.csv", 1, [&](int64_t steps) { return steps <= resumed_at; });
-      keep_rows(out_ / "eval.csv", 0, [&](int64_t steps) { return steps < resumed_at; });
+      evaluations =
+          keep_rows(out_ / "eval.csv", 0, [&](int64_t steps) { return steps < resumed_at; });
     }
     const bool train_exists = fs::exists(out_ / "train.csv");
     train_csv_.open(out_ / "train.csv", std::ios::app);
@@ -214,6 +223,7 @@ class Trainer {
       eval_csv_ << "env_steps,mean_return,std_return,min_return,max_return,episodes,"
                    "policy_mean_return,policy_std_return,planner_mean_return,"
                    "planner_std_return\n";
+    return evaluations;
   }
 
   // Acting runs with its own thread count (batch 1 is fastest on one thread).
