@@ -4,6 +4,7 @@
 set(PROSPEC_CORE_SOURCES
   src/core/networks.cpp
   src/core/config.cpp
+  src/core/renamed_keys.cpp
   src/core/replay_buffer.cpp
   src/core/augmentation.cpp
   src/core/sac_learner.cpp

@@ -161,7 +161,7 @@ struct AgentRuntime::Impl {
   // Updates the learner owes after `steps` transitions: updates_per_step for every agent step
   // from the one that makes the agent ready (core::Agent::ready_to_update) on.
   int64_t updates_due(int64_t steps) const {
-    const int64_t start = std::max<int64_t>(1, config.initial_random_agent_steps());
+    const int64_t start = config.first_update_agent_steps();
     if (steps < start) return 0;
     return (steps - start + 1) * config.sac.updates_per_step;
   }
@@ -234,7 +234,7 @@ struct AgentRuntime::Impl {
   // One evaluation: eval_count() episodes in the protocol's mode, then as many in the other
   // mode when the planner is enabled, so both figures exist for every evaluation.
   void schedule_evaluation() {
-    const bool protocol = config.train.eval_with_planner && config.prospec.planner_enabled;
+    const bool protocol = config.evaluation_protocol_plans();
     eval_queue.assign(eval_count(), protocol);
     if (config.prospec.planner_enabled)
       eval_queue.insert(eval_queue.end(), eval_count(), !protocol);
@@ -259,7 +259,8 @@ struct AgentRuntime::Impl {
         };
         last_eval_policy = mean(eval_batch[0]);
         last_eval_planner = mean(eval_batch[1]);
-        last_eval_return = config.train.eval_with_planner ? last_eval_planner : last_eval_policy;
+        last_eval_return =
+            config.evaluation_protocol_plans() ? last_eval_planner : last_eval_policy;
         eval_batch[0].clear();
         eval_batch[1].clear();
       }

@@ -139,7 +139,7 @@ void Agent::observe(const std::vector<double>& action, double reward, double dis
 
 bool Agent::ready_to_update() const {
   std::lock_guard<std::mutex> lock(acting_mutex_);
-  return progress_.agent_steps >= std::max<int64_t>(1, config_.initial_random_agent_steps());
+  return progress_.agent_steps >= config_.first_update_agent_steps();
 }
 
 std::map<std::string, double> Agent::update() {

@@ -4,9 +4,10 @@
 
 #include <fstream>
 #include <functional>
-#include <map>
 #include <set>
 #include <sstream>
+
+#include "prospec/core/renamed_keys.h"
 
 namespace prospec::core {
 namespace {
@@ -24,25 +25,13 @@ void read_value(const YAML::Node& section, const std::string& section_name, cons
   }
 }
 
-// Keys renamed when their unit was made explicit: an old config gets told the new name.
-std::string renamed_hint(const std::string& dotted_key) {
-  static const std::map<std::string, std::string> renamed = {
-      {"sac.initial_random_steps", "sac.initial_random_env_steps (counts env steps)"},
-      {"sac.actor_update_freq", "sac.actor_update_every_updates"},
-      {"sac.target_update_freq",
-       "sac.critic_target_update_every_updates and sac.encoder_target_update_every_updates"},
-      {"prospec.cycle_rampup_end", "prospec.cycle_rampup_end_env_steps (counts env steps)"}};
-  const auto it = renamed.find(dotted_key);
-  return it == renamed.end() ? "" : "; renamed to " + it->second;
-}
-
 void reject_unknown(const YAML::Node& section, const std::string& name,
                     const std::set<std::string>& known) {
   for (const auto& item : section) {
     const auto key = item.first.as<std::string>();
     if (!known.count(key)) {
       throw ConfigError("config: unknown key '" + name + "." + key + "'" +
-                        renamed_hint(name + "." + key));
+                        renamed_key_hint(name + "." + key));
     }
   }
 }
@@ -215,7 +204,7 @@ void apply_overrides(Config& config, const std::vector<std::string>& assignments
     }
     if (!root[section][key]) {
       throw ConfigError("config override '" + assignment + "': unknown key '" + section + "." +
-                        key + "'" + renamed_hint(section + "." + key));
+                        key + "'" + renamed_key_hint(section + "." + key));
     }
     root[section][key] = parse_yaml(assignment.substr(eq + 1));
   }

@@ -8,6 +8,7 @@
 
 #include "prospec/core/config.h"
 #include "prospec/core/prospec_config.h"
+#include "prospec/core/renamed_keys.h"
 
 namespace prospec::core {
 namespace {
@@ -146,9 +147,7 @@ ProSpecConfig parse_prospec_config(const YAML::Node& node) {
     const auto key = entry.first.as<std::string>();
     const auto reader = readers.find(key);
     if (reader == readers.end()) {
-      fail(key, key == "cycle_rampup_end"
-                    ? "unknown key; renamed to cycle_rampup_end_env_steps (counts env steps)"
-                    : "unknown key");
+      fail(key, "unknown key" + renamed_key_hint(kPrefix + key));
     }
     reader->second(entry.second, config);
   }

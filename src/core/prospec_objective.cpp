@@ -165,7 +165,11 @@ torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
   const auto forward = dynamics_->rollout(z0, actions);  // z_0 .. z_t
   auto [backward, recovered] = dynamics_->inverse_rollout(forward.select(1, t), t);
   const auto action_mse = (recovered - actions).pow(2).mean();
-  torch::Tensor distance;
+  // d of eq. 10's latent part over the t pairs that differ (z_t is shared by construction); it
+  // is the loss with latent_mse and, reported in both modes, how far the chain leaves z's row
+  // space.
+  const auto latent_mse = (backward.narrow(1, 0, t) - forward.narrow(1, 0, t)).pow(2).mean();
+  torch::Tensor distance = latent_mse;
   if (config_.cycle_distance == "projected") {
     // The recovered start latent against the real o_0 through the BYOL heads: with an exact
     // inverse the latent MSE only sees z's part outside W's row space (docs/algorithm.md sec. 3).
@@ -177,17 +181,10 @@ torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
         F::normalize(heads_->online(backward.select(1, 0)), F::NormalizeFuncOptions().dim(1));
     distance = (1 - (predicted * target).sum(1)).mean();
     stats["prospec/cycle_projected_distance"] = distance.item<double>();
-  } else {
-    // d of eq. 10 over the t pairs that differ (z_t is shared by construction).
-    distance = (backward.narrow(1, 0, t) - forward.narrow(1, 0, t)).pow(2).mean();
   }
   const auto loss = distance + config_.cycle_action_weight * action_mse;
   stats["prospec/cycle_loss"] = loss.item<double>();
-  {
-    torch::NoGradGuard no_grad;  // reported in both modes: how far the chain leaves z's row space
-    stats["prospec/cycle_latent_mse"] =
-        (backward.narrow(1, 0, t) - forward.narrow(1, 0, t)).pow(2).mean().item<double>();
-  }
+  stats["prospec/cycle_latent_mse"] = latent_mse.item<double>();
   stats["prospec/cycle_action_mse"] = action_mse.item<double>();
   return loss;
 }

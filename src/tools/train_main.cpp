@@ -234,10 +234,7 @@ class Trainer {
     return result;
   }
   std::vector<double> act(bool deterministic, bool with_planner = true) {
-    torch::set_num_threads(config_.system.acting_threads);
-    auto action = agent_.act(deterministic, with_planner).action;
-    torch::set_num_threads(config_.system.learner_threads);
-    return action;
+    return act_result(deterministic, with_planner).action;
   }
 
   void train_episode() {
@@ -338,7 +335,7 @@ class Trainer {
     const int n = config_.train.eval_episodes;
     if (n == 0) return;
     const bool planner = config_.prospec.planner_enabled;
-    const bool protocol_planner = planner && config_.train.eval_with_planner;
+    const bool protocol_planner = config_.evaluation_protocol_plans();
     const EvalSummary main = run_evaluation(protocol_planner);
     const EvalSummary other = planner ? run_evaluation(!protocol_planner) : EvalSummary{};
     if (g_stop) return;  // cut by a signal: no row, the resumed run evaluates this step again

@@ -4,6 +4,7 @@
 // config/*.yaml and below. No torch here: ROS-only code may include this header.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -131,6 +132,15 @@ struct Config {
   // Agent steps of uniform random exploration: sac.initial_random_env_steps / action repeat,
   // rounded up.
   int64_t initial_random_agent_steps() const;
+  // The agent step count from which learner updates run (at least one transition stored).
+  int64_t first_update_agent_steps() const {
+    return std::max<int64_t>(1, initial_random_agent_steps());
+  }
+  // Whether the evaluation protocol's return is the planner's (train.eval_with_planner, and
+  // only when there is a planner); otherwise the policy mean's.
+  bool evaluation_protocol_plans() const {
+    return train.eval_with_planner && prospec.planner_enabled;
+  }
   // U of the sampled SequenceBatch (0 when no auxiliary objective runs).
   int sequence_length() const;
 };
