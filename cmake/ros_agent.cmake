@@ -6,14 +6,20 @@ if(NOT TARGET prospec_core)
   return()
 endif()
 
-# Runtime: frame stack / replay through core::Agent, background learner, probe head, tracks.
+# Runtime: AgentRuntime (agent_runtime.h) and the parts it composes.
 add_library(prospec_agent_runtime STATIC
   src/agent/agent_input.cpp
-  src/agent/candidate_trajectories.cpp
-  src/agent/training_stats.cpp
-  src/agent/progress_report.cpp
+  src/agent/observation_sequencer.cpp
   src/agent/background_learner.cpp
+  src/agent/learner_schedule.cpp
+  src/agent/evaluation_schedule.cpp
+  src/agent/candidate_trajectories.cpp
   src/agent/probe_head.cpp
+  src/agent/probe_visualiser.cpp
+  src/agent/imagination_check.cpp
+  src/agent/training_stats.cpp
+  src/agent/run_statistics.cpp
+  src/agent/progress_report.cpp
   src/agent/agent_runtime.cpp)
 target_include_directories(prospec_agent_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -25,10 +31,16 @@ install(TARGETS prospec_agent_runtime
   LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION})
 
 # ROS-free tests of the runtime (driven by sim::Environment, state observations).
+# The runtime's parts alone, one file per part (no torch in these tests).
 prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
+  test/agent/test_observation_sequencer.cpp test/agent/test_learner_schedule.cpp
+  test/agent/test_evaluation_schedule.cpp test/agent/test_imagination_check.cpp
+  test/agent/test_run_statistics.cpp
   LIBS prospec_agent_runtime)
 prospec_add_gtest(test_agent_runtime SOURCES test/agent/test_agent_runtime.cpp
+  test/agent/test_probe_head.cpp
   LIBS prospec_agent_runtime prospec_sim)
+
 
 # The prospec_agent node: ROS plumbing over the runtime (no torch in these TUs).
 add_library(prospec_ros_agent STATIC

@@ -9,6 +9,7 @@
   <arg name="k" default="-1"/>
   <arg name="t" default="-1"/>
   <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
+  <arg name="profile" default=""/>  <!-- e.g. $(find prospec)/config/profiles/cpu_state.yaml -->
   <arg name="overrides" default="[]"/>
   <arg name="resume" default=""/>
   <arg name="mode" default="reproducible"/>
@@ -30,6 +31,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="k" value="$(arg k)"/>
     <param name="t" value="$(arg t)"/>
+    <param name="profile" value="$(arg profile)"/>
     <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
     <param name="resume" value="$(arg resume)"/>
     <param name="mode" value="$(arg mode)"/>

@@ -20,6 +20,7 @@
   <arg name="k" default="-1"/>   <!-- -1: the config's planner_candidates (Table 14: 3) -->
   <arg name="t" default="-1"/>   <!-- -1: the config's planner_horizon (Table 14: 6) -->
   <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
+  <arg name="profile" default=""/>  <!-- a partial config over it, e.g. config/profiles/cpu_state.yaml -->
   <arg name="overrides" default="[]"/>
   <arg name="mode" default="reproducible"/>
   <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)_$(arg obs)_seed$(arg seed)"/>
@@ -56,6 +57,7 @@
     <arg name="k" value="$(arg k)"/>
     <arg name="t" value="$(arg t)"/>
     <arg name="config" value="$(arg config)"/>
+    <arg name="profile" value="$(arg profile)"/>
     <arg name="overrides" value="$(arg overrides)"/>
     <arg name="resume" value="$(arg resume)"/>
     <arg name="mode" value="$(arg mode)"/>

@@ -19,3 +19,12 @@ float32 updates_per_second
 float32 agent_steps_per_second
 float32 planner_latency_ms
 float32[] candidate_cq      # CQ of each planner candidate at the last action
+# Imagination against what followed, averaged over this report interval, per horizon step
+# j = 1..t (index j-1); empty when no check completed (agent/imagination_check.h):
+float32[] imagined_position_error  # chosen plan's probe track vs the true probe-body position (m)
+float32[] model_latent_error       # latent MSE: dynamics model's open-loop prediction under the
+                                   # executed actions vs the encoder's latent of the observation
+float32[] still_latent_error       # latent MSE of "nothing changes" (z_s), the yardstick
+float32 probe_loss                 # the probe head's training MSE (its latest step)
+float32 probe_heldout_error        # the probe's MSE on real latents it has not trained on (NaN: none)
+uint32 imagination_checks          # completed checks in the interval

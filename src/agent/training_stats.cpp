@@ -14,7 +14,8 @@ TrainingStatsCsv::TrainingStatsCsv(const std::string& path) : path_(path) {
             "eval_return_policy,eval_return_planner,"
             "critic_loss,actor_loss,alpha_loss,prediction_loss,cycle_loss,temperature,"
             "probe_loss,updates_per_second,agent_steps_per_second,planner_latency_ms,"
-            "candidate_cq\n";
+            "candidate_cq,imagined_position_error,model_latent_error,still_latent_error,"
+            "probe_heldout_error,imagination_checks\n";
   }
 }
 
@@ -25,11 +26,18 @@ void TrainingStatsCsv::write(const TrainingStatsRecord& r) {
        << r.actor_loss << ',' << r.alpha_loss << ',' << r.prediction_loss << ',' << r.cycle_loss
        << ',' << r.temperature << ',' << r.probe_loss << ',' << r.updates_per_second << ','
        << r.agent_steps_per_second << ',' << r.planner_latency_ms << ',';
-  // CQ values separated by ';' inside one column.
-  for (size_t i = 0; i < r.candidate_cq.size(); ++i) {
-    out_ << (i ? ";" : "") << r.candidate_cq[i];
-  }
-  out_ << '\n';
+  // Vectors: values separated by ';' inside one column.
+  auto list = [this](const std::vector<float>& values) {
+    for (size_t i = 0; i < values.size(); ++i) out_ << (i ? ";" : "") << values[i];
+  };
+  list(r.candidate_cq);
+  out_ << ',';
+  list(r.imagined_position_error);
+  out_ << ',';
+  list(r.model_latent_error);
+  out_ << ',';
+  list(r.still_latent_error);
+  out_ << ',' << r.probe_heldout_error << ',' << r.imagination_checks << '\n';
   out_.flush();
 }
 

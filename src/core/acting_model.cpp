@@ -104,6 +104,14 @@ torch::Tensor ActingModel::encode(const torch::Tensor& obs) {
   return encoder_->forward(obs.unsqueeze(0).to(device_, torch::kFloat32));
 }
 
+torch::Tensor ActingModel::imagine(const torch::Tensor& z0, const torch::Tensor& actions) {
+  if (!dynamics_) throw std::logic_error("ActingModel::imagine: no dynamics model");
+  torch::NoGradGuard no_grad;
+  auto z = z0.reshape({1, -1}).to(device_, torch::kFloat32);
+  auto a = actions.reshape({1, actions.size(0), -1}).to(device_, torch::kFloat32);
+  return dynamics_->rollout(z, a).squeeze(0);
+}
+
 ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic, bool with_planner) {
   torch::NoGradGuard no_grad;
   auto z = encode(obs);

@@ -150,6 +150,16 @@ std::map<std::string, double> Agent::update() {
   return stats;
 }
 
+torch::Tensor Agent::latent_now() {
+  std::lock_guard<std::mutex> lock(acting_mutex_);
+  return acting_->encode(current_observation()).squeeze(0);
+}
+
+torch::Tensor Agent::imagine(const torch::Tensor& z0, const torch::Tensor& actions) {
+  std::lock_guard<std::mutex> lock(acting_mutex_);
+  return acting_->imagine(z0, actions);
+}
+
 void Agent::sync() {
   std::lock_guard<std::mutex> lock(acting_mutex_);
   acting_->sync_from(*learner_);

@@ -61,24 +61,25 @@ agent::TaskDescription to_task_description(const prospec::DescribeTask::Response
 
 namespace {
 
-visualization_msgs::Marker strip(const agent::CandidateTrajectory& c, int count,
-                                 const ros::Time& stamp, const MarkerStyle& style) {
+visualization_msgs::Marker line_strip(const std::vector<agent::Point3>& points,
+                                      const std::string& ns, int id, double width,
+                                      const agent::Rgba& colour, const ros::Time& stamp,
+                                      const MarkerStyle& style) {
   visualization_msgs::Marker m;
   m.header.frame_id = style.frame;
   m.header.stamp = stamp;
-  m.ns = c.chosen ? "chosen" : "candidates";
-  m.id = c.index;
+  m.ns = ns;
+  m.id = id;
   m.type = visualization_msgs::Marker::LINE_STRIP;
   m.action = visualization_msgs::Marker::ADD;
   m.pose.orientation.w = 1.0;  // rviz rejects a zero quaternion
-  m.scale.x = c.chosen ? style.chosen_width : style.width;
-  const auto colour = agent::rank_colour(c.rank, count);
+  m.scale.x = width;
   m.color.r = colour.r;
   m.color.g = colour.g;
   m.color.b = colour.b;
   m.color.a = colour.a;
-  m.points.reserve(c.points.size());
-  for (const auto& p : c.points) {
+  m.points.reserve(points.size());
+  for (const auto& p : points) {
     geometry_msgs::Point q;
     q.x = p[0];
     q.y = p[1];
@@ -88,20 +89,43 @@ visualization_msgs::Marker strip(const agent::CandidateTrajectory& c, int count,
   return m;
 }
 
+visualization_msgs::Marker delete_all(const ros::Time& stamp, const MarkerStyle& style) {
+  visualization_msgs::Marker clear;
+  clear.header.frame_id = style.frame;
+  clear.header.stamp = stamp;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  clear.pose.orientation.w = 1.0;
+  return clear;
+}
+
 }  // namespace
 
 visualization_msgs::MarkerArray to_marker_array(
     const std::vector<agent::CandidateTrajectory>& candidates, const ros::Time& stamp,
     const MarkerStyle& style) {
   visualization_msgs::MarkerArray array;
-  visualization_msgs::Marker clear;
-  clear.header.frame_id = style.frame;
-  clear.header.stamp = stamp;
-  clear.action = visualization_msgs::Marker::DELETEALL;
-  clear.pose.orientation.w = 1.0;
-  array.markers.push_back(clear);
+  array.markers.push_back(delete_all(stamp, style));
   const int count = static_cast<int>(candidates.size());
-  for (const auto& c : candidates) array.markers.push_back(strip(c, count, stamp, style));
+  for (const auto& c : candidates) {
+    array.markers.push_back(line_strip(c.points, c.chosen ? "chosen" : "candidates", c.index,
+                                       c.chosen ? style.chosen_width : style.width,
+                                       agent::rank_colour(c.rank, count), stamp, style));
+  }
+  return array;
+}
+
+visualization_msgs::MarkerArray to_realised_marker_array(
+    const std::vector<agent::RealisedTrack>& tracks, const ros::Time& stamp,
+    const MarkerStyle& style) {
+  visualization_msgs::MarkerArray array;
+  array.markers.push_back(delete_all(stamp, style));
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const int id = static_cast<int>(i);
+    array.markers.push_back(line_strip(tracks[i].realised, "realised", id, style.chosen_width,
+                                       style.realised_colour, stamp, style));
+    array.markers.push_back(line_strip(tracks[i].imagined, "answered", id, style.width,
+                                       style.answered_colour, stamp, style));
+  }
   return array;
 }
 
@@ -127,6 +151,12 @@ prospec::TrainingStats to_stats_message(const agent::TrainingStatsRecord& r,
   msg.agent_steps_per_second = r.agent_steps_per_second;
   msg.planner_latency_ms = r.planner_latency_ms;
   msg.candidate_cq = r.candidate_cq;
+  msg.imagined_position_error = r.imagined_position_error;
+  msg.model_latent_error = r.model_latent_error;
+  msg.still_latent_error = r.still_latent_error;
+  msg.probe_loss = r.probe_loss;
+  msg.probe_heldout_error = r.probe_heldout_error;
+  msg.imagination_checks = r.imagination_checks;
   return msg;
 }
 

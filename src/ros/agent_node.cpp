@@ -82,6 +82,11 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
   std::string config_path;
   nh.param<std::string>("config", config_path, "");
   o.config = config_path.empty() ? core::Config{} : core::load_config_file(config_path);
+  // A profile (e.g. config/profiles/cpu_state.yaml) as prospec_train's --profile: a partial
+  // config over the file, under the overrides.
+  std::string profile;
+  nh.param<std::string>("profile", profile, "");
+  if (!profile.empty()) core::apply_profile_file(o.config, profile);
   auto overrides = convenience_overrides(nh);
   std::vector<std::string> extra;
   if (nh.getParam("overrides", extra))
@@ -185,6 +190,8 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
            p.enabled ? "on" : "off", p.k, p.t, runtime_->run_dir().c_str());
   action_pub_ = nh_.advertise<prospec::Action>("action", 10);
   marker_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("imagined_trajectories", 2);
+  realised_pub_ =
+      private_nh_.advertise<visualization_msgs::MarkerArray>("realised_trajectories", 2);
   stats_pub_ = private_nh_.advertise<prospec::TrainingStats>("training_stats", 10);
   camera_pub_ = private_nh_.advertise<sensor_msgs::Image>("camera", 2);
   save_srv_ = service_nh_.advertiseService("save_checkpoint", &AgentNode::on_save, this);
@@ -240,15 +247,15 @@ void AgentNode::spin() {
   runtime_->shutdown();
 }
 
-void AgentNode::report_problem(const std::string& problem) {
+void AgentNode::report_note(const std::string& note) {
   // One throttle per kind (each macro call site throttles on its own), so a burst of one kind
   // does not hide another.
-  if (problem.rfind("refused", 0) == 0) {
-    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", problem.c_str());
-  } else if (problem.rfind("dropped", 0) == 0) {
-    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", problem.c_str());
+  if (note.rfind("refused", 0) == 0) {
+    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", note.c_str());
+  } else if (note.rfind("dropped", 0) == 0) {
+    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", note.c_str());
   } else {
-    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", problem.c_str());
+    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", note.c_str());
   }
 }
 
@@ -308,7 +315,7 @@ void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation cons
       // Unusable as data, but a lock-step simulator waits for an answer: the runtime breaks
       // the episode segment and answers with a neutral action.
       auto d = runtime_->refuse(msg->seq, *problem);
-      if (!d.problem.empty()) report_problem(d.problem);
+      if (!d.note.empty()) report_note(d.note);
       if (d.answer) answer(*msg, d.action);
       return;
     }
@@ -332,7 +339,7 @@ void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation cons
     if (d.answer) answer(*msg, d.action);
     return;
   }
-  if (!d.problem.empty()) report_problem(d.problem);
+  if (!d.note.empty()) report_note(d.note);
   if (d.answer) answer(*msg, d.action);
   // The observation's camera image on its own topic, for rviz's Image display.
   if (!msg->image.data.empty() && camera_pub_.getNumSubscribers() > 0) {
@@ -342,6 +349,11 @@ void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation cons
   if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
       marker_pub_.getNumSubscribers() > 0) {
     marker_pub_.publish(to_marker_array(d.candidates, msg->header.stamp, options_.markers));
+  }
+  if (!d.realised.empty() && ++realised_tracks_ % options_.markers_every == 0 &&
+      realised_pub_.getNumSubscribers() > 0) {
+    realised_pub_.publish(
+        to_realised_marker_array(d.realised, msg->header.stamp, options_.markers));
   }
   finish_if_done(runtime_->agent_steps() * task_.action_repeat);
 }

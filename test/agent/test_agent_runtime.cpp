@@ -5,6 +5,7 @@
 // limit, as the simulator would report it) so that several fit in a short test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -90,7 +91,7 @@ class LockStepDriver {
     std::vector<double> actions;
     for (int i = 0; i < n; ++i) {
       auto d = agent.on_observation(next_input());
-      EXPECT_TRUE(d.answer) << d.problem;
+      EXPECT_TRUE(d.answer) << d.note;
       actions.insert(actions.end(), d.action.begin(), d.action.end());
       answer(d);
     }
@@ -280,7 +281,7 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   wrong.state.pop_back();
   auto d = agent.on_observation(wrong);
   EXPECT_TRUE(d.answer);  // answered, so a lock-step simulator does not stall
-  EXPECT_NE(d.problem.find("state has"), std::string::npos) << d.problem;
+  EXPECT_NE(d.note.find("state has"), std::string::npos) << d.note;
   EXPECT_EQ(agent.agent_steps(), steps);  // nothing stored
 
   // The refused one comes again (the simulator republishes what it had no answer to): the
@@ -297,20 +298,20 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   old.seq = 3;
   d = agent.on_observation(old);
   EXPECT_TRUE(d.answer);
-  EXPECT_NE(d.problem.find("re-synchronised (seq 3 after"), std::string::npos) << d.problem;
+  EXPECT_NE(d.note.find("re-synchronised (seq 3 after"), std::string::npos) << d.note;
   EXPECT_EQ(agent.agent_steps(), steps);
 
   auto nan_reward = driver.next_input();
   nan_reward.reward = NAN;
   d = agent.on_observation(nan_reward);
   EXPECT_TRUE(d.answer);
-  EXPECT_NE(d.problem.find("reward"), std::string::npos);
+  EXPECT_NE(d.note.find("reward"), std::string::npos);
   EXPECT_EQ(agent.agent_steps(), steps);  // the transition was dropped
   driver.answer(d);
 
   d = agent.on_observation(driver.next_input());  // continues the new segment
   EXPECT_TRUE(d.answer);
-  EXPECT_TRUE(d.problem.empty()) << d.problem;
+  EXPECT_TRUE(d.note.empty()) << d.note;
   EXPECT_EQ(agent.agent_steps(), steps + 1);
   driver.answer(d);
 
@@ -319,7 +320,7 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   LockStepDriver restarted(env2, 1000);
   d = agent.on_observation(restarted.next_input());
   EXPECT_TRUE(d.answer);
-  EXPECT_NE(d.problem.find("restarted"), std::string::npos) << d.problem;
+  EXPECT_NE(d.note.find("restarted"), std::string::npos) << d.note;
   restarted.answer(d);
   restarted.run(agent, 5);
   EXPECT_EQ(agent.agent_steps(), steps + 1 + 5);
@@ -333,7 +334,7 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   d = agent.on_observation(restarted.next_input());
   EXPECT_TRUE(d.answer);
   EXPECT_FALSE(d.repeated);
-  EXPECT_NE(d.problem.find("re-synchronised"), std::string::npos) << d.problem;
+  EXPECT_NE(d.note.find("re-synchronised"), std::string::npos) << d.note;
   restarted.answer(d);
   const auto before = agent.agent_steps();
   restarted.run(agent, 4);
@@ -358,7 +359,7 @@ TEST(AgentRuntime, AnObservationAnsweredLastGetsTheSameAnswerAndChangesNothing) 
     EXPECT_TRUE(again.repeated);
     EXPECT_EQ(again.seq, in.seq);
     EXPECT_EQ(again.action, first.action);  // a fresh draw would differ
-    EXPECT_TRUE(again.problem.empty()) << again.problem;
+    EXPECT_TRUE(again.note.empty()) << again.note;
   }
   agent.settle();
   EXPECT_EQ(agent.agent_steps(), steps);
@@ -367,7 +368,7 @@ TEST(AgentRuntime, AnObservationAnsweredLastGetsTheSameAnswerAndChangesNothing) 
   const auto next = agent.on_observation(driver.next_input());
   EXPECT_TRUE(next.answer);
   EXPECT_FALSE(next.repeated);
-  EXPECT_TRUE(next.problem.empty()) << next.problem;
+  EXPECT_TRUE(next.note.empty()) << next.note;
   EXPECT_EQ(agent.agent_steps(), steps + 1);
 }
 
@@ -436,6 +437,128 @@ TEST(AgentRuntime, AsynchronousModeLearnsAndLoadsWhileRunning) {
   agent.shutdown();
   auto d = agent.on_observation(driver.next_input());
   EXPECT_FALSE(d.answer);
+}
+
+// The updates due for `steps` stored transitions under the small config (20 random agent steps,
+// one update per step from the 20th on).
+uint64_t due_updates(uint64_t steps) { return steps < 20 ? 0 : steps - 20 + 1; }
+
+TEST(AgentRuntime, WithoutOverlapEveryAnswerComesAfterItsUpdates) {
+  RuntimeOptions o = options_in(fresh_dir("no_overlap"));
+  o.overlap_updates = false;
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(3), describe(env), o);
+  LockStepDriver driver(env, 40);
+  for (int i = 0; i < 60; ++i) {
+    auto in = driver.next_input();
+    auto d = agent.on_observation(in);
+    ASSERT_TRUE(d.answer) << d.note;
+    // No settle(): the updates ran before the answer. The episode's last observation is not
+    // acted on, so its update comes with the next observation.
+    if (!in.last) {
+      EXPECT_EQ(agent.updates(), due_updates(agent.agent_steps())) << i;
+    }
+    driver.answer(d);
+  }
+  EXPECT_GT(agent.updates(), 30u);
+}
+
+TEST(AgentRuntime, AsynchronousUpdatesNeverPassTheCap) {
+  RuntimeOptions o = options_in(fresh_dir("async_cap"));
+  o.mode = LearnerMode::kAsynchronous;
+  o.async_max_update_ratio = 0.5;
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(4), describe(env), o);
+  LockStepDriver driver(env, 40);
+  for (int i = 0; i < 100; ++i) {
+    auto d = agent.on_observation(driver.next_input());
+    ASSERT_TRUE(d.answer) << d.note;
+    EXPECT_LE(agent.updates(), agent.agent_steps() / 2) << i;
+    driver.answer(d);
+  }
+  EXPECT_GT(agent.updates(), 0u);
+}
+
+// Plays `n` observations and keeps, by seq, each input and decision.
+struct Played {
+  std::vector<AgentInput> inputs;
+  std::vector<Decision> decisions;
+};
+
+Played play(AgentRuntime& agent, LockStepDriver& driver, int n) {
+  Played p;
+  for (int i = 0; i < n; ++i) {
+    p.inputs.push_back(driver.next_input());
+    p.decisions.push_back(agent.on_observation(p.inputs.back()));
+    EXPECT_TRUE(p.decisions.back().answer) << p.decisions.back().note;
+    driver.answer(p.decisions.back());
+  }
+  return p;
+}
+
+Point3 torso(const AgentInput& in) {  // the probe's body: the simulator's first (walker torso)
+  return {in.body_positions[0][0], in.body_positions[0][1], in.body_positions[0][2]};
+}
+
+TEST(AgentRuntime, RealisedTracksAreTheTruePositionsOfTheStepsThatFollowed) {
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(5), describe(env), options_in(fresh_dir("realised")));
+  LockStepDriver driver(env, 40);
+  const size_t t = 2;  // the small config's planner horizon
+  auto played = play(agent, driver, 100);
+  agent.report(0, false);  // the averages start here
+  const auto more = play(agent, driver, 100);
+  played.inputs.insert(played.inputs.end(), more.inputs.begin(), more.inputs.end());
+  played.decisions.insert(played.decisions.end(), more.decisions.begin(), more.decisions.end());
+  double distance_sum[2] = {0, 0};
+  size_t tracks = 0;
+  for (size_t n = 100; n < played.decisions.size(); ++n) {
+    const auto& d = played.decisions[n];
+    if (d.realised.empty()) continue;
+    ASSERT_EQ(d.realised.size(), 1u);  // one plan per step: one completes per step
+    const auto& track = d.realised[0];
+    ASSERT_EQ(track.realised.size(), t + 1);
+    for (size_t j = 0; j <= t; ++j)  // the simulator's own torso positions, steps n-t .. n
+      EXPECT_EQ(track.realised[j], torso(played.inputs[n - t + j])) << n << " " << j;
+    // ... beside the chosen candidate that was planned at step n - t.
+    const auto& start = played.decisions[n - t];
+    auto chosen = std::find_if(start.candidates.begin(), start.candidates.end(),
+                               [](const CandidateTrajectory& c) { return c.chosen; });
+    ASSERT_NE(chosen, start.candidates.end());
+    EXPECT_EQ(track.imagined, chosen->points);
+    for (size_t j = 1; j <= t; ++j) {
+      const auto& a = track.imagined[j];
+      const auto& b = track.realised[j];
+      distance_sum[j - 1] += std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+    }
+    ++tracks;
+  }
+  // Episodes of 40 steps: the last t plans of each cannot complete, and none crosses a cut.
+  EXPECT_GT(tracks, 75u);
+  EXPECT_LT(tracks, 100u);
+  const auto r = agent.report(0, false);
+  EXPECT_EQ(r.imagination_checks, tracks);
+  ASSERT_EQ(r.imagined_position_error.size(), t);
+  for (size_t j = 0; j < t; ++j)
+    EXPECT_NEAR(r.imagined_position_error[j], distance_sum[j] / tracks, 1e-4);
+  ASSERT_EQ(r.model_latent_error.size(), t);
+  ASSERT_EQ(r.still_latent_error.size(), t);
+  EXPECT_TRUE(std::isfinite(r.model_latent_error[t - 1]));
+  EXPECT_TRUE(std::isfinite(r.probe_heldout_error));
+}
+
+TEST(AgentRuntime, TheProbeLossFalls) {
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(9), describe(env), options_in(fresh_dir("probe")));
+  LockStepDriver driver(env, 100);
+  play(agent, driver, 22);  // 20 random steps, then the first updates: an untrained probe
+  agent.settle();
+  const float early = agent.report(0, false).probe_loss;
+  play(agent, driver, 300);
+  agent.settle();
+  const float late = agent.report(0, false).probe_loss;
+  ASSERT_TRUE(std::isfinite(early));
+  EXPECT_LT(late, 0.5f * early) << early << " -> " << late;
 }
 
 }  // namespace

@@ -1,9 +1,14 @@
 // The ROS-free agent runtime behind the prospec_agent node: takes one observation at a time
 // (in seq order, possibly with gaps, repeats, restarts and bad data), keeps the episode's frame
-// stack and the replay through core::Agent, drives a background learner in reproducible or
-// asynchronous mode, acts with the acting copy (the prospective planner when enabled), runs
-// evaluation episodes and autosaves, and decodes the planner's imagined latents with a probe
-// head for visualisation. No ROS and no torch in this header (pimpl).
+// stack and the replay through core::Agent, and acts with the acting copy (the prospective
+// planner when enabled). It composes the parts that do the rest:
+//   ObservationSequencer  where an observation stands in the stream (repeat, segment, resync)
+//   LearnerSchedule       when the background learner updates and the acting copy syncs
+//   EvaluationSchedule    when evaluations and autosaves run, in which mode
+//   ProbeVisualiser       the probe head that decodes imagined latents into tracks
+//   ImaginationCheck      imagined tracks and latents against what followed
+//   RunStatistics         returns, losses, rates: TrainingStats and its CSV
+// No ROS and no torch in this header (pimpl).
 //
 // Threads: on_observation() on one acting thread; save/load/set/get/report from any thread
 // (service and timer threads). Checkpoint loads pause the learner, load into fresh objects and
@@ -17,17 +22,12 @@
 
 #include "prospec/agent/agent_input.h"
 #include "prospec/agent/candidate_trajectories.h"
+#include "prospec/agent/imagination_check.h"
+#include "prospec/agent/learner_schedule.h"
 #include "prospec/agent/training_stats.h"
 #include "prospec/core/config.h"
 
 namespace prospec::agent {
-
-enum class LearnerMode {
-  kReproducible,  // observation n is answered after the updates due by then; fixed sync points
-  kAsynchronous,  // the learner runs free; it pushes weights to the acting copy itself
-};
-// "reproducible" | "async"; throws std::invalid_argument otherwise.
-LearnerMode parse_learner_mode(const std::string& name);
 
 struct RuntimeOptions {
   LearnerMode mode = LearnerMode::kReproducible;
@@ -64,11 +64,13 @@ struct Decision {
   bool answer = false;  // publish `action` as the answer to `seq`
   uint64_t seq = 0;
   std::vector<double> action;
-  std::string problem;    // non-empty: why the observation was refused or handled specially
+  std::string note;       // non-empty: why the observation was refused or handled specially
   bool repeated = false;  // the observation answered last, again: the same answer, nothing else
   bool evaluation = false;
   bool random = false;                          // an initial uniform random step
   std::vector<CandidateTrajectory> candidates;  // the planner's tracks (empty without probe)
+  // Imagined tracks whose t steps have now all been observed, each beside the true track.
+  std::vector<RealisedTrack> realised;
   std::vector<double> cq;
   double latency_ms = 0;  // observation in -> action out, inside the runtime (with any wait
                           // for the learner in reproducible mode)

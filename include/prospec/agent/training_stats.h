@@ -20,6 +20,12 @@ struct TrainingStatsRecord {
   float temperature = 0, probe_loss = 0;
   float updates_per_second = 0, agent_steps_per_second = 0, planner_latency_ms = 0;
   std::vector<float> candidate_cq;
+  // Imagination against what followed (imagination_check.h), averaged since the last report,
+  // per horizon step j = 1..t: imagined vs true probe-body position (m), the dynamics model's
+  // latent MSE under the executed actions, and the "nothing changes" latent MSE beside it.
+  std::vector<float> imagined_position_error, model_latent_error, still_latent_error;
+  float probe_heldout_error = 0;  // the probe's MSE on real latents it has not trained on
+  uint32_t imagination_checks = 0;
 };
 
 class TrainingStatsCsv {

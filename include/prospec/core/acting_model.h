@@ -60,6 +60,9 @@ class ActingModel {
   bool planner_enabled() const { return planner_.has_value(); }
   ProspectivePlanner* planner() { return planner_ ? &*planner_ : nullptr; }
   torch::Tensor encode(const torch::Tensor& obs);  // [1, D] latent of one observation
+  // The dynamics model's open-loop prediction from z0 [D] under `actions` [T, A]: [T+1, D]
+  // (z0 first). Throws std::logic_error when the agent has no dynamics model.
+  torch::Tensor imagine(const torch::Tensor& z0, const torch::Tensor& actions);
 
   void save(torch::serialize::OutputArchive& archive) const;  // generator states
   void load(torch::serialize::InputArchive& archive);

@@ -57,6 +57,11 @@ class Agent {
   void begin_evaluation_episode(const AgentObservation& obs);
   void observe_evaluation(const AgentObservation& next);
 
+  // The acting copy's latent of the current observation [D], as the planner sees it, and its
+  // dynamics model's open-loop prediction from z0 [D] under actions [T, A] ([T+1, D]): what
+  // imagination is checked against (agent/imagination_check.h).
+  torch::Tensor latent_now();
+  torch::Tensor imagine(const torch::Tensor& z0, const torch::Tensor& actions);
   // True once initial_random_agent_steps() agent steps are in the replay.
   bool ready_to_update() const;
   // sac.updates_per_step learner updates (empty stats when not ready).

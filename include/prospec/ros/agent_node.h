@@ -5,6 +5,9 @@
 //   action       prospec/Action, seq = the observation answered
 //   ~imagined_trajectories  visualization_msgs/MarkerArray (DELETEALL, one LINE_STRIP per
 //                candidate, t+1 points, coloured by CQ rank, the chosen one thicker in ns "chosen")
+//   ~realised_trajectories  visualization_msgs/MarkerArray: once the t steps after a chosen
+//                candidate started have been observed, the true probe-body track (ns "realised")
+//                beside the imagined one it answers, from the same start (ns "answered")
 //   ~training_stats  prospec/TrainingStats (also run_dir/training_stats.csv)
 //   ~camera      sensor_msgs/Image: the observation's image (only while someone listens)
 // Services (private, node name prospec: /prospec/...): save_checkpoint, load_checkpoint,
@@ -76,7 +79,7 @@ class AgentNode {
   void on_observation(const ros::MessageEvent<prospec::Observation const>& event);
   void answer(const prospec::Observation& msg, const std::vector<double>& action);
   void neutral_answer(const prospec::Observation& msg);
-  void report_problem(const std::string& problem);
+  void report_note(const std::string& note);
   bool on_save(prospec::SaveCheckpoint::Request& req, prospec::SaveCheckpoint::Response& res);
   bool on_load(prospec::LoadCheckpoint::Request& req, prospec::LoadCheckpoint::Response& res);
   bool on_set_planner(prospec::SetPlannerParams::Request& req,
@@ -95,7 +98,7 @@ class AgentNode {
   std::unique_ptr<agent::AgentRuntime> runtime_;
   PublisherFilter observation_filter_;
   ros::Subscriber observation_sub_;
-  ros::Publisher action_pub_, marker_pub_, stats_pub_, camera_pub_;
+  ros::Publisher action_pub_, marker_pub_, realised_pub_, stats_pub_, camera_pub_;
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
   ros::WallTimer stats_timer_, progress_timer_, resend_timer_;
   std::mutex last_answer_mutex_;
@@ -106,6 +109,7 @@ class AgentNode {
   // timer on the service queue's threads.
   std::atomic<uint64_t> last_stamp_nsec_{0};
   int planner_actions_ = 0;
+  int realised_tracks_ = 0;
   bool finished_ = false;
   // The progress line's rate is over the last interval, not since the start: the random-action
   // phase at the start runs far faster than learning and would make the ETA far too short.

@@ -1,0 +1,71 @@
+// RunStatistics: evaluation means per mode, the protocol's headline figure, the CSV row.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "prospec/agent/run_statistics.h"
+
+namespace prospec::agent {
+namespace {
+
+std::string fresh_csv(const std::string& name) {
+  auto path = std::filesystem::temp_directory_path() / ("prospec_run_statistics_" + name);
+  std::filesystem::remove(path);
+  return path.string();
+}
+
+TEST(RunStatistics, AnEvaluationsMeansPerModeAppearWhenItsLastEpisodeEnds) {
+  RunStatistics s(fresh_csv("eval.csv"), /*protocol_plans=*/false);
+  ImaginationErrors none;
+  none.probe = NAN;
+  EXPECT_TRUE(std::isnan(s.report(0, 0, none, false).eval_return));
+  s.evaluation_episode(false, 10, false);
+  s.evaluation_episode(false, 20, false);
+  s.evaluation_episode(true, 40, false);
+  EXPECT_TRUE(std::isnan(s.report(0, 0, none, false).eval_return));  // not finished yet
+  s.evaluation_episode(true, 50, true);
+  auto r = s.report(0, 0, none, false);
+  EXPECT_FLOAT_EQ(r.eval_return_policy, 15);
+  EXPECT_FLOAT_EQ(r.eval_return_planner, 45);
+  EXPECT_FLOAT_EQ(r.eval_return, 15);  // the protocol's mode: the policy mean
+  EXPECT_EQ(s.evaluation_returns(), (std::vector<double>{10, 20, 40, 50}));
+  RunStatistics planning(fresh_csv("eval_planning.csv"), true);
+  planning.evaluation_episode(true, 7, false);
+  planning.evaluation_episode(false, 3, true);
+  EXPECT_FLOAT_EQ(planning.report(0, 0, none, false).eval_return, 7);
+}
+
+TEST(RunStatistics, TheCsvRowCarriesTheImaginationErrors) {
+  const auto path = fresh_csv("row.csv");
+  {
+    RunStatistics s(path, false);
+    s.set_steps(10, 20);
+    s.training_episode(3.5);
+    s.learner_update({{"critic_loss", 0.25}}, 0.125);
+    ImaginationErrors e;
+    e.position = {0.5f, 1.5f};
+    e.model_latent = {0.25f, 0.75f};
+    e.still_latent = {1.f, 2.f};
+    e.probe = 0.0625f;
+    e.checks = 4;
+    auto r = s.report(1.0, 5, e, true);
+    EXPECT_EQ(r.env_steps, 20u);
+    EXPECT_FLOAT_EQ(r.critic_loss, 0.25f);
+    EXPECT_FLOAT_EQ(r.probe_loss, 0.125f);
+    EXPECT_FLOAT_EQ(r.episode_return, 3.5f);
+  }
+  std::ifstream in(path);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_NE(header.find("imagined_position_error,model_latent_error,still_latent_error,"
+                        "probe_heldout_error,imagination_checks"),
+            std::string::npos);
+  EXPECT_NE(row.find(",0.5;1.5,0.25;0.75,1;2,0.0625,4"), std::string::npos) << row;
+}
+
+}  // namespace
+}  // namespace prospec::agent
