@@ -4,6 +4,8 @@
 set(PROSPEC_CORE_SOURCES
   src/core/networks.cpp
   src/core/config.cpp
+  src/core/config_field.cpp
+  src/core/config_fields.cpp
   src/core/renamed_keys.cpp
   src/core/replay_buffer.cpp
   src/core/augmentation.cpp
@@ -17,7 +19,6 @@ set(PROSPEC_CORE_SOURCES
 # ---- PROSPEC block (flow dynamics, planner, ProSpec losses; owned by PROSPEC) ----
 # The library sources; the tests and the benchmark are in the block at the end of this file.
 list(APPEND PROSPEC_CORE_SOURCES
-  src/core/prospec_config.cpp       # ProSpecConfig <-> YAML (no torch)
   src/core/latent_dynamics.cpp      # FlowDynamics (FDM), MlpDynamics
   src/core/prospective_planner.cpp  # Algorithm 1
   src/core/prospec_objective.cpp    # prediction + cycle-consistency losses

@@ -1,10 +1,12 @@
-// Config: defaults are Table 14, parse errors name the key, overrides, YAML round trip, and the
-// shipped config files.
+// Config: defaults are Table 14, parse errors name the key, overrides, every field's YAML round
+// trip, and the shipped config files.
 #include <gtest/gtest.h>
 
 #include <utility>
+#include <variant>
 
 #include "prospec/core/config.h"
+#include "prospec/core/config_field.h"
 
 namespace prospec::core {
 namespace {
@@ -69,12 +71,164 @@ TEST(ConfigTest, OverridesApplyInOrderAndRejectBadKeysWithoutChanges) {
   EXPECT_EQ(to_yaml(c), to_yaml(before));
 }
 
-TEST(ConfigTest, YamlRoundTrip) {
-  Config c = parse_config("sac: {discount: 0.123456789012345, batch_size: 7}\nsystem: {seed: 99}");
-  const Config back = parse_config(to_yaml(c));
-  EXPECT_EQ(to_yaml(back), to_yaml(c));
-  EXPECT_DOUBLE_EQ(back.sac.discount, 0.123456789012345);
-  EXPECT_EQ(back.system.seed, 99u);
+// A valid value of `field` other than its default: a boolean flipped, another word of its list,
+// or the default moved a little within the range.
+ConfigValue other_value(const ConfigField& field) {
+  const ConfigValue standard = field.get(Config{});
+  return std::visit(
+      [&](const auto& d) -> ConfigValue {
+        using T = std::decay_t<decltype(d)>;
+        if constexpr (std::is_same_v<T, bool>) {
+          return !d;
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          for (auto it = field.range.words.rbegin(); it != field.range.words.rend(); ++it) {
+            if (*it != d) return *it;
+          }
+          return d + "_other";
+        } else {
+          const double x = static_cast<double>(d);
+          for (double candidate : {x * 1.25, x * 0.75, x + 1, x - 1, x + 0.5, x - 0.5}) {
+            const ConfigValue value = static_cast<T>(candidate);
+            if (value != standard && !field.range.problem(value)) return value;
+          }
+          ADD_FAILURE() << field.dotted_key() << ": no other value in its range";
+          return d;
+        }
+      },
+      standard);
+}
+
+Config with_every_field_changed() {
+  Config c;
+  for (const auto& field : config_fields()) field.set(c, other_value(field));
+  return c;
+}
+
+TEST(ConfigTest, EveryFieldRoundTripsThroughYamlAtAValueOtherThanItsDefault) {
+  const Config changed = with_every_field_changed();
+  ASSERT_NO_THROW(validate(changed));
+  const Config back = parse_config(to_yaml(changed));
+  for (const auto& field : config_fields()) {
+    EXPECT_NE(field.get(changed), field.get(Config{})) << field.dotted_key();
+    EXPECT_EQ(field.get(back), field.get(changed)) << field.dotted_key();
+  }
+  EXPECT_DOUBLE_EQ(parse_config("sac: {discount: 0.123456789012345}").sac.discount,
+                   0.123456789012345);
+}
+
+TEST(ConfigTest, EveryFieldCanBeSetByAnOverride) {
+  const Config changed = with_every_field_changed();
+  std::vector<std::string> assignments;
+  for (const auto& field : config_fields()) {
+    assignments.push_back(field.dotted_key() + "=" + config_value_text(field.get(changed)));
+  }
+  Config c;
+  apply_overrides(c, assignments);
+  for (const auto& field : config_fields()) {
+    EXPECT_EQ(field.get(c), field.get(changed)) << field.dotted_key();
+  }
+}
+
+// The number of members of aggregate T: the most arguments T{...} accepts.
+struct AnyMember {
+  template <typename T>
+  operator T() const;
+};
+template <typename T, typename... A>
+constexpr auto brace_constructible(int) -> decltype(T{std::declval<A>()...}, true) {
+  return true;
+}
+template <typename T, typename... A>
+constexpr bool brace_constructible(...) {
+  return false;
+}
+template <typename T, typename... A>
+constexpr size_t member_count() {
+  if constexpr (brace_constructible<T, A..., AnyMember>(0)) {
+    return member_count<T, A..., AnyMember>();
+  } else {
+    return sizeof...(A);
+  }
+}
+
+size_t fields_in(const std::string& section) {
+  size_t n = 0;
+  for (const auto& field : config_fields()) n += field.section == section;
+  return n;
+}
+
+// A member added to a section struct without its line in config_fields() is neither read,
+// written nor validated: caught here.
+TEST(ConfigTest, TheFieldListNamesEveryMember) {
+  EXPECT_EQ(fields_in("env"), member_count<EnvConfig>());
+  EXPECT_EQ(fields_in("augmentation"), member_count<AugmentationConfig>());
+  EXPECT_EQ(fields_in("network"), member_count<NetworkConfig>());
+  EXPECT_EQ(fields_in("sac"), member_count<SacConfig>());
+  EXPECT_EQ(fields_in("replay"), member_count<ReplayConfig>());
+  EXPECT_EQ(fields_in("aux"), member_count<AuxiliaryConfig>());
+  EXPECT_EQ(fields_in("train"), member_count<TrainConfig>());
+  EXPECT_EQ(fields_in("system"), member_count<SystemConfig>());
+  EXPECT_EQ(fields_in("prospec"), member_count<ProSpecConfig>());
+  EXPECT_EQ(member_count<Config>(), 9u);     // the sections above
+  EXPECT_EQ(member_count<EnvConfig>(), 7u);  // the counter itself counts
+}
+
+TEST(ConfigTest, ProSpecDefaultsAreTable14) {
+  const auto c = parse_config("").prospec;
+  EXPECT_TRUE(c.planner_enabled);
+  EXPECT_EQ(c.planner_candidates, 3);
+  EXPECT_EQ(c.planner_horizon, 6);
+  EXPECT_EQ(c.virtual_trajectories, 10);
+  EXPECT_EQ(c.cycle_batch, 128);
+  EXPECT_EQ(c.cycle_rampup_end_env_steps, 50000);
+  EXPECT_EQ(c.prediction_batch, 0);  // the whole SAC batch
+  EXPECT_DOUBLE_EQ(c.lambda_pred, 1.0);
+  EXPECT_DOUBLE_EQ(c.lambda_c, 1.0);
+  EXPECT_EQ(c.dynamics, "flow");
+  EXPECT_TRUE(c.cycle_loss);
+}
+
+TEST(ConfigTest, BadProSpecValuesNameTheKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"planner_candidats: 3", "prospec.planner_candidats"},  // unknown key
+      {"planner_candidates: 0", "prospec.planner_candidates"},
+      {"planner_candidates: three", "prospec.planner_candidates"},
+      {"planner_horizon: -1", "prospec.planner_horizon"},
+      {"planner_rollout_policy: best", "prospec.planner_rollout_policy"},
+      {"dynamics: lstm", "prospec.dynamics"},
+      {"lambda_c: -1", "prospec.lambda_c"},
+      {"virtual_trajectories: 0", "prospec.virtual_trajectories"},
+      {"cycle_loss: maybe", "prospec.cycle_loss"},
+      {"dynamics: mlp", "prospec.cycle_loss"},  // the MLP has no inverse
+      {"prediction_loss: false", "prospec.planner_enabled"},
+      {"projection_target_tau: 1.5", "prospec.projection_target_tau"},
+      {"cycle_distance: cosine", "prospec.cycle_distance"},
+      {"{prediction_loss: false, planner_enabled: false}", "prospec.cycle_distance"},
+      {"prediction_batch: -1", "prospec.prediction_batch"},
+      {"cycle_rampup_end: 50000", "prospec.cycle_rampup_end_env_steps"},  // the old name
+  };
+  for (const auto& [yaml, key] : cases) {
+    const std::string map = yaml[0] == '{' ? yaml : "{" + std::string(yaml) + "}";
+    EXPECT_NE(error_of([&] { parse_config("prospec: " + map); }).find(key), std::string::npos)
+        << yaml;
+  }
+  EXPECT_NE(error_of([] { parse_config("prospec: [1, 2]"); }).find("prospec"), std::string::npos);
+  EXPECT_NO_THROW(parse_config("prospec: {dynamics: mlp, cycle_loss: false}"));
+  ProSpecConfig mlp_with_cycle;
+  mlp_with_cycle.dynamics = "mlp";
+  EXPECT_THROW(validate(mlp_with_cycle), ConfigError);
+}
+
+TEST(ConfigTest, RenamedKeysAreToldTheirNewNames) {
+  EXPECT_NE(error_of([] {
+              parse_config("sac: {initial_random_steps: 5}");
+            }).find("sac.initial_random_env_steps"),
+            std::string::npos);
+  Config c;
+  EXPECT_NE(error_of([&] {
+              apply_overrides(c, {"sac.actor_update_freq=2"});
+            }).find("sac.actor_update_every_updates"),
+            std::string::npos);
 }
 
 TEST(ConfigTest, ShippedConfigsParseWithTheirActionRepeats) {

@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <map>
@@ -369,78 +368,6 @@ TEST(ProSpecObjectiveTest, RejectsBadBatchesAndDynamics) {
   config.cycle_loss = false;
   config.planner_enabled = false;
   EXPECT_EQ(make_prospec_objective(config, f.dynamics, kLatent, kAction), nullptr);
-}
-
-// ----- ProSpecConfig -----
-
-TEST(ProSpecConfigTest, DefaultsAreTable14) {
-  const auto c = parse_prospec_config(YAML::Node());
-  EXPECT_TRUE(c.planner_enabled);
-  EXPECT_EQ(c.planner_candidates, 3);
-  EXPECT_EQ(c.planner_horizon, 6);
-  EXPECT_EQ(c.virtual_trajectories, 10);
-  EXPECT_EQ(c.cycle_batch, 128);
-  EXPECT_EQ(c.cycle_rampup_end_env_steps, 50000);
-  EXPECT_EQ(c.prediction_batch, 0);  // the whole SAC batch
-  EXPECT_DOUBLE_EQ(c.lambda_pred, 1.0);
-  EXPECT_DOUBLE_EQ(c.lambda_c, 1.0);
-  EXPECT_EQ(c.dynamics, "flow");
-  EXPECT_TRUE(c.cycle_loss);
-}
-
-TEST(ProSpecConfigTest, EmitThenParseRoundTrips) {
-  ProSpecConfig c;
-  c.planner_candidates = 9;
-  c.planner_horizon = 3;
-  c.planner_rollout_policy = "mean";
-  c.lambda_pred = 0.3;
-  c.flow_scale_bound = 1.7;
-  c.cycle_rampup_end_env_steps = 123456789012;
-  c.cycle_distance = "latent_mse";
-  c.prediction_batch = 128;
-  YAML::Emitter out;
-  emit_prospec_config(c, out);
-  const auto back = parse_prospec_config(YAML::Load(out.c_str()));
-  YAML::Emitter again;
-  emit_prospec_config(back, again);
-  EXPECT_EQ(std::string(out.c_str()), std::string(again.c_str()));
-  EXPECT_EQ(back.planner_candidates, 9);
-  EXPECT_EQ(back.planner_rollout_policy, "mean");
-  EXPECT_DOUBLE_EQ(back.lambda_pred, 0.3);
-  EXPECT_DOUBLE_EQ(back.flow_scale_bound, 1.7);
-  EXPECT_EQ(back.cycle_rampup_end_env_steps, 123456789012);
-  EXPECT_EQ(back.cycle_distance, "latent_mse");
-  EXPECT_EQ(back.prediction_batch, 128);
-}
-
-void expect_error_naming(const std::string& yaml, const std::string& key) {
-  try {
-    parse_prospec_config(YAML::Load(yaml));
-    ADD_FAILURE() << "no error for: " << yaml;
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find(key), std::string::npos) << error.what();
-  }
-}
-
-TEST(ProSpecConfigTest, BadValuesNameTheKey) {
-  expect_error_naming("planner_candidats: 3", "planner_candidats");  // unknown key
-  expect_error_naming("planner_candidates: 0", "planner_candidates");
-  expect_error_naming("planner_candidates: three", "planner_candidates");
-  expect_error_naming("planner_horizon: -1", "planner_horizon");
-  expect_error_naming("planner_rollout_policy: best", "planner_rollout_policy");
-  expect_error_naming("dynamics: lstm", "dynamics");
-  expect_error_naming("lambda_c: -1", "lambda_c");
-  expect_error_naming("virtual_trajectories: 0", "virtual_trajectories");
-  expect_error_naming("cycle_loss: maybe", "cycle_loss");
-  expect_error_naming("dynamics: mlp", "cycle_loss");  // the MLP has no inverse
-  expect_error_naming("prediction_loss: false", "planner_enabled");
-  expect_error_naming("projection_target_tau: 1.5", "projection_target_tau");
-  expect_error_naming("cycle_distance: cosine", "cycle_distance");
-  expect_error_naming("{prediction_loss: false, planner_enabled: false}", "cycle_distance");
-  expect_error_naming("prediction_batch: -1", "prediction_batch");
-  expect_error_naming("cycle_rampup_end: 50000", "cycle_rampup_end_env_steps");  // the old name
-  EXPECT_THROW(parse_prospec_config(YAML::Load("[1, 2]")), std::invalid_argument);
-  EXPECT_NO_THROW(parse_prospec_config(YAML::Load("{dynamics: mlp, cycle_loss: false}")));
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The whole configuration of a training run: loaded from YAML (yaml-cpp), overridable by dotted
 // keys ("sac.batch_size=128"), validated with errors that name the key, and written back to YAML
 // (checkpoints store it). Defaults are the paper's Table 14; anything else is commented in
-// config/*.yaml and below. No torch here: ROS-only code may include this header.
+// config/*.yaml and below. Each key's name, range and checkpoint rule: config_field.h. No torch
+// here: ROS-only code may include this header.
 #pragma once
 
 #include <algorithm>

@@ -1,17 +1,13 @@
 #pragma once
 // Configuration of the ProSpec components (flow dynamics, prospective planner, consistency
-// losses). No torch here: ROS code and the config tooling include it.
+// losses): the `prospec` section of Config. No torch here: ROS code and the config tooling
+// include it.
 //
 // Defaults are the paper's Table 14; every value the paper leaves open is a named field, and
 // docs/algorithm.md says which choice it is and why.
 
 #include <cstdint>
 #include <string>
-
-namespace YAML {
-class Node;
-class Emitter;
-}  // namespace YAML
 
 namespace prospec::core {
 
@@ -61,15 +57,8 @@ struct ProSpecConfig {
   double cycle_action_weight = 1.0;  // weight of the recovered-action term of d in eq. 10
 };
 
-// Reads the keys of `node` (a map, may be null/empty). Missing keys keep their defaults.
-// Throws std::invalid_argument naming the key on a wrong type, an out-of-range value or an
-// unknown key. The result is validated.
-ProSpecConfig parse_prospec_config(const YAML::Node& node);
-
-// Writes `config` as a YAML map (all keys) that parse_prospec_config reads back identically.
-void emit_prospec_config(const ProSpecConfig& config, YAML::Emitter& out);
-
-// Checks ranges and combinations; throws std::invalid_argument naming the offending key.
+// Checks ranges and combinations; throws ConfigError (a std::invalid_argument) naming the
+// offending key. Reading and writing YAML: config.h, the keys and their ranges: config_field.h.
 void validate(const ProSpecConfig& config);
 
 // Upper limits validate() enforces (sane sizes for 50-d latents and one CPU core per action).

@@ -1,5 +1,5 @@
 // Config keys renamed when their unit was made explicit: an old config's unknown key is told
-// its new name. Read by both config parsers (config.cpp, prospec_config.cpp). No torch.
+// its new name. Read by the config parser (config.cpp) and its overrides. No torch.
 #pragma once
 
 #include <string>
