@@ -19,7 +19,9 @@ set(PROSPEC_CORE_SOURCES
 # ---- PROSPEC block (flow dynamics, planner, ProSpec losses; owned by PROSPEC) ----
 # The library sources; the tests and the benchmark are in the block at the end of this file.
 list(APPEND PROSPEC_CORE_SOURCES
-  src/core/latent_dynamics.cpp      # FlowDynamics (FDM), MlpDynamics
+  src/core/latent_dynamics.cpp      # the interface's default rollouts
+  src/core/flow_dynamics.cpp        # FlowDynamics (FDM)
+  src/core/mlp_dynamics.cpp         # MlpDynamics (ProSpec-MLP)
   src/core/prospective_planner.cpp  # Algorithm 1
   src/core/prospec_objective.cpp    # prediction + cycle-consistency losses
   src/core/prospec_factory.cpp      # make_latent_dynamics / make_prospec_objective / planner

@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace prospec::core {
@@ -37,6 +38,14 @@ class LatentDynamics : public torch::nn::Module {
 
   virtual int64_t latent_dim() const = 0;
   virtual int64_t action_dim() const = 0;
+
+ protected:
+  // std::invalid_argument "<who>: <what> must be [B, cols], got ..." unless t is [B, cols].
+  static void check_matrix(const torch::Tensor& t, int64_t cols, const char* who, const char* what);
+  // The same for z [B, latent_dim] and a [B, action_dim], and that their B agree.
+  static void check_pair(const torch::Tensor& z, const torch::Tensor& a, int64_t latent_dim,
+                         int64_t action_dim, const char* who);
+  static std::string shape_of(const torch::Tensor& t);
 };
 
 }  // namespace prospec::core
