@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "prospec/core/config_field.h"
 #include "prospec/core/error_text.h"
 
 namespace prospec::core {
@@ -46,21 +47,16 @@ Config stored_config(torch::serialize::InputArchive& archive, const std::string&
   }
 }
 
-// The checkpoint must be for the same problem: same task, observation kind and network.
+// The checkpoint must be for the same problem and networks: every key a checkpoint fixes.
 void check_compatible(const Config& stored, const Config& mine, const std::string& dir) {
-  auto fail = [&dir](const std::string& what) {
-    throw CheckpointError("checkpoint '" + dir + "' does not match this agent: " + what);
-  };
-  if (stored.env.task != mine.env.task) {
-    fail("it is for task '" + stored.env.task + "', this agent runs '" + mine.env.task + "'");
-  }
-  if (stored.env.observation != mine.env.observation) {
-    fail("it learns from " + stored.env.observation + ", this agent from " + mine.env.observation);
-  }
-  if (stored.env.frame_stack != mine.env.frame_stack ||
-      stored.env.image_size != mine.env.image_size ||
-      stored.env.render_size != mine.env.render_size) {
-    fail("other frame stack or image sizes");
+  for (const auto& field : config_fields()) {
+    if (field.checkpoint != CheckpointRule::kMustMatch) continue;
+    const auto theirs = field.get(stored), ours = field.get(mine);
+    if (theirs != ours) {
+      throw CheckpointError("checkpoint '" + dir + "' does not match this agent: its " +
+                            field.dotted_key() + " is " + config_value_text(theirs) +
+                            ", this agent's " + config_value_text(ours));
+    }
   }
 }
 
@@ -160,7 +156,8 @@ TrainingProgress Agent::progress() const {
   return progress_;
 }
 
-void Agent::save_checkpoint(const std::string& dir, bool with_replay) const {
+void Agent::save_checkpoint(const std::string& dir, bool with_replay,
+                            const std::function<void(const std::string&)>& write_extra) const {
   std::lock_guard<std::mutex> lock(acting_mutex_);
   write_checkpoint_atomically(dir, [&](const std::string& tmp) {
     torch::serialize::OutputArchive archive;
@@ -180,6 +177,7 @@ void Agent::save_checkpoint(const std::string& dir, bool with_replay) const {
       learner_->replay().save(replay);
       replay.save_to(tmp + "/" + kCheckpointReplayFile);
     }
+    if (write_extra) write_extra(tmp);
   });
 }
 
@@ -193,25 +191,29 @@ void Agent::load_checkpoint(const std::string& dir) {
     torch::serialize::InputArchive learner_archive, acting_archive;
     if (!archive.try_read("learner", learner_archive) ||
         !archive.try_read("acting", acting_archive)) {
-      throw CheckpointError("checkpoint '" + dir + "': learner or acting state missing");
+      throw CheckpointError("checkpoint: learner or acting state missing");
     }
     learner->load(learner_archive);
     acting->load(acting_archive);
     torch::Tensor counters;
     archive.read("progress", counters);
-    if (counters.numel() != 3) throw CheckpointError("checkpoint '" + dir + "': bad progress");
+    if (counters.numel() != 3) throw CheckpointError("checkpoint: bad progress");
     progress = {counters[0].item<int64_t>(), counters[1].item<int64_t>(),
                 counters[2].item<int64_t>()};
     if (checkpoint_file_exists(dir, kCheckpointReplayFile)) {
       auto replay = open_archive(dir, kCheckpointReplayFile);
       learner->replay().load(replay);
     }
-  } catch (const CheckpointError&) {
-    throw;
+    acting->sync_from(*learner);
+  } catch (const CheckpointError& e) {
+    // The readers of checkpoint.h do not know the directory: name it; others already do.
+    const std::string what = e.what(), prefix = "checkpoint: ";
+    if (what.rfind(prefix, 0) != 0) throw;
+    throw CheckpointError("checkpoint '" + dir +
+                          "' cannot be loaded: " + what.substr(prefix.size()));
   } catch (const std::exception& e) {
     throw CheckpointError("checkpoint '" + dir + "' cannot be loaded: " + error_text(e));
   }
-  acting->sync_from(*learner);
   std::lock_guard<std::mutex> lock(acting_mutex_);
   learner_.swap(learner);
   acting_.swap(acting);

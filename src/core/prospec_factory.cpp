@@ -24,9 +24,11 @@ std::shared_ptr<LatentDynamics> make_latent_dynamics(const ProSpecConfig& config
 
 std::unique_ptr<AuxiliaryObjective> make_prospec_objective(const ProSpecConfig& config,
                                                            std::shared_ptr<LatentDynamics> dynamics,
-                                                           int64_t latent_dim, int64_t action_dim) {
+                                                           int64_t latent_dim, int64_t action_dim,
+                                                           uint64_t seed) {
   if (!config.prediction_loss && !config.cycle_loss) return nullptr;
-  return std::make_unique<ProSpecObjective>(config, std::move(dynamics), latent_dim, action_dim);
+  return std::make_unique<ProSpecObjective>(config, std::move(dynamics), latent_dim, action_dim,
+                                            seed);
 }
 
 ProspectivePlanner make_prospective_planner(const ProSpecConfig& config, double discount) {

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "prospec/core/checkpoint.h"
+#include "prospec/core/generators.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/prospec_objective.h"
 
@@ -19,11 +21,6 @@ namespace F = torch::nn::functional;
 torch::nn::Sequential two_layer_head(int64_t in, int64_t hidden, int64_t out) {
   return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
                                torch::nn::Linear(hidden, out));
-}
-
-uint64_t seed_from_global_generator() {
-  return static_cast<uint64_t>(
-      torch::randint(0, std::numeric_limits<int32_t>::max(), {1}, torch::kLong).item<int64_t>());
 }
 
 void require(bool condition, const std::string& message) {
@@ -68,12 +65,12 @@ void PredictionHeadsImpl::update_target(double tau) {
 
 ProSpecObjective::ProSpecObjective(const ProSpecConfig& config,
                                    std::shared_ptr<LatentDynamics> dynamics, int64_t latent_dim,
-                                   int64_t action_dim)
+                                   int64_t action_dim, uint64_t seed)
     : config_(config),
       dynamics_(std::move(dynamics)),
       latent_dim_(latent_dim),
       action_dim_(action_dim),
-      cycle_generator_(at::make_generator<at::CPUGeneratorImpl>(seed_from_global_generator())) {
+      cycle_generator_(make_generator(seed, GeneratorRole::kCycleLoss)) {
   validate(config_);
   require(dynamics_ != nullptr, "dynamics is null");
   require(dynamics_->latent_dim() == latent_dim && dynamics_->action_dim() == action_dim,
@@ -222,29 +219,15 @@ std::vector<torch::Tensor> ProSpecObjective::parameters() {
 void ProSpecObjective::update_targets() { heads_->update_target(config_.projection_target_tau); }
 
 void ProSpecObjective::save(torch::serialize::OutputArchive& archive) const {
-  torch::serialize::OutputArchive dynamics_archive, heads_archive;
-  dynamics_->save(dynamics_archive);
-  heads_->save(heads_archive);
-  archive.write("dynamics", dynamics_archive);
-  archive.write("heads", heads_archive);
-  torch::Tensor state;
-  {
-    std::lock_guard<std::mutex> lock(cycle_generator_.mutex());
-    state = cycle_generator_.get_state();
-  }
-  archive.write("cycle_generator_state", state);
+  write_module(archive, "dynamics", *dynamics_);
+  write_module(archive, "heads", *heads_);
+  write_generator(archive, "cycle_generator_state", cycle_generator_);
 }
 
 void ProSpecObjective::load(torch::serialize::InputArchive& archive) {
-  torch::serialize::InputArchive dynamics_archive, heads_archive;
-  archive.read("dynamics", dynamics_archive);
-  archive.read("heads", heads_archive);
-  torch::Tensor state;
-  archive.read("cycle_generator_state", state);
-  dynamics_->load(dynamics_archive);
-  heads_->load(heads_archive);
-  std::lock_guard<std::mutex> lock(cycle_generator_.mutex());
-  cycle_generator_.set_state(state);
+  read_module(archive, "dynamics", *dynamics_);
+  read_module(archive, "heads", *heads_);
+  read_generator(archive, "cycle_generator_state", cycle_generator_);
 }
 
 void ProSpecObjective::to(torch::Device device) {

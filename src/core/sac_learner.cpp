@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "prospec/core/checkpoint.h"
 #include "prospec/core/generators.h"
 #include "prospec/core/latent_dynamics.h"
 #include "prospec/core/prospec_factory.h"
@@ -74,6 +75,17 @@ struct Learner::Batch {
   SequenceBatch sequence;
 };
 
+AgentSpec agent_spec(const TaskDescription& task, int64_t extras_dim) {
+  AgentSpec spec;
+  spec.task = task.task;
+  spec.state_dim = task.state_dim;
+  spec.action_dim = task.action_dim;
+  spec.action_low = task.action_low;
+  spec.action_high = task.action_high;
+  spec.extras_dim = extras_dim;
+  return spec;
+}
+
 Learner::Learner(const Config& config, const AgentSpec& spec)
     : config_(config),
       spec_(spec),
@@ -134,7 +146,7 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
     dynamics_ = make_latent_dynamics(config.prospec, config.network.latent_dim, spec.action_dim);
     dynamics_->to(device_);
     auxiliary_ = make_prospec_objective(config.prospec, dynamics_, config.network.latent_dim,
-                                        spec.action_dim);
+                                        spec.action_dim, config.system.seed);
     if (auxiliary_) {
       auxiliary_->to(device_);
       auxiliary_optimizer_ =
@@ -276,74 +288,6 @@ std::map<std::string, double> Learner::update(int64_t env_steps) {
   return stats;
 }
 
-namespace {
-
-void write_module(torch::serialize::OutputArchive& archive, const char* key,
-                  const torch::nn::Module& module) {
-  torch::serialize::OutputArchive sub;
-  module.save(sub);
-  archive.write(key, sub);
-}
-
-// Module::load replaces tensors whatever their shape, so the archive is read into fresh tensors,
-// every name and shape is checked against `module`, and only then is anything copied.
-void collect_tensors(torch::serialize::InputArchive& archive, const torch::nn::Module& module,
-                     const std::string& path,
-                     std::vector<std::pair<torch::Tensor, torch::Tensor>>& pairs) {
-  auto take = [&](const std::string& name, const torch::Tensor& dst, bool is_buffer) {
-    torch::Tensor src;
-    if (!archive.try_read(name, src, is_buffer)) {
-      throw std::runtime_error("checkpoint: missing tensor '" + path + name + "'");
-    }
-    if (!src.sizes().equals(dst.sizes()) || src.scalar_type() != dst.scalar_type()) {
-      std::ostringstream msg;
-      msg << "checkpoint: tensor '" << path << name << "' has shape " << src.sizes()
-          << " but this network has " << dst.sizes();
-      throw std::runtime_error(msg.str());
-    }
-    pairs.emplace_back(dst, src);
-  };
-  for (const auto& p : module.named_parameters(false)) take(p.key(), p.value(), false);
-  for (const auto& b : module.named_buffers(false)) take(b.key(), b.value(), true);
-  for (const auto& child : module.named_children()) {
-    torch::serialize::InputArchive sub;
-    if (!archive.try_read(child.key(), sub)) {
-      throw std::runtime_error("checkpoint: missing module '" + path + child.key() + "'");
-    }
-    collect_tensors(sub, *child.value(), path + child.key() + ".", pairs);
-  }
-}
-
-void read_module(torch::serialize::InputArchive& archive, const char* key,
-                 torch::nn::Module& module) {
-  torch::serialize::InputArchive sub;
-  if (!archive.try_read(key, sub)) {
-    throw std::runtime_error(std::string("checkpoint: missing '") + key + "'");
-  }
-  std::vector<std::pair<torch::Tensor, torch::Tensor>> pairs;
-  collect_tensors(sub, module, std::string(key) + ".", pairs);
-  torch::NoGradGuard no_grad;
-  for (auto& [dst, src] : pairs) dst.copy_(src);
-}
-
-void write_optimizer(torch::serialize::OutputArchive& archive, const char* key,
-                     const torch::optim::Optimizer& optimizer) {
-  torch::serialize::OutputArchive sub;
-  optimizer.save(sub);
-  archive.write(key, sub);
-}
-
-void read_optimizer(torch::serialize::InputArchive& archive, const char* key,
-                    torch::optim::Optimizer& optimizer) {
-  torch::serialize::InputArchive sub;
-  if (!archive.try_read(key, sub)) {
-    throw std::runtime_error(std::string("checkpoint: missing '") + key + "'");
-  }
-  optimizer.load(sub);
-}
-
-}  // namespace
-
 void Learner::save(torch::serialize::OutputArchive& archive) const {
   std::lock_guard<std::mutex> lock(weights_mutex_);
   write_module(archive, "encoder", *encoder_);
@@ -356,9 +300,9 @@ void Learner::save(torch::serialize::OutputArchive& archive) const {
   write_optimizer(archive, "actor_optimizer", *actor_optimizer_);
   write_optimizer(archive, "alpha_optimizer", *alpha_optimizer_);
   archive.write("update_count", torch::tensor({update_count_}, torch::kInt64));
-  archive.write("generator_replay", generator_state(sample_generator_));
-  archive.write("generator_augmentation", generator_state(augment_generator_));
-  archive.write("generator_learner_policy", generator_state(policy_generator_));
+  write_generator(archive, "generator_replay", sample_generator_);
+  write_generator(archive, "generator_augmentation", augment_generator_);
+  write_generator(archive, "generator_learner_policy", policy_generator_);
   if (auxiliary_) {
     torch::serialize::OutputArchive sub;
     auxiliary_->save(sub);
@@ -388,13 +332,9 @@ void Learner::load(torch::serialize::InputArchive& archive) {
   read_optimizer(archive, "alpha_optimizer", *alpha_optimizer_);
   archive.read("update_count", count);
   update_count_ = count.item<int64_t>();
-  for (auto [key, gen] : {std::pair{"generator_replay", &sample_generator_},
-                          {"generator_augmentation", &augment_generator_},
-                          {"generator_learner_policy", &policy_generator_}}) {
-    torch::Tensor state;
-    archive.read(key, state);
-    set_generator_state(*gen, state);
-  }
+  read_generator(archive, "generator_replay", sample_generator_);
+  read_generator(archive, "generator_augmentation", augment_generator_);
+  read_generator(archive, "generator_learner_policy", policy_generator_);
   if (auxiliary_) {
     torch::serialize::InputArchive sub;
     if (!archive.try_read("auxiliary", sub)) {

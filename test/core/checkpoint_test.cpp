@@ -1,10 +1,11 @@
-// Checkpoints: round trip, exact resume, and every bad checkpoint refused with the agent
-// untouched.
+// Checkpoints: round trip, exact resume, extra files, the shape-checked module reader, and every
+// bad checkpoint refused with the agent untouched.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "prospec/core/agent.h"
 
@@ -167,13 +168,91 @@ TEST_F(BadCheckpointTest, RandomBytes) {
 }
 
 TEST_F(BadCheckpointTest, OtherTask) {
-  expect_refused(good_checkpoint(toy_config("walker_walk")), "task 'walker_walk'");
+  expect_refused(good_checkpoint(toy_config("walker_walk")), "its env.task is walker_walk");
 }
 
 TEST_F(BadCheckpointTest, OtherNetworkShape) {
   Config wide = toy_config();
   apply_overrides(wide, {"network.hidden_dim=48"});
-  expect_refused(good_checkpoint(wide), "has shape");
+  expect_refused(good_checkpoint(wide), "its network.hidden_dim is 48, this agent's 32");
+}
+
+TEST_F(BadCheckpointTest, OtherProSpecNetworks) {
+  Config other = toy_config();
+  apply_overrides(other, {"prospec.dynamics_hidden=64"});
+  expect_refused(good_checkpoint(other), "its prospec.dynamics_hidden is 64");
+}
+
+TEST_F(CheckpointTest, KeysThatDoNotDefineTheStateMayDiffer) {
+  Config other = toy_config();
+  apply_overrides(other, {"sac.batch_size=8", "prospec.planner_candidates=5"});
+  Agent saved(other, toy_spec());
+  ToyTask task;
+  train(saved, task, 25);
+  saved.save_checkpoint(path("c"), false);
+  Agent agent(toy_config(), toy_spec());
+  agent.load_checkpoint(path("c"));
+  EXPECT_TRUE(same(snapshot(agent), snapshot(saved)));
+}
+
+TEST_F(CheckpointTest, ExtraFilesAreWrittenIntoTheDirectoryBeforeItIsRenamed) {
+  Agent agent(toy_config(), toy_spec());
+  ToyTask task;
+  train(agent, task, 25);
+  agent.save_checkpoint(path("c"), false, [&](const std::string& tmp) {
+    EXPECT_NE(tmp, path("c"));
+    EXPECT_TRUE(fs::exists(tmp + "/state.pt"));  // the state is written first
+    std::ofstream(tmp + "/extra.txt") << "mine";
+  });
+  std::ifstream extra(path("c") + "/extra.txt");
+  std::string text;
+  extra >> text;
+  EXPECT_EQ(text, "mine");
+
+  // A failing writer leaves the previous checkpoint as it was and no temporary behind.
+  train(agent, task, 5);
+  EXPECT_THROW(agent.save_checkpoint(path("c"), false,
+                                     [](const std::string&) { throw std::runtime_error("full"); }),
+               std::runtime_error);
+  EXPECT_TRUE(fs::exists(path("c") + "/extra.txt"));
+  EXPECT_EQ(read_checkpoint_config(path("c")).system.seed, 7u);
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename(), "c") << "temporary left behind";
+  }
+  Agent reloaded(toy_config(), toy_spec());
+  reloaded.load_checkpoint(path("c"));
+  EXPECT_EQ(reloaded.progress().agent_steps, 25);
+}
+
+// The module reader checks every tensor before it copies any.
+TEST(ModuleReaderTest, RefusesOtherShapesAndMissingTensorsLeavingTheModuleUnchanged) {
+  torch::nn::Sequential saved(torch::nn::Linear(4, 3), torch::nn::ReLU(), torch::nn::Linear(3, 2));
+  torch::nn::Sequential other(torch::nn::Linear(4, 3), torch::nn::ReLU(), torch::nn::Linear(3, 5));
+  torch::serialize::OutputArchive out;
+  write_module(out, "net", *saved);
+  std::stringstream bytes;
+  out.save_to(bytes);
+  torch::serialize::InputArchive in;
+  in.load_from(bytes);
+
+  std::vector<torch::Tensor> before;
+  for (const auto& p : other->parameters()) before.push_back(p.detach().clone());
+  try {
+    read_module(in, "net", *other);
+    FAIL() << "read a module of another shape";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("net.2.weight"), std::string::npos) << e.what();
+  }
+  const auto after = other->parameters();
+  for (size_t i = 0; i < before.size(); ++i) EXPECT_TRUE(torch::equal(after[i], before[i])) << i;
+  EXPECT_THROW(read_module(in, "nope", *other), CheckpointError);
+
+  torch::nn::Sequential same_shape(torch::nn::Linear(4, 3), torch::nn::ReLU(),
+                                   torch::nn::Linear(3, 2));
+  read_module(in, "net", *same_shape);
+  for (size_t i = 0; i < saved->parameters().size(); ++i) {
+    EXPECT_TRUE(torch::equal(same_shape->parameters()[i], saved->parameters()[i])) << i;
+  }
 }
 
 TEST_F(BadCheckpointTest, MissingStateFileInDirectory) {

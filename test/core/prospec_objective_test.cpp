@@ -19,6 +19,7 @@ namespace {
 
 constexpr int64_t kLatent = 50;
 constexpr int64_t kAction = 6;
+constexpr uint64_t kSeed = 1;  // the run seed the objective derives its random stream from
 constexpr int64_t kState = 12;
 constexpr int64_t kBatch = 16;
 constexpr int64_t kSteps = 5;
@@ -71,7 +72,7 @@ struct Fixture {
   explicit Fixture(const ProSpecConfig& config) {
     copy_parameters(*encoder, *target_encoder);
     dynamics = make_latent_dynamics(config, kLatent, kAction);
-    objective = make_prospec_objective(config, dynamics, kLatent, kAction);
+    objective = make_prospec_objective(config, dynamics, kLatent, kAction, kSeed);
   }
   ProSpecObjective& prospec() { return dynamic_cast<ProSpecObjective&>(*objective); }
 };
@@ -275,6 +276,35 @@ TEST(ProSpecObjectiveTest, PredictionLossIsOneMinusCosineSummedOverSteps) {
   EXPECT_NEAR(loss, kSteps * (1 - stats.at("prospec/pred_cosine")), 1e-4);
 }
 
+// Eq. 4 recomputed here from the parts: z_hat_u = h^u(z, a_0..a_{u-1}), the prediction
+// q(g(z_hat_u)) against the target g_m(f_m(o_u)), by torch's own cosine.
+TEST(ProSpecObjectiveTest, PredictionLossEqualsTheCosineOfHeadsAndTargetsComputedApart) {
+  torch::manual_seed(8);
+  auto config = small_config();
+  config.cycle_loss = false;
+  Fixture f(config);
+  const auto batch = random_batch();
+  std::map<std::string, double> stats;
+  const auto z = f.encoder->forward(f.obs).detach();
+  const double loss =
+      f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>();
+  torch::NoGradGuard no_grad;
+  double expected = 0;
+  for (int64_t n = 0; n < kBatch; ++n) {
+    auto latent = z.narrow(0, n, 1);
+    for (int64_t u = 0; u < kSteps; ++u) {
+      latent = f.dynamics->forward(latent, batch.actions.narrow(0, n, 1).select(1, u));
+      const auto prediction = f.prospec().heads().online(latent);
+      const auto target = f.prospec().heads().target(
+          f.target_encoder->forward(batch.future_obs.narrow(0, n, 1).select(1, u)));
+      expected += 1 - torch::cosine_similarity(prediction, target, 1).item<double>();
+    }
+  }
+  expected /= kBatch;
+  EXPECT_GT(expected, 0.1);  // far from a perfect prediction, so the comparison means something
+  EXPECT_NEAR(loss, expected, 1e-4);
+}
+
 TEST(ProSpecObjectiveTest, CycleLossCanBeDrivenDown) {
   torch::manual_seed(7);
   auto config = small_config();
@@ -362,12 +392,12 @@ TEST(ProSpecObjectiveTest, RejectsBadBatchesAndDynamics) {
   EXPECT_THROW(f.objective->loss(z.narrow(1, 0, 10), random_batch(), *f.target_encoder, 0, stats),
                std::invalid_argument);
   auto config = small_config();
-  EXPECT_THROW(ProSpecObjective(config, nullptr, kLatent, kAction), std::invalid_argument);
-  EXPECT_THROW(ProSpecObjective(config, f.dynamics, kLatent, 3), std::invalid_argument);
+  EXPECT_THROW(ProSpecObjective(config, nullptr, kLatent, kAction, kSeed), std::invalid_argument);
+  EXPECT_THROW(ProSpecObjective(config, f.dynamics, kLatent, 3, kSeed), std::invalid_argument);
   config.prediction_loss = false;
   config.cycle_loss = false;
   config.planner_enabled = false;
-  EXPECT_EQ(make_prospec_objective(config, f.dynamics, kLatent, kAction), nullptr);
+  EXPECT_EQ(make_prospec_objective(config, f.dynamics, kLatent, kAction, kSeed), nullptr);
 }
 
 }  // namespace

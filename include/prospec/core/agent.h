@@ -15,6 +15,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -63,9 +64,16 @@ class Agent {
   std::map<std::string, double> update();
   void sync();
 
-  void save_checkpoint(const std::string& dir, bool with_replay) const;
+  // Writes the checkpoint directory atomically (checkpoint.h). `write_extra(tmp_dir)`, when
+  // given, adds the caller's own files to the directory before it is renamed into place, so
+  // they appear together with the state or not at all.
+  void save_checkpoint(
+      const std::string& dir, bool with_replay,
+      const std::function<void(const std::string& tmp_dir)>& write_extra = nullptr) const;
   // Loads into fresh objects, then swaps them in: on any error (CheckpointError) *this is
-  // untouched. Without replay.pt the replay starts empty.
+  // untouched. A checkpoint whose config differs in a key that must match (config_field.h:
+  // task, observations, network sizes, the ProSpec networks) is refused naming the key.
+  // Without replay.pt the replay starts empty.
   void load_checkpoint(const std::string& dir);
 
   TrainingProgress progress() const;

@@ -17,6 +17,8 @@ enum class GeneratorRole : uint64_t {
   kLearnerPolicy = 3,  // policy noise inside updates
   kActing = 4,         // policy noise when acting (and the planner)
   kExploration = 5,    // uniform actions of the initial random steps
+  kCycleLoss = 6,      // random actions of the cycle-consistency loss's virtual trajectories
+  kProbe = 7,          // the agent runtime's probe head (sampling of its training rows)
 };
 
 // splitmix64 of seed and role: distinct, well-mixed streams per role from one seed.

@@ -18,10 +18,12 @@ std::shared_ptr<LatentDynamics> make_latent_dynamics(const ProSpecConfig& config
 
 // The prediction + cycle-consistency objective (eq. 11 without J_theta) over `dynamics`;
 // nullptr when both losses are off. The objective owns the training of the dynamics: its
-// parameters() include the dynamics' parameters and save()/load() include its weights.
+// parameters() include the dynamics' parameters and save()/load() include its weights. `seed`:
+// the run's seed (its random stream: GeneratorRole::kCycleLoss).
 std::unique_ptr<AuxiliaryObjective> make_prospec_objective(const ProSpecConfig& config,
                                                            std::shared_ptr<LatentDynamics> dynamics,
-                                                           int64_t latent_dim, int64_t action_dim);
+                                                           int64_t latent_dim, int64_t action_dim,
+                                                           uint64_t seed);
 
 // The planner with k, t and the rollout policy of `config`; `discount` is the SAC gamma.
 ProspectivePlanner make_prospective_planner(const ProSpecConfig& config, double discount);

@@ -49,11 +49,11 @@ TORCH_MODULE(PredictionHeads);
 class ProSpecObjective : public AuxiliaryObjective {
  public:
   // `dynamics` must match latent_dim / action_dim and be invertible when cycle_loss is on
-  // (std::invalid_argument otherwise). The random actions of the cycle loss come from a CPU
-  // generator seeded from the global torch generator here (so torch::manual_seed makes a run
-  // reproducible) and saved with the objective.
+  // (std::invalid_argument otherwise). The random actions of the cycle loss come from the run
+  // seed's GeneratorRole::kCycleLoss stream, saved with the objective. The heads' initial
+  // weights come from the global generator (torch::nn::init has no generator argument).
   ProSpecObjective(const ProSpecConfig& config, std::shared_ptr<LatentDynamics> dynamics,
-                   int64_t latent_dim, int64_t action_dim);
+                   int64_t latent_dim, int64_t action_dim, uint64_t seed);
 
   // stats: prospec/pred_loss, prospec/cycle_loss, prospec/cycle_latent_mse,
   // prospec/cycle_action_mse, prospec/lambda_c, prospec/aux_loss (those that apply).
@@ -86,7 +86,7 @@ class ProSpecObjective : public AuxiliaryObjective {
   std::shared_ptr<LatentDynamics> dynamics_;
   PredictionHeads heads_{nullptr};
   int64_t latent_dim_, action_dim_;
-  mutable at::Generator cycle_generator_;  // mutable: save() locks it and reads its state
+  at::Generator cycle_generator_;
 };
 
 }  // namespace prospec::core

@@ -19,12 +19,13 @@
 #include "prospec/core/config.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/replay_buffer.h"
+#include "prospec/core/task_description.h"
 
 namespace prospec::core {
 
 class LatentDynamics;
 
-// What the agent needs to know about the task (from sim::EnvironmentSpec, without sim here).
+// What the learner needs to know about the task.
 struct AgentSpec {
   std::string task;
   int64_t state_dim = 0;
@@ -32,6 +33,9 @@ struct AgentSpec {
   std::vector<double> action_low, action_high;  // [-1, 1] for all our tasks (tanh policy)
   int64_t extras_dim = 0;                       // per-step float vector stored in the replay
 };
+
+// The AgentSpec of `task`, with `extras_dim` floats per step beside it in the replay.
+AgentSpec agent_spec(const TaskDescription& task, int64_t extras_dim = 0);
 
 // Resolves the device of `config` (throws std::runtime_error for cuda without a GPU).
 torch::Device resolve_device(const SystemConfig& config);
