@@ -67,10 +67,8 @@ ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
     }
   }
   if (config.pixels()) {
-    AugmentationConfig centre_only;
-    centre_only.mode = "none";
-    centre_only.intensity = false;
-    view_ = std::make_unique<Augmenter>(centre_only, config.env.render_size, config.env.image_size);
+    view_ = std::make_unique<Augmenter>(
+        Augmenter::centre_only(config.env.render_size, config.env.image_size));
   }
 }
 

@@ -18,6 +18,13 @@ Augmenter::Augmenter(const AugmentationConfig& config, int64_t render_size, int6
   }
 }
 
+Augmenter Augmenter::centre_only(int64_t render_size, int64_t image_size) {
+  AugmentationConfig none;
+  none.mode = "none";
+  none.intensity = false;
+  return Augmenter(none, render_size, image_size);
+}
+
 // out[n] = images[n, :, top[n] : top[n] + image, left[n] : left[n] + image], one strided copy per
 // image: no int64 index tensors as large as the batch (a gather needs one per output element).
 torch::Tensor Augmenter::crop(const torch::Tensor& images, const torch::Tensor& top,

@@ -8,20 +8,12 @@
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
 #include "prospec/core/error_text.h"
+#include "prospec/core/task_description.h"
+#include "prospec/ros/checked_param.h"
 #include "prospec/ros/name_list_param.h"
 
 namespace prospec::ros_bridge {
 namespace {
-
-template <typename T>
-T checked_param(const ros::NodeHandle& nh, const std::string& name, T fallback, T min) {
-  T value = fallback;
-  nh.param(name, value, fallback);
-  if (value < min) {
-    throw std::invalid_argument("parameter ~" + name + " must be >= " + std::to_string(min));
-  }
-  return value;
-}
 
 // Launch-file conveniences (task, obs, seed, device, k, t) become config overrides, applied
 // after the config file and before ~overrides.
@@ -279,11 +271,7 @@ void AgentNode::on_resend_timer(const ros::WallTimerEvent&) {
 }
 
 void AgentNode::neutral_answer(const prospec::Observation& msg) {
-  std::vector<double> action(task_.action_dim);
-  for (int i = 0; i < task_.action_dim; ++i) {
-    action[i] = 0.5 * (task_.action_low[i] + task_.action_high[i]);
-  }
-  answer(msg, action);
+  answer(msg, core::neutral_action(task_));
 }
 
 void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation const>& event) {

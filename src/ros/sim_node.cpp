@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "prospec/ros/checked_param.h"
 #include "prospec/ros/name_list_param.h"
 #include "prospec/ros/sim_conversions.h"
 #include "prospec/sim/task.h"
@@ -18,15 +19,6 @@ namespace prospec::ros_bridge {
 namespace {
 
 constexpr double kLogThrottleSeconds = 1.0;
-
-int int_param(const ros::NodeHandle& nh, const std::string& name, int fallback, int min) {
-  int value = fallback;
-  nh.param(name, value, fallback);
-  if (value < min)
-    throw std::invalid_argument("parameter ~" + name + " must be >= " + std::to_string(min) +
-                                ", got " + std::to_string(value));
-  return value;
-}
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
@@ -46,12 +38,12 @@ SimNodeOptions read_sim_node_options(const ros::NodeHandle& pnh) {
   SimNodeOptions o;
   sim::EnvironmentOptions& e = o.environment;
   pnh.param<std::string>("task", e.task, e.task);
-  e.action_repeat = int_param(pnh, "action_repeat", 0, 0);
+  e.action_repeat = checked_param(pnh, "action_repeat", 0, 0);
   pnh.param("render", e.render, e.render);
-  e.image_width = int_param(pnh, "image_width", e.image_width, 1);
-  e.image_height = int_param(pnh, "image_height", e.image_height, 1);
-  e.camera = int_param(pnh, "camera", e.camera, 0);
-  e.seed = static_cast<uint64_t>(int_param(pnh, "seed", 0, 0));
+  e.image_width = checked_param(pnh, "image_width", e.image_width, 1);
+  e.image_height = checked_param(pnh, "image_height", e.image_height, 1);
+  e.camera = checked_param(pnh, "camera", e.camera, 0);
+  e.seed = static_cast<uint64_t>(checked_param(pnh, "seed", 0, 0));
   pnh.param<std::string>("model_dir", e.model_dir, sim::default_model_dir());
   // Default robot_description: the URDF next to the task's MJCF (walker.xml -> walker.urdf)
   // when there is one; models without one (cartpole and the other DMC tasks for now) get their

@@ -27,6 +27,7 @@
 #include "prospec/core/config.h"
 #include "prospec/core/error_text.h"
 #include "prospec/core/malloc_tuning.h"
+#include "prospec/core/next_multiple.h"
 #include "prospec/sim/environment.h"
 
 namespace {
@@ -35,6 +36,7 @@ using prospec::core::Agent;
 using prospec::core::AgentObservation;
 using prospec::core::AgentSpec;
 using prospec::core::Config;
+using prospec::core::next_multiple;
 namespace fs = std::filesystem;
 
 // SIGINT / SIGTERM: stop after the agent step (or evaluation step) under way, save the
@@ -80,14 +82,8 @@ Config build_config(const Options& o) {
 }
 
 AgentSpec agent_spec(const prospec::sim::EnvironmentSpec& s, const Config& config) {
-  AgentSpec spec;
-  spec.task = s.task;
-  spec.state_dim = s.state_dim;
-  spec.action_dim = s.action_dim;
-  spec.action_low = s.action_low;
-  spec.action_high = s.action_high;
-  spec.extras_dim = config.replay.store_body_positions ? 3 * int64_t(s.body_names.size()) : 0;
-  return spec;
+  return prospec::core::agent_spec(
+      s, config.replay.store_body_positions ? 3 * int64_t(s.body_names.size()) : 0);
 }
 
 AgentObservation observation(const prospec::sim::TimeStep& ts, bool extras) {
@@ -98,12 +94,19 @@ AgentObservation observation(const prospec::sim::TimeStep& ts, bool extras) {
   return obs;
 }
 
-// Episode seeds: a function of the run seed and the episode index only.
+// Episode seeds: a function of the run seed and the episode index only, so a resumed run sees
+// the episodes an uninterrupted one would. Training episode e of run seed s is simulator seed
+// s * kRunSeedStride + e; evaluation episode k of round r adds kEvaluationSeedOffset +
+// r * kEvaluationRoundStride + k to s * kRunSeedStride.
+constexpr uint64_t kRunSeedStride = 1000003;
+constexpr uint64_t kEvaluationSeedOffset = 500000000;
+constexpr uint64_t kEvaluationRoundStride = 1000;  // a longer round shares seeds with the next
 uint64_t episode_seed(const Config& c, int64_t episode) {
-  return c.system.seed * 1000003ULL + episode;
+  return c.system.seed * kRunSeedStride + episode;
 }
 uint64_t eval_seed(const Config& c, int64_t round, int k) {
-  return c.system.seed * 1000003ULL + 500000000ULL + round * 1000ULL + k;
+  return c.system.seed * kRunSeedStride + kEvaluationSeedOffset + round * kEvaluationRoundStride +
+         k;
 }
 
 std::string format_duration(double seconds) {
@@ -171,10 +174,6 @@ class Trainer {
     o.camera = c.env.camera;
     o.seed = c.system.seed;
     return o;
-  }
-
-  static int64_t next_multiple(int64_t value, int64_t period) {
-    return period <= 0 ? INT64_MAX : (value / period + 1) * period;
   }
 
   // Keeps the header and the rows whose `column` (env steps) passes `keep`.

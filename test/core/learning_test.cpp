@@ -14,16 +14,6 @@ namespace {
 
 AgentObservation observation(const sim::TimeStep& ts) { return {ts.image, ts.state, {}}; }
 
-AgentSpec spec_of(const sim::EnvironmentSpec& s) {
-  AgentSpec spec;
-  spec.task = s.task;
-  spec.state_dim = s.state_dim;
-  spec.action_dim = s.action_dim;
-  spec.action_low = s.action_low;
-  spec.action_high = s.action_high;
-  return spec;
-}
-
 double run_episode(sim::Environment& env, Agent& agent, bool random, uint64_t seed) {
   auto ts = env.reset(seed);
   agent.begin_evaluation_episode(observation(ts));
@@ -60,7 +50,7 @@ TEST(LearningTest, StateSacBeatsRandomOnCartpoleSwingup) {
   options.seed = 3;
   sim::Environment env(options);
   sim::Environment eval_env(options);
-  Agent agent(config, spec_of(env.spec()));
+  Agent agent(config, agent_spec(env.spec()));
 
   const double random_return = average_return(eval_env, agent, /*random=*/true, 5);
   const auto start = std::chrono::steady_clock::now();

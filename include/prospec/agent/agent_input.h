@@ -9,20 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "prospec/core/task_description.h"
+
 namespace prospec::agent {
 
-// The task as the simulator describes it (DescribeTask service), in plain types.
-struct TaskDescription {
-  std::string task;
-  int image_width = 0, image_height = 0;  // 0 in state-only mode
-  int state_dim = 0;
-  int action_dim = 0;
-  std::vector<double> action_low, action_high;
-  double control_timestep = 0;  // sim seconds per agent step
-  int action_repeat = 1;
-  int episode_length = 0;  // agent steps per episode
-  std::vector<std::string> body_names;
-};
+// The task as the simulator describes it (DescribeTask service).
+using TaskDescription = core::TaskDescription;
 
 // One observation (one agent step) of the environment.
 struct AgentInput {

@@ -15,6 +15,8 @@ class Augmenter {
  public:
   // render_size: side of stored frames; image_size: side the encoder takes.
   Augmenter(const AugmentationConfig& config, int64_t render_size, int64_t image_size);
+  // No augmentation at all (mode none, no intensity): for centre() only, the acting view.
+  static Augmenter centre_only(int64_t render_size, int64_t image_size);
 
   // frames: [N, C, R, R] or [N, U, C, R, R] uint8 (or float 0..255), any device. Returns float
   // [.., image, image]: crop offsets are uniform in 0..(R - image) inclusive per image; the

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "prospec/core/task_description.h"
+
 namespace prospec::sim {
 
 struct EnvironmentOptions {
@@ -33,16 +35,9 @@ struct EnvironmentOptions {
   std::string model_dir;
 };
 
-struct EnvironmentSpec {
-  std::string task;
-  int state_dim = 0, action_dim = 0;
-  std::vector<double> action_low, action_high;
-  int image_width = 0, image_height = 0;  // 0 when !render
-  int action_repeat = 1;
-  double control_timestep = 0;          // sim seconds per agent step
-  int episode_length = 0;               // agent steps per episode (1000 env steps / repeat)
-  std::vector<std::string> body_names;  // names for TimeStep::body_positions
-};
+// What the environment tells an agent about its task (image sizes 0 when !render, body_names
+// name TimeStep::body_positions): the plain type the agent side shares, no torch in it.
+using EnvironmentSpec = core::TaskDescription;
 
 struct TimeStep {
   std::vector<float> state;         // proprioceptive, DMC layout
