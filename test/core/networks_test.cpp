@@ -199,8 +199,26 @@ TEST(AugmentationTest, ShiftModeAndCentreView) {
   auto gen = make_generator(7, GeneratorRole::kAugmentation);
   auto out = aug.augment(frames, gen);
   EXPECT_EQ(out.sizes(), frames.sizes());
-  EXPECT_GE(out.min().item<double>(), 0);
-  EXPECT_LE(out.max().item<double>(), 255);
+  // Each image is one 84x84 window of the frame padded by `pad` with its edge pixels, at an
+  // offset in 0..2*pad; over 8 images the offsets are not all the centre one.
+  namespace F = torch::nn::functional;
+  const int64_t pad = shift.pad;
+  auto padded = F::pad(frames.to(torch::kFloat32),
+                       F::PadFuncOptions({pad, pad, pad, pad}).mode(torch::kReplicate));
+  int off_centre = 0;
+  for (int64_t n = 0; n < frames.size(0); ++n) {
+    int matches = 0;
+    for (int64_t dy = 0; dy <= 2 * pad; ++dy) {
+      for (int64_t dx = 0; dx <= 2 * pad; ++dx) {
+        if (torch::equal(out[n], padded[n].narrow(1, dy, 84).narrow(2, dx, 84))) {
+          ++matches;
+          off_centre += dy != pad || dx != pad;
+        }
+      }
+    }
+    EXPECT_EQ(matches, 1) << "image " << n;
+  }
+  EXPECT_GT(off_centre, 0);
   EXPECT_THROW(Augmenter(shift, 100, 84), std::invalid_argument);
   Augmenter crop(crop_only(), 100, 84);
   auto big = torch::randint(0, 256, {2, 9, 100, 100}, torch::kUInt8);

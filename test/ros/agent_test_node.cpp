@@ -20,6 +20,14 @@
 
 namespace {
 
+// The agent's run directory: a new one per launch (agent_node.test), so nothing a previous run
+// left there can pass a check.
+std::string run_dir() {
+  std::string dir;
+  if (!ros::param::get("/prospec/run_dir", dir)) ADD_FAILURE() << "no /prospec/run_dir";
+  return dir;
+}
+
 class AgentClient {
  public:
   AgentClient() : nh_("prospec") {
@@ -115,8 +123,8 @@ TEST(AgentNode, StepsTheSimulatorAndLearns) {
   EXPECT_EQ(stats.env_steps, 2 * stats.agent_steps);
   EXPECT_TRUE(std::isfinite(stats.critic_loss));
   EXPECT_EQ(stats.candidate_cq.size(), 3u);  // k of the test config
-  EXPECT_TRUE(std::filesystem::exists("/tmp/prospec_agent_rostest/training_stats.csv"));
-  EXPECT_TRUE(std::filesystem::exists("/tmp/prospec_agent_rostest/autosave/state.pt"));
+  EXPECT_TRUE(std::filesystem::exists(run_dir() + "/training_stats.csv"));
+  EXPECT_TRUE(std::filesystem::exists(run_dir() + "/autosave/state.pt"));
 }
 
 TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {
@@ -174,7 +182,7 @@ TEST(AgentNode, CheckpointsSaveLoadAndRefuseBadFiles) {
   save.request.include_replay = true;
   save = client->call("save_checkpoint", save);
   ASSERT_TRUE(save.response.success) << save.response.message;
-  EXPECT_EQ(save.response.path, "/tmp/prospec_agent_rostest/checkpoint");
+  EXPECT_EQ(save.response.path, run_dir() + "/checkpoint");
   EXPECT_TRUE(std::filesystem::exists(save.response.path + "/state.pt"));
   EXPECT_TRUE(std::filesystem::exists(save.response.path + "/replay.pt"));
   std::smatch match;
@@ -190,7 +198,7 @@ TEST(AgentNode, CheckpointsSaveLoadAndRefuseBadFiles) {
 
   ASSERT_TRUE(client->wait_for_steps(saved_steps + 50, 60));
   prospec::LoadCheckpoint bad;
-  bad.request.path = "/tmp/prospec_agent_rostest/no_such_checkpoint";
+  bad.request.path = run_dir() + "/no_such_checkpoint";
   bad = client->call("load_checkpoint", bad);
   EXPECT_FALSE(bad.response.success);
   EXPECT_NE(bad.response.message.find("nothing changed"), std::string::npos)
