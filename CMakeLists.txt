@@ -2,10 +2,13 @@ cmake_minimum_required(VERSION 3.16)
 project(prospec LANGUAGES C CXX)
 
 # Layers (see docs/architecture.md):
-#   prospec_sim   MuJoCo tasks + OSMesa renderer, no ROS, no torch
-#   prospec_core  learning on libtorch, no ROS
-#   prospec_ros   thin ROS adapters and the two nodes (only when catkin is found)
+#   prospec_sim, prospec_sim_urdf  MuJoCo tasks + OSMesa renderer; URDF kinematics. No ROS, no torch
+#   prospec_core                   learning on libtorch, no ROS
+#   prospec_agent_runtime          the agent node's ROS-free part (core)
+#   prospec_ros_common, prospec_ros_sim, prospec_ros_agent
+#                                  thin ROS adapters of the two nodes (only when catkin is found)
 # Without catkin (a GPU box with its own libtorch) core, sim, the trainer and benchmarks build alone.
+# A test that needs a missing tool is not registered, and configuring says so.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -92,6 +95,8 @@ if(PROSPEC_HAVE_ROS)
   if(CATKIN_LINT)
     add_test(NAME catkin_lint COMMAND ${CATKIN_LINT} -q --ignore missing_install_target,uninstalled_script
       ${CMAKE_CURRENT_SOURCE_DIR})
+  else()
+    message(STATUS "prospec: no catkin_lint, the catkin_lint test is not registered")
   endif()
 endif()
 
@@ -99,6 +104,8 @@ endif()
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_format.sh)
+else()
+  message(STATUS "prospec: no clang-format, the clang_format test is not registered")
 endif()
 # The ThreadSanitizer report triage (scripts/test_tsan.sh) tells a race of ours from a library's.
 add_test(NAME tsan_report_triage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tsan/selftest.sh)

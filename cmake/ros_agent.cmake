@@ -75,6 +75,8 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(agent_fuzz_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
       prospec_agent)
   endif()
+else()
+  message(STATUS "prospec: CATKIN_ENABLE_TESTING is off, the agent's rostests are not registered")
 endif()
 
 # Benchmark helper: observation -> action latency and step rate of a running pair

@@ -45,6 +45,8 @@ if(urdfdom_FOUND)
     LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION})
   prospec_add_gtest(test_sim_urdf SOURCES test/sim/test_urdf.cpp
     LIBS prospec_sim_urdf prospec_sim)
+else()
+  message(STATUS "prospec: no urdfdom, prospec_sim_urdf and its test (test_sim_urdf) are not built")
 endif()
 
 # Raw in-process simulator throughput (docs/BENCHMARKS.md, scripts/bench_sim.sh).

@@ -12,4 +12,6 @@ ctest --output-on-failure --no-tests=error --timeout 900 "$@"
 # The ThreadSanitizer build of the agent and its tests (a separate build, ~10 min on 2 cores).
 if [ "${PROSPEC_SKIP_TSAN:-0}" != 1 ]; then
   bash "$here/test_tsan.sh"
+else
+  echo "test.sh: PROSPEC_SKIP_TSAN=1, the ThreadSanitizer check (scripts/test_tsan.sh) is skipped"
 fi
