@@ -111,7 +111,7 @@ struct TrainConfig {
 struct SystemConfig {
   std::string device = "cpu";  // cpu | cuda (cuda: a clear error when torch sees no GPU)
   // libtorch intra-op threads for learning and for acting. Acting is batch 1: one thread is
-  // fastest there (more threads made it 70x slower on these machines, docs/debian_stack).
+  // fastest there (docs/BENCHMARKS.md, "Thread counts").
   int learner_threads = 1;
   int acting_threads = 1;
   uint64_t seed = 1;
