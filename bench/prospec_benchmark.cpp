@@ -203,7 +203,7 @@ void breakdown(bool pixels, int reps) {
   const auto shape = observation_shape(config, spec);
   Encoder encoder(config.network, shape), target_encoder(config.network, shape);
   auto dynamics = make_latent_dynamics(config.prospec, 50, 6);
-  ProSpecObjective objective(config.prospec, dynamics, 50, 6);
+  ProSpecObjective objective(config.prospec, dynamics, 50, 6, config.system.seed);
   const int64_t b = 512, u = config.prospec.prediction_steps;
   SequenceBatch batch;
   batch.first_obs = pixels ? torch::randint(0, 256, {b, 9, 84, 84}, torch::kUInt8)

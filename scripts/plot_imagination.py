@@ -6,7 +6,7 @@
 Reads RUN_DIR/training_stats.csv (one row per ~training_stats report; the imagination columns
 are per-horizon lists "e1;e2;...", averaged over that report's completed checks) and, per bin of
 env steps, averages each horizon step's error weighted by the checks behind it. Writes a PNG
-with three panels (imagined vs true probe-body position; the dynamics model's latent MSE under
+(gnuplot) with three panels (imagined vs true probe-body position; the dynamics model's latent MSE under
 the executed actions beside the "nothing changes" yardstick; the probe's held-out and training
 MSE) and prints the table the PNG shows.
 """
@@ -14,6 +14,8 @@ import argparse
 import csv
 import math
 import os
+import shutil
+import subprocess
 import sys
 
 
@@ -65,6 +67,50 @@ def binned(rows, bin_steps):
     return out
 
 
+def plot(bins, horizon, bin_steps, out, title):
+    """Three panels by gnuplot (a Debian package, as for scripts/prospec_grid.py's plots)."""
+    if not shutil.which("gnuplot"):
+        print("plot_imagination: gnuplot not found, no PNG", file=sys.stderr)
+        return
+    data = out + ".dat"
+    with open(data, "w") as f:
+        # env steps, then per j: position, model, still; then probe held-out, probe training.
+        for start, b in bins.items():
+            cols = [start + bin_steps / 2]
+            for j in range(horizon):
+                for key in ("position", "model", "still"):
+                    cols.append(b[key][j] if j < len(b[key]) else float("nan"))
+            cols += [b["probe"], b["probe_loss"]]
+            f.write(" ".join("NaN" if not math.isfinite(c) else f"{c:g}" for c in cols) + "\n")
+    col = lambda j, k: 2 + 3 * j + k  # k: 0 position, 1 model, 2 still
+    pos = ", ".join(f"'{data}' using 1:{col(j, 0)} with lines lw 2 lc palette frac "
+                    f"{j / max(1, horizon - 1):.3f} title 'j={j + 1}'" for j in range(horizon))
+    lat = ", ".join(f"'{data}' using 1:{col(j, 1)} with lines lw 2 lc palette frac "
+                    f"{j / max(1, horizon - 1):.3f} title 'model j={j + 1}', "
+                    f"'{data}' using 1:{col(j, 2)} with lines dt 3 lc palette frac "
+                    f"{j / max(1, horizon - 1):.3f} title 'still j={j + 1}'"
+                    for j in range(horizon))
+    probe = (f"'{data}' using 1:{2 + 3 * horizon} with lines lw 2 title 'held out', "
+             f"'{data}' using 1:{3 + 3 * horizon} with lines lw 2 title 'training batches'")
+    script = (
+        "set terminal pngcairo noenhanced size 1500,450 font ',9'\n"
+        f"set output '{out}'\n"
+        "set palette defined (0 'dark-blue', 1 'dark-green', 2 'orange')\nunset colorbox\n"
+        f"set multiplot layout 1,3 title 'imagination over training: {title}'\n"
+        "set grid\nset xlabel 'env steps'\nset key top right\n"
+        "set title 'imagined vs true probe-body position'\nset ylabel 'mean distance (m)'\n"
+        f"plot {pos}\n"
+        "set title 'latent MSE: model (executed actions) vs nothing changes'\n"
+        "set ylabel 'MSE'\nset logscale y\n"
+        f"plot {lat}\n"
+        "set title 'probe decoding MSE {vx, y, z}'\n"
+        f"plot {probe}\n"
+        "unset multiplot\n")
+    subprocess.run(["gnuplot"], input=script, text=True, check=False)
+    os.remove(data)
+    print(f"wrote {out}")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run_dir")
@@ -88,36 +134,8 @@ def main():
         fmt = lambda xs: " ".join(f"{x:.3f}" for x in xs)
         print(f"{start:>9} | {b['checks']:>6} | {fmt(b['position'])} | {fmt(b['model'])} | "
               f"{fmt(b['still'])} | {b['probe']:.4f} | {b['probe_loss']:.4f}")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
-    steps = [s + args.bin_env_steps / 2 for s in bins]
-    cmap = plt.get_cmap("viridis")
-    for j in range(horizon):
-        colour = cmap(j / max(1, horizon - 1))
-        pick = lambda key: [b[key][j] if j < len(b[key]) else float("nan") for b in bins.values()]
-        axes[0].plot(steps, pick("position"), color=colour, label=f"j={j + 1}")
-        axes[1].plot(steps, pick("model"), color=colour, label=f"model j={j + 1}")
-        axes[1].plot(steps, pick("still"), color=colour, linestyle=":",
-                     label=f"nothing changes j={j + 1}")
-    axes[0].set_title("imagined vs true probe-body position")
-    axes[0].set_ylabel("mean distance (m)")
-    axes[1].set_title("latent MSE: model (executed actions) vs still")
-    axes[1].set_yscale("log")
-    axes[2].plot(steps, [b["probe"] for b in bins.values()], label="held out (unseen latents)")
-    axes[2].plot(steps, [b["probe_loss"] for b in bins.values()], label="training batches")
-    axes[2].set_title("probe decoding MSE {vx, y, z}")
-    axes[2].set_yscale("log")
-    for ax in axes:
-        ax.set_xlabel("env steps")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.suptitle(f"imagination over training: {os.path.abspath(args.run_dir)}", fontsize=9)
-    fig.tight_layout()
     out = args.out or os.path.join(args.run_dir, "imagination.png")
-    fig.savefig(out, dpi=90)
-    print(f"wrote {out}")
+    plot(bins, horizon, args.bin_env_steps, out, os.path.abspath(args.run_dir))
     return 0
 
 

@@ -39,17 +39,6 @@ void use_torch_threads(int threads) {
   }
 }
 
-core::AgentSpec agent_spec(const TaskDescription& task, bool probe) {
-  core::AgentSpec spec;
-  spec.task = task.task;
-  spec.state_dim = task.state_dim;
-  spec.action_dim = task.action_dim;
-  spec.action_low = task.action_low;
-  spec.action_high = task.action_high;
-  spec.extras_dim = probe ? kProbeTargetDim : 0;
-  return spec;
-}
-
 void check_fit(const core::Config& config, const TaskDescription& task) {
   if (config.env.task != task.task) {
     throw std::invalid_argument("config env.task is '" + config.env.task +
@@ -224,13 +213,6 @@ struct AgentRuntime::Impl {
     return obs;
   }
 
-  std::vector<double> neutral_action() const {
-    std::vector<double> a(task.action_dim);
-    for (int i = 0; i < task.action_dim; ++i)
-      a[i] = 0.5 * (task.action_low[i] + task.action_high[i]);
-    return a;
-  }
-
   void finish_episode() {
     if (episode.evaluation) {
       stats->evaluation_episode(episode.with_planner, episode_return,
@@ -281,10 +263,11 @@ struct AgentRuntime::Impl {
     learner->resume();
   }
 
-  // Writes the core checkpoint, then the probe next to it.
+  // The core checkpoint with the probe's file inside the same atomic write.
   void save_to(const std::filesystem::path& dir, bool include_replay) {
-    agent->save_checkpoint(dir.string(), include_replay);
-    if (probe) probe->save(dir);
+    if (!probe) return agent->save_checkpoint(dir.string(), include_replay);
+    agent->save_checkpoint(dir.string(), include_replay,
+                           [this](const std::string& tmp_dir) { probe->save(tmp_dir); });
   }
 
   void apply_planner_params() {
@@ -333,7 +316,7 @@ struct AgentRuntime::Impl {
     std::optional<core::ActResult> result;
     if (in.last) {
       // The episode is over: no action of ours is executed, so spend no planning on it.
-      d.action = neutral_action();
+      d.action = core::neutral_action(task);
     } else {
       if (episode.evaluation) {
         learner->pause();  // evaluation: no learning
@@ -381,7 +364,7 @@ struct AgentRuntime::Impl {
     break_segment();
     refused.note = "refused observation " + std::to_string(seq) + ": " + problem;
     refused.answer = true;
-    refused.action = neutral_action();
+    refused.action = core::neutral_action(task);
     sequence.remember_answer(seq, refused.action);
     return refused;
   }
@@ -425,7 +408,8 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
   check_fit(config, task);
   check_options(options);
   if (options.probe) m.config.replay.store_body_positions = true;
-  m.agent = std::make_unique<core::Agent>(m.config, agent_spec(task, options.probe));
+  m.agent = std::make_unique<core::Agent>(
+      m.config, core::agent_spec(task, options.probe ? kProbeTargetDim : 0));
   m.make_probe();
   if (!resume.empty()) {
     m.agent->load_checkpoint(resume);  // CheckpointError propagates: nothing started yet

@@ -1,18 +1,16 @@
 #include "prospec/agent/probe_head.h"
 
-#include <ATen/CPUGeneratorImpl.h>
-
 #include <cmath>
 #include <limits>
-#include <sstream>
 
+#include "prospec/core/checkpoint.h"
 #include "prospec/core/generators.h"
 
 namespace prospec::agent {
 
 ProbeHead::ProbeHead(int64_t latent_dim, int64_t hidden, double lr, uint64_t seed)
     // Its own stream: sampling for the probe must not disturb the learner's generators.
-    : generator_(at::make_generator<at::CPUGeneratorImpl>(seed ^ 0x70726F6265ULL)) {
+    : generator_(core::make_generator(seed, core::GeneratorRole::kProbe)) {
   net_ = torch::nn::Sequential(torch::nn::Linear(latent_dim, hidden), torch::nn::ReLU(),
                                torch::nn::Linear(hidden, hidden), torch::nn::ReLU(),
                                torch::nn::Linear(hidden, kProbeTargetDim));
@@ -26,11 +24,8 @@ torch::Tensor ProbeHead::encode_batch(core::Learner& learner, const torch::Tenso
   auto input = obs.to(learner.device());
   if (config.pixels()) {
     if (!centre_) {
-      core::AugmentationConfig centre_only;
-      centre_only.mode = "none";
-      centre_only.intensity = false;
-      centre_ = std::make_unique<core::Augmenter>(centre_only, config.env.render_size,
-                                                  config.env.image_size);
+      centre_ = std::make_unique<core::Augmenter>(
+          core::Augmenter::centre_only(config.env.render_size, config.env.image_size));
     }
     input = centre_->centre(input);
   }
@@ -59,27 +54,16 @@ torch::Tensor ProbeHead::decode(const torch::Tensor& latents) {
 void ProbeHead::copy_from(const ProbeHead& other) { core::copy_parameters(*other.net_, *net_); }
 
 void ProbeHead::save(torch::serialize::OutputArchive& archive) const {
-  torch::serialize::OutputArchive net, optimizer;
-  net_->save(net);
-  optimizer_->save(optimizer);
-  archive.write("net", net);
-  archive.write("optimizer", optimizer);
-  archive.write("generator", core::generator_state(generator_));
+  core::write_module(archive, "net", *net_);
+  core::write_optimizer(archive, "optimizer", *optimizer_);
+  core::write_generator(archive, "generator", generator_);
 }
 
 void ProbeHead::load(torch::serialize::InputArchive& archive) {
-  torch::serialize::InputArchive net, optimizer;
-  if (!archive.try_read("net", net) || !archive.try_read("optimizer", optimizer)) {
-    throw std::runtime_error("probe: net or optimizer state missing");
-  }
-  // Load into a scratch copy first: Module::load would accept any shape.
-  auto scratch = std::dynamic_pointer_cast<torch::nn::SequentialImpl>(net_->clone());
-  scratch->load(net);
-  core::copy_parameters(*scratch, *net_);
-  optimizer_->load(optimizer);
-  torch::Tensor state;
-  archive.read("generator", state);
-  core::set_generator_state(generator_, state);
+  // Shape-checked reads (checkpoint.h), each leaving its own object unchanged on a mismatch.
+  core::read_module(archive, "net", *net_);
+  core::read_optimizer(archive, "optimizer", *optimizer_);
+  core::read_generator(archive, "generator", generator_);
 }
 
 }  // namespace prospec::agent

@@ -76,11 +76,9 @@ Point3 ProbeVisualiser::decode(const std::vector<float>& latent) {
 }
 
 void ProbeVisualiser::save(const std::filesystem::path& dir) const {
-  const auto file = (dir / kFile).string();
   torch::serialize::OutputArchive archive;
   training_->save(archive);
-  archive.save_to(file + ".tmp");
-  std::filesystem::rename(file + ".tmp", file);
+  archive.save_to((dir / kFile).string());
 }
 
 std::unique_ptr<ProbeHead> ProbeVisualiser::read(const std::filesystem::path& dir) const {
@@ -88,13 +86,19 @@ std::unique_ptr<ProbeHead> ProbeVisualiser::read(const std::filesystem::path& di
   if (!std::filesystem::exists(file)) return nullptr;
   auto head = make_head();
   torch::serialize::InputArchive archive;
+  const std::string where = "checkpoint '" + dir.string() + "': " + kFile;
   try {
     archive.load_from(file.string());
-    head->load(archive);
   } catch (const std::exception&) {
     // libtorch's own message carries a backtrace: one line naming the file instead.
-    throw core::CheckpointError("checkpoint '" + dir.string() + "': " + kFile +
-                                " cannot be read (truncated or corrupt)");
+    throw core::CheckpointError(where + " cannot be read (truncated or corrupt)");
+  }
+  try {
+    head->load(archive);
+  } catch (const core::CheckpointError& e) {
+    throw core::CheckpointError(where + ": " + e.what());  // names the entry that does not fit
+  } catch (const std::exception&) {
+    throw core::CheckpointError(where + " cannot be read (truncated or corrupt)");
   }
   return head;
 }

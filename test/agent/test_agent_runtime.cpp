@@ -27,20 +27,8 @@ core::Config small_config(uint64_t seed) {
   return config;
 }
 
-TaskDescription describe(const sim::Environment& env) {
-  const auto& s = env.spec();
-  TaskDescription t;
-  t.task = s.task;
-  t.state_dim = s.state_dim;
-  t.action_dim = s.action_dim;
-  t.action_low = s.action_low;
-  t.action_high = s.action_high;
-  t.control_timestep = s.control_timestep;
-  t.action_repeat = s.action_repeat;
-  t.episode_length = s.episode_length;
-  t.body_names = s.body_names;
-  return t;
-}
+// The simulator's description of its task is the runtime's (one type: core::TaskDescription).
+TaskDescription describe(const sim::Environment& env) { return env.spec(); }
 
 std::string fresh_dir(const std::string& name) {
   auto dir = fs::temp_directory_path() / ("prospec_agent_test_" + name);

@@ -1,6 +1,7 @@
 // Milestone and EvaluationSchedule: when evaluations run (env steps) and in which mode.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 #include "prospec/agent/evaluation_schedule.h"

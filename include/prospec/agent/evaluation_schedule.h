@@ -4,7 +4,8 @@
 
 #include <cstdint>
 #include <deque>
-#include <limits>
+
+#include "prospec/core/next_multiple.h"
 
 namespace prospec::agent {
 
@@ -13,9 +14,7 @@ class Milestone {
  public:
   explicit Milestone(int64_t every = 0, int64_t now = 0) : every_(every) { restart(now); }
   // The next event is the first multiple after `now` (a resumed run does not repeat one).
-  void restart(int64_t now) {
-    next_ = every_ > 0 ? (now / every_ + 1) * every_ : std::numeric_limits<int64_t>::max();
-  }
+  void restart(int64_t now) { next_ = core::next_multiple(now, every_); }
   // True once `now` reaches the next event; the one after it is then due.
   bool reached(int64_t now) {
     if (now < next_) return false;

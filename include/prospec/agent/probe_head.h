@@ -30,7 +30,9 @@ class ProbeHead {
   void copy_from(const ProbeHead& other);
 
   void save(torch::serialize::OutputArchive& archive) const;
-  void load(torch::serialize::InputArchive& archive);  // throws on a shape mismatch
+  // Throws core::CheckpointError naming the entry that is missing or does not fit; the head may
+  // then be part-read, so load into a fresh one (ProbeVisualiser::read does).
+  void load(torch::serialize::InputArchive& archive);
 
  private:
   torch::Tensor encode_batch(core::Learner& learner, const torch::Tensor& obs);

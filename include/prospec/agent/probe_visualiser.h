@@ -54,7 +54,7 @@ class ProbeVisualiser {
   // The acting head's decoding {vx, y, z} of one real latent.
   Point3 decode(const std::vector<float>& latent);
 
-  // Writes the training head to dir/kFile (temporary name + rename).
+  // Writes the training head to dir/kFile (inside a checkpoint's atomic write: no rename here).
   void save(const std::filesystem::path& dir) const;
   // Reads dir/kFile into a fresh head without touching this one (nullptr: no such file);
   // throws core::CheckpointError naming the file when it cannot be read.

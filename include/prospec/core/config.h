@@ -1,7 +1,8 @@
 // The whole configuration of a training run: loaded from YAML (yaml-cpp), overridable by dotted
 // keys ("sac.batch_size=128"), validated with errors that name the key, and written back to YAML
 // (checkpoints store it). Defaults are the paper's Table 14; anything else is commented in
-// config/*.yaml and below. No torch here: ROS-only code may include this header.
+// config/*.yaml and below. Each key's name, range and checkpoint rule: config_field.h. No torch
+// here: ROS-only code may include this header.
 #pragma once
 
 #include <algorithm>
@@ -110,7 +111,7 @@ struct TrainConfig {
 struct SystemConfig {
   std::string device = "cpu";  // cpu | cuda (cuda: a clear error when torch sees no GPU)
   // libtorch intra-op threads for learning and for acting. Acting is batch 1: one thread is
-  // fastest there (more threads made it 70x slower on these machines, docs/debian_stack).
+  // fastest there (docs/BENCHMARKS.md, "Thread counts").
   int learner_threads = 1;
   int acting_threads = 1;
   uint64_t seed = 1;
