@@ -75,6 +75,21 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(agent_fuzz_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
       prospec_agent)
   endif()
+  # train.launch's simulator killed mid-episode: it respawns, the agent goes on (issue 12).
+  add_rostest_gtest(sim_restart_test_node test/ros/sim_restart.test
+    test/ros/sim_restart_test_node.cpp)
+  if(TARGET sim_restart_test_node)
+    target_link_libraries(sim_restart_test_node ${catkin_LIBRARIES})
+    target_compile_options(sim_restart_test_node PRIVATE ${PROSPEC_WARNINGS})
+    add_dependencies(sim_restart_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
+      prospec_agent)
+  endif()
+  # SIGINT / SIGTERM to the agent under roslaunch end it in time with a loadable autosave, and
+  # its progress lines reach a redirected stdout as they happen (issue 12).
+  add_test(NAME agent_signal_test
+    COMMAND ${CATKIN_ENV} bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/agent_signal_test.sh
+            ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(agent_signal_test PROPERTIES TIMEOUT 300)
 endif()
 
 # Benchmark helper: observation -> action latency and step rate of a running pair

@@ -19,6 +19,10 @@
                        actions from any other node are refused (throttled warning naming it)
        republish_after lock-step: an observation without a valid answer for this long (s, wall)
                        is published again, same seq, until answered (0 = never)
+       respawn         true: roslaunch restarts the simulator when it dies (after respawn_delay
+                       s; a fresh episode from seq 0, which the agent takes as a restart and
+                       follows, keeping its state); false: the simulator is required, its end
+                       ends the launch
        Actions outside the bounds are clipped (throttled warning); wrong length or NaN/inf is
        refused (throttled error), as are stale or future seqs, and nothing is stepped. -->
   <arg name="task" default="walker_walk"/>
@@ -36,9 +40,13 @@
   <arg name="agent" default="prospec"/>
   <arg name="republish_after" default="2.0"/>
   <arg name="output" default="screen"/>
+  <arg name="respawn" default="false"/>
+  <arg name="respawn_delay" default="1.0"/>
 
   <param name="use_sim_time" value="$(arg publish_clock)"/>
-  <node pkg="prospec" type="mujoco_sim" name="mujoco_sim" output="$(arg output)" required="true">
+  <node pkg="prospec" type="mujoco_sim" name="mujoco_sim" output="$(arg output)"
+        required="$(eval not arg('respawn'))" respawn="$(arg respawn)"
+        respawn_delay="$(arg respawn_delay)">
     <param name="task" value="$(arg task)"/>
     <param name="action_repeat" value="$(arg action_repeat)"/>
     <param name="render" value="$(arg render)"/>

@@ -8,12 +8,16 @@
        prospec agent (node /prospec) and, with rviz:=true, rviz with the robot, its camera and
        the imagined trajectories. Tasks without a URDF, and robot_state_publisher:=false: the
        simulator publishes every body's tf from MuJoCo directly instead.
+       sim_respawn (default true): a simulator that dies is started again and the agent goes on
+       where it was (the cut episode ends there, no transition across the cut); the agent stays
+       required, so its end ends the launch (resume:=latest takes up its autosave).
        Headless by default; progress is printed every 10 s. train_walker.launch is this file
        under its old name. -->
   <arg name="task" default="walker_walk"/>
   <arg name="obs" default="pixels"/>
   <arg name="rviz" default="false"/>
   <arg name="robot_state_publisher" default="true"/>
+  <arg name="sim_respawn" default="true"/>
   <arg name="device" default="cpu"/>
   <arg name="seed" default="1"/>
   <arg name="resume" default=""/>
@@ -36,6 +40,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="lock_step" value="true"/>
     <arg name="publish_clock" value="true"/>
+    <arg name="respawn" value="$(arg sim_respawn)"/>
     <arg name="publish_body_tf"
          value="$(eval not (arg('robot_state_publisher') and arg('urdf') != ''))"/>
   </include>

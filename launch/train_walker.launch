@@ -5,6 +5,7 @@
   <arg name="obs" default="pixels"/>
   <arg name="rviz" default="false"/>
   <arg name="robot_state_publisher" default="true"/>
+  <arg name="sim_respawn" default="true"/>
   <arg name="device" default="cpu"/>
   <arg name="seed" default="1"/>
   <arg name="resume" default=""/>

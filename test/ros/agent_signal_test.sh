@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# The agent node under roslaunch (issue 12, points 4 and 5), with roslaunch's stdout going to a
+# file (test/ros/agent_signal.launch: train.launch, tiny config, 1000-step episodes):
+#  - its progress lines reach that file as they happen (a new one about every 0.5 s while it
+#    runs; block-buffered stdout would bring them in bursts of ~4 KB, tens of lines at once);
+#  - Ctrl-C (SIGINT to roslaunch, passed on to the nodes; roslaunch escalates to SIGTERM after
+#    15 s and then to SIGKILL) and SIGTERM straight to the agent both end it mid-episode within
+#    $PROSPEC_STOP_LIMIT_S s (default 8), without escalation, with an autosave that
+#    resume:=latest loads at the step it stopped.
+# Runs its own master on a free port (other ROS work on this machine is left alone).
+#   agent_signal_test.sh <source dir>   (in the package's environment: devel or install space)
+set -euo pipefail
+src="$1"
+limit="${PROSPEC_STOP_LIMIT_S:-8}"
+out="$(mktemp -d /tmp/prospec_agent_signal.XXXXXX)"
+lpid=""
+cleanup() {
+  [ -n "$lpid" ] && kill -0 "$lpid" 2>/dev/null && kill -INT "$lpid" && sleep 3
+  [ -n "$lpid" ] && kill -0 "$lpid" 2>/dev/null && kill -9 "$lpid"
+  rm -rf "$out"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*"
+  echo "--- roslaunch output:"
+  tail -n 60 "$out/launch.out" 2>/dev/null || true
+  exit 1
+}
+
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI="http://localhost:$port" ROS_HOME="$out/ros" ROS_LOG_DIR="$out/log"
+
+progress_lines() { grep -c 'prospec_agent: env steps' "$out/launch.out" || true; }
+# env steps of the latest progress line
+latest_progress() {
+  sed -n 's/.*prospec_agent: env steps \([0-9]*\)\/.*/\1/p' "$out/launch.out" | tail -n 1
+}
+agent_pid() { rosnode info -q /prospec 2>/dev/null | sed -n 's/^Pid: //p'; }
+
+# Starts roslaunch (stdout and stderr to $out/launch.out) and waits until the agent trains.
+start() {
+  roslaunch -p "$port" --screen "$src/test/ros/agent_signal.launch" run_dir:="$out/run" "$@" \
+    >"$out/launch.out" 2>&1 &
+  lpid=$!
+  local deadline=$((SECONDS + 120))
+  until grep -q 'prospec_agent: env steps.*env steps/s' "$out/launch.out"; do
+    kill -0 "$lpid" 2>/dev/null || fail "roslaunch ended before the agent trained"
+    [ "$SECONDS" -lt "$deadline" ] || fail "the agent did not train within 120 s"
+    sleep 0.2
+  done
+  apid=$(agent_pid)
+  [ -n "$apid" ] || fail "no pid for /prospec"
+}
+
+# Waits until process $1 is gone; sets took (s since $2, date +%s.%N).
+wait_gone() {
+  local pid="$1" start="$2" n=0
+  while kill -0 "$pid" 2>/dev/null; do
+    sleep 0.05
+    n=$((n + 1))
+    [ "$n" -lt $((limit * 20 * 3)) ] || fail "pid $pid still running $((limit * 3)) s after the signal"
+  done
+  took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+}
+
+# Checks what a stop left: in time, no escalation, the agent's autosave on the way out.
+check_stop() {
+  local what="$1"
+  echo "$what: the agent exited after $took s"
+  awk -v t="$took" -v l="$limit" 'BEGIN { exit !(t < l) }' || fail "$what: took $took s (limit $limit s)"
+  # roslaunch must also be done (it ends the master it started) before the next start
+  local n=0
+  while kill -0 "$lpid" 2>/dev/null; do
+    sleep 0.1
+    n=$((n + 1))
+    [ "$n" -lt 300 ] || fail "$what: roslaunch still running 30 s later"
+  done
+  wait "$lpid" || true
+  lpid=""
+  ! grep -q '\[prospec-[0-9]*\] escalating' "$out/launch.out" || fail "$what: roslaunch escalated"
+  grep -q 'prospec_agent: shutting down (autosaving)' "$out/launch.out" || fail "$what: no autosave"
+  [ -f "$out/run/autosave/state.pt" ] || fail "$what: no autosave/state.pt"
+}
+
+# Resumes from the autosave, which must hold at least $1 agent steps (the last progress line
+# before the stop; action repeat 1) and stop mid-episode; sets resumed_at.
+resume_from_autosave() {
+  local at_least="$1"
+  cp "$out/launch.out" "$out/launch.previous"
+  start resume:=latest
+  resumed_at=$(sed -n 's/.*prospec_agent: resumed from .*autosave at \([0-9]*\) agent steps.*/\1/p' \
+    "$out/launch.out")
+  [ -n "$resumed_at" ] || fail "no 'resumed from ... autosave' line"
+  [ "$resumed_at" -ge "$at_least" ] || fail "resumed at $resumed_at < $at_least steps before the stop"
+  [ $((resumed_at % 1000)) -ne 0 ] || fail "stopped at an episode boundary ($resumed_at): not mid-episode"
+  echo "resumed from the autosave at $resumed_at agent steps (last progress before: $at_least)"
+}
+
+# 1. A fresh run: progress lines as they happen.
+start
+first=$(progress_lines)
+gaps=0
+prev=$first
+for _ in $(seq 20); do  # 5 s, sampled every 0.25 s
+  sleep 0.25
+  now=$(progress_lines)
+  if [ "$now" -eq "$prev" ]; then gaps=$((gaps + 1)); else gaps=0; fi
+  [ "$gaps" -lt 8 ] || fail "no new progress line in the file for 2 s"
+  prev=$now
+done
+[ $((prev - first)) -ge 5 ] || fail "only $((prev - first)) progress lines in 5 s (one per 0.5 s expected)"
+echo "stdout to a file: $((prev - first)) progress lines arrived in 5 s, none more than 2 s apart"
+
+# 2. Ctrl-C: SIGINT to roslaunch.
+printed=$(latest_progress)
+t0=$(date +%s.%N)
+kill -INT "$lpid"
+wait_gone "$apid" "$t0"
+check_stop "SIGINT to roslaunch"
+resume_from_autosave "$printed"
+
+# 3. SIGTERM to the agent itself (it is required: roslaunch then ends the rest).
+until [ "$(latest_progress)" -gt "$resumed_at" ]; do
+  kill -0 "$apid" 2>/dev/null || fail "the resumed agent ended"
+  sleep 0.2
+done
+sleep 1
+printed=$(latest_progress)
+t0=$(date +%s.%N)
+kill -TERM "$apid"
+wait_gone "$apid" "$t0"
+grep -A1 'REQUIRED process \[prospec-[0-9]*\] has died' "$out/launch.out" |
+  grep -q 'process has finished cleanly' || fail "SIGTERM: the agent's exit was not clean"
+check_stop "SIGTERM to the agent"
+before="$resumed_at"
+resume_from_autosave "$printed"
+[ "$resumed_at" -gt "$before" ] || fail "the second autosave ($resumed_at) is not later than $before"
+t0=$(date +%s.%N)
+kill -INT "$lpid"
+wait_gone "$apid" "$t0"
+check_stop "SIGINT to roslaunch, resumed run"
+echo "OK"
