@@ -85,15 +85,18 @@ class Soak:
         self.last_seq = None
         self.answers = 0
         self.kills = []  # monotonic times of the kills
+        self.killed_at = None  # the latest kill, until the new simulator's first answer
+        self.recovered_at = None
         self.busy = "idle"  # what the main loop is doing (for stalls.csv)
         self.busy_during_gap = set()
         self.stats = None
         self.saves = self.loads = 0
         self.rss = CsvLog(os.path.join(self.out, "rss.csv"),
                           ["t_s", "agent_rss_mib", "sim_rss_mib", "agent_steps", "max_agent_steps",
-                           "updates", "episodes", "sim_kills", "saves", "loads"])
+                           "updates", "episodes", "sim_kills", "saves", "loads",
+                           "load_1min"])
         self.stalls = CsvLog(os.path.join(self.out, "stalls.csv"),
-                             ["t_s", "seconds", "during"])
+                             ["t_s", "seconds", "during", "load_1min"])
         self.events = CsvLog(os.path.join(self.out, "events.csv"),
                              ["t_s", "event", "ok", "seconds", "detail"])
         self.max_steps = 0
@@ -144,25 +147,34 @@ class Soak:
         with self.lock:
             if msg.seq == self.last_seq:
                 return  # an answer sent again, not a step
+            restarted = self.last_seq is not None and msg.seq < self.last_seq
             self.last_seq = msg.seq
             self.answers += 1
             prev = self.last_answer
             self.last_answer = t
             during = sorted(self.busy_during_gap | {self.busy})
             self.busy_during_gap = set()
-            killed = [k for k in self.kills if prev is not None and prev <= k <= t]
+            killed_at = self.killed_at
+            if killed_at is not None and restarted:
+                self.killed_at = None
+                self.recovered_at = t
+            recovered_at = self.recovered_at
         if prev is None:
             return
         gap = t - prev
-        if killed:
-            self.events.row(f"{self.now():.2f}", "recovered", 1, f"{t - killed[-1]:.3f}",
-                            f"first agent step after the kill; gap {gap:.3f} s")
+        if killed_at is not None:
+            # From the kill to the first answer to the new simulator (seq from 0 again) the
+            # simulator is not alive: no stall, the restart's recovery time.
+            if restarted:
+                self.events.row(f"{self.now():.2f}", "recovered", 1, f"{t - killed_at:.3f}",
+                                f"first answer to the new simulator, seq {msg.seq}")
         elif gap > self.args.stall:
             # The first steps after a restart may wait for the new simulator's republish (its
             # subscription to the agent's actions comes up after its first observation).
-            if self.kills and prev - self.kills[-1] < 10:
+            if recovered_at is not None and prev - recovered_at < 10:
                 during.append("after_restart")
-            self.stalls.row(f"{prev - self.t0:.2f}", f"{gap:.3f}", "+".join(during))
+            self.stalls.row(f"{prev - self.t0:.2f}", f"{gap:.3f}", "+".join(during),
+                            f"{os.getloadavg()[0]:.2f}")
 
     def on_stats(self, msg):
         with self.lock:
@@ -185,7 +197,8 @@ class Soak:
             self.rss.row(f"{self.now():.2f}", f"{rss_mib(agent_pid):.1f}",
                          f"{rss_mib(sim) if sim else float('nan'):.1f}",
                          s.agent_steps if s else 0, max_steps, s.updates if s else 0,
-                         s.episode if s else 0, kills, self.saves, self.loads)
+                         s.episode if s else 0, kills, self.saves, self.loads,
+                         f"{os.getloadavg()[0]:.2f}")
             stop.wait(self.args.sample_every)
 
     def call(self, name, proxy, expect_ok, **request):
@@ -212,6 +225,7 @@ class Soak:
         self.set_busy("kill")
         with self.lock:
             self.kills.append(time.monotonic())
+            self.killed_at = self.kills[-1]
         try:
             os.kill(pid, signal.SIGKILL)
             self.events.row(f"{self.now():.2f}", "kill_sim", 1, 0, f"SIGKILL pid {pid}")
@@ -337,7 +351,11 @@ def report(out, stall_s, capacity):
     s = {"duration_min": round(float(rows[-1]["t_s"]) / 60, 1) if rows else 0,
          "stall_threshold_s": stall_s, "replay_capacity": capacity}
     if rows:
-        full = [r for r in rows if int(r["max_agent_steps"]) >= capacity]
+        # Full from the first sample with the capacity's worth of transitions on (loads of
+        # checkpoints saved after that restore a full replay).
+        first_full = next((i for i, r in enumerate(rows) if int(r["agent_steps"]) >= capacity),
+                          None)
+        full = rows[first_full:] if first_full is not None else []
         s["agent_rss_mib_first"] = float(rows[0]["agent_rss_mib"])
         s["agent_rss_mib_end"] = float(rows[-1]["agent_rss_mib"])
         s["agent_rss_mib_max"] = max(float(r["agent_rss_mib"]) for r in rows)
@@ -356,6 +374,12 @@ def report(out, stall_s, capacity):
                 slope_per_10min([(float(r["t_s"]), float(r["agent_rss_mib"])) for r in half]), 2)
     s["stalls"] = len(stalls)
     s["stall_max_s"] = max((float(r["seconds"]) for r in stalls), default=0.0)
+    steady = [r for r in stalls if "after_restart" not in r["during"]]
+    s["stalls_not_after_restart"] = len(steady)
+    s["stall_max_s_not_after_restart"] = max((float(r["seconds"]) for r in steady), default=0.0)
+    if rows:
+        loads = [float(r["load_1min"]) for r in rows if r.get("load_1min")]
+        s["machine_load_1min_mean"] = round(sum(loads) / len(loads), 2) if loads else None
     s["stalls_by_activity"] = {}
     for r in stalls:
         s["stalls_by_activity"][r["during"]] = s["stalls_by_activity"].get(r["during"], 0) + 1

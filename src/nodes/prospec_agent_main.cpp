@@ -9,20 +9,27 @@
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/ros/agent_node.h"
 
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_stop_signal(int) { g_stop = 1; }
+}  // namespace
+
 int main(int argc, char** argv) {
   // As in prospec_train: big blocks stay in the heap, not mmap/munmap on every update.
   prospec::core::keep_freed_memory_in_process();
   // Each log line as it comes, also when stdout is a file or a pipe (roslaunch > run.log).
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  ros::init(argc, argv, "prospec");
-  // SIGTERM as SIGINT (roscpp handles only SIGINT): stop after the step under way and
-  // autosave, well before roslaunch's escalation to SIGKILL.
-  std::signal(SIGTERM, [](int) { ros::requestShutdown(); });
+  // SIGINT (Ctrl-C, roslaunch's first signal) and SIGTERM (its escalation after 15 s): stop
+  // after the step under way and autosave, with roscpp still up for the last log lines (its
+  // own SIGINT handler would shut it down first, see AgentNode::spin).
+  ros::init(argc, argv, "prospec", ros::init_options::NoSigintHandler);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   ros::NodeHandle nh, private_nh("~");
   try {
     auto options = prospec::ros_bridge::read_agent_node_options(private_nh);
     prospec::ros_bridge::AgentNode node(nh, private_nh, std::move(options));
-    node.spin();
+    node.spin([] { return g_stop != 0; });
   } catch (const std::exception& e) {
     ROS_DEBUG("prospec_agent: %s", prospec::core::error_detail(e).c_str());
     ROS_FATAL("prospec_agent: %s", prospec::core::error_text(e).c_str());

@@ -226,18 +226,29 @@ AgentNode::~AgentNode() {
   if (runtime_) runtime_->shutdown();
 }
 
-void AgentNode::spin() {
+void AgentNode::spin(const std::function<bool()>& stop_requested) {
   // Two service threads: a long load or save does not hold up get_planner_params.
   ros::AsyncSpinner service_spinner(2, &service_queue_);
   service_spinner.start();
-  ros::spin();  // observations: this is the acting thread
+  // ros::spin()'s loop (observations: this is the acting thread), which also ends on a stop
+  // request or when training is done. Not ros::requestShutdown(): roscpp's shutdown also shuts
+  // rosconsole down, and every line after it (these below, an autosave's error) went nowhere.
+  ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
+  while (ros::ok() && !finished_ && !(stop_requested && stop_requested())) {
+    queue->callAvailable(ros::WallDuration(0.1));
+  }
   service_spinner.stop();
   observation_sub_.shutdown();
-  ROS_INFO("prospec_agent: shutting down%s",
-           options_.runtime.save_on_shutdown && options_.runtime.autosave_every_env_steps > 0
-               ? " (autosaving)"
-               : "");
+  const bool autosave =
+      options_.runtime.save_on_shutdown && options_.runtime.autosave_every_env_steps > 0;
+  ROS_INFO("prospec_agent: shutting down%s", autosave ? " (autosaving)" : "");
   runtime_->shutdown();
+  const std::string saved =
+      autosave
+          ? ", autosaved to " + (std::filesystem::path(runtime_->run_dir()) / "autosave").string()
+          : "";
+  ROS_INFO("prospec_agent: stopped at %lu agent steps%s",
+           static_cast<unsigned long>(runtime_->agent_steps()), saved.c_str());
 }
 
 void AgentNode::report_problem(const std::string& problem) {
@@ -356,7 +367,7 @@ void AgentNode::finish_if_done(uint64_t env_steps) {
   auto saved = runtime_->save_checkpoint(final_dir, false);
   ROS_INFO("prospec_agent: training done at %lu env steps; final checkpoint: %s",
            static_cast<unsigned long>(env_steps), saved.message.c_str());
-  ros::requestShutdown();
+  // finished_ ends spin() after this callback.
 }
 
 bool AgentNode::on_save(prospec::SaveCheckpoint::Request& req,

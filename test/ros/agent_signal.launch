@@ -14,6 +14,7 @@
     <arg name="run_dir" value="$(arg run_dir)"/>
     <arg name="resume" value="$(arg resume)"/>
   </include>
+  <param name="mujoco_sim/action_repeat" value="1"/>  <!-- train.launch: the task's -->
   <param name="prospec/autosave_every_env_steps" value="100000000"/>
   <param name="prospec/progress_period" value="0.5"/>
 </launch>

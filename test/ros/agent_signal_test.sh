@@ -35,15 +35,17 @@ progress_lines() { grep -c 'prospec_agent: env steps' "$out/launch.out" || true;
 latest_progress() {
   sed -n 's/.*prospec_agent: env steps \([0-9]*\)\/.*/\1/p' "$out/launch.out" | tail -n 1
 }
-agent_pid() { rosnode info -q /prospec 2>/dev/null | sed -n 's/^Pid: //p'; }
+agent_pid() { { rosnode info /prospec 2>/dev/null || true; } | sed -n 's/^Pid: //p'; }
 
 # Starts roslaunch (stdout and stderr to $out/launch.out) and waits until the agent trains.
 start() {
+  # the previous run's output moves away first (else its lines would count for this one)
+  [ -f "$out/launch.out" ] && mv "$out/launch.out" "$out/launch.$SECONDS.out"
   roslaunch -p "$port" --screen "$src/test/ros/agent_signal.launch" run_dir:="$out/run" "$@" \
     >"$out/launch.out" 2>&1 &
   lpid=$!
   local deadline=$((SECONDS + 120))
-  until grep -q 'prospec_agent: env steps.*env steps/s' "$out/launch.out"; do
+  until grep -q 'prospec_agent: env steps.*env steps/s' "$out/launch.out" 2>/dev/null; do
     kill -0 "$lpid" 2>/dev/null || fail "roslaunch ended before the agent trained"
     [ "$SECONDS" -lt "$deadline" ] || fail "the agent did not train within 120 s"
     sleep 0.2
@@ -78,22 +80,26 @@ check_stop() {
   wait "$lpid" || true
   lpid=""
   ! grep -q '\[prospec-[0-9]*\] escalating' "$out/launch.out" || fail "$what: roslaunch escalated"
-  grep -q 'prospec_agent: shutting down (autosaving)' "$out/launch.out" || fail "$what: no autosave"
+  grep -q 'prospec_agent: shutting down (autosaving)' "$out/launch.out" ||
+    fail "$what: no 'shutting down' line"
+  stopped_at=$(sed -n 's/.*prospec_agent: stopped at \([0-9]*\) agent steps, autosaved to .*/\1/p' \
+    "$out/launch.out")
+  [ -n "$stopped_at" ] || fail "$what: no 'stopped at ... autosaved' line"
   [ -f "$out/run/autosave/state.pt" ] || fail "$what: no autosave/state.pt"
+  # action repeat 1: env steps are agent steps
+  [ "$stopped_at" -ge "$printed" ] || fail "$what: stopped at $stopped_at < $printed printed before"
+  [ $((stopped_at % 1000)) -ne 0 ] || fail "$what: stopped at an episode boundary: not mid-episode"
 }
 
-# Resumes from the autosave, which must hold at least $1 agent steps (the last progress line
-# before the stop; action repeat 1) and stop mid-episode; sets resumed_at.
+# Resumes from the autosave, which must hold the $stopped_at agent steps of the stop; sets
+# resumed_at.
 resume_from_autosave() {
-  local at_least="$1"
-  cp "$out/launch.out" "$out/launch.previous"
   start resume:=latest
   resumed_at=$(sed -n 's/.*prospec_agent: resumed from .*autosave at \([0-9]*\) agent steps.*/\1/p' \
     "$out/launch.out")
   [ -n "$resumed_at" ] || fail "no 'resumed from ... autosave' line"
-  [ "$resumed_at" -ge "$at_least" ] || fail "resumed at $resumed_at < $at_least steps before the stop"
-  [ $((resumed_at % 1000)) -ne 0 ] || fail "stopped at an episode boundary ($resumed_at): not mid-episode"
-  echo "resumed from the autosave at $resumed_at agent steps (last progress before: $at_least)"
+  [ "$resumed_at" -eq "$stopped_at" ] || fail "resumed at $resumed_at, stopped at $stopped_at"
+  echo "resumed from the autosave at $resumed_at agent steps, where it stopped"
 }
 
 # 1. A fresh run: progress lines as they happen.
@@ -117,7 +123,7 @@ t0=$(date +%s.%N)
 kill -INT "$lpid"
 wait_gone "$apid" "$t0"
 check_stop "SIGINT to roslaunch"
-resume_from_autosave "$printed"
+resume_from_autosave
 
 # 3. SIGTERM to the agent itself (it is required: roslaunch then ends the rest).
 until [ "$(latest_progress)" -gt "$resumed_at" ]; do
@@ -133,10 +139,11 @@ grep -A1 'REQUIRED process \[prospec-[0-9]*\] has died' "$out/launch.out" |
   grep -q 'process has finished cleanly' || fail "SIGTERM: the agent's exit was not clean"
 check_stop "SIGTERM to the agent"
 before="$resumed_at"
-resume_from_autosave "$printed"
+resume_from_autosave
 [ "$resumed_at" -gt "$before" ] || fail "the second autosave ($resumed_at) is not later than $before"
+printed=$(latest_progress)
 t0=$(date +%s.%N)
 kill -INT "$lpid"
 wait_gone "$apid" "$t0"
 check_stop "SIGINT to roslaunch, resumed run"
-echo "OK"
+echo "OK: each stop mid-episode, within $limit s, at the step its autosave resumes from"

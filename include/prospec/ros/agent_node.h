@@ -23,6 +23,7 @@
 #include <ros/ros.h>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -69,8 +70,11 @@ class AgentNode {
   AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOptions options);
   ~AgentNode();
 
-  // Spins until shutdown: observations on this thread, services on the second queue.
-  void spin();
+  // Spins until roscpp shuts down, training is done (~exit_when_done) or stop_requested()
+  // (checked between callbacks, so after the step under way): observations on this thread,
+  // services on the second queue. Then stops the runtime (its autosave) while roscpp is still
+  // up, so that the last lines reach stdout and /rosout.
+  void spin(const std::function<bool()>& stop_requested = {});
 
  private:
   void on_observation(const ros::MessageEvent<prospec::Observation const>& event);
