@@ -15,8 +15,19 @@ limit="${PROSPEC_STOP_LIMIT_S:-8}"
 out="$(mktemp -d /tmp/prospec_agent_signal.XXXXXX)"
 lpid=""
 cleanup() {
-  [ -n "$lpid" ] && kill -0 "$lpid" 2>/dev/null && kill -INT "$lpid" && sleep 3
-  [ -n "$lpid" ] && kill -0 "$lpid" 2>/dev/null && kill -9 "$lpid"
+  # Ctrl-C first: roslaunch then ends the nodes and the master it started (its escalation takes
+  # up to 17 s); SIGKILL to it alone would leave them running.
+  if [ -n "$lpid" ] && kill -0 "$lpid" 2>/dev/null; then
+    kill -INT "$lpid"
+    for _ in $(seq 200); do
+      kill -0 "$lpid" 2>/dev/null || break
+      sleep 0.1
+    done
+    if kill -0 "$lpid" 2>/dev/null; then
+      pkill -9 -P "$lpid" || true
+      kill -9 "$lpid" || true
+    fi
+  fi
   rm -rf "$out"
 }
 trap cleanup EXIT
