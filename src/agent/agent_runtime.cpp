@@ -197,9 +197,11 @@ struct AgentRuntime::Impl {
     autosaves = Milestone(options.autosave_every_env_steps, env_steps_now);
   }
 
+  double stamp = 0;  // of the latest observation taken
+
   void publish_counters() {
     auto progress = agent->progress();
-    stats->set_steps(progress.agent_steps, progress.env_steps);
+    stats->set_steps(progress.agent_steps, progress.env_steps, stamp);
   }
 
   core::AgentObservation replay_observation(const AgentInput& in, bool segment_start) {
@@ -374,6 +376,7 @@ struct AgentRuntime::Impl {
     if (auto again = sequence.repeat_answer(in.seq)) return repeat(in.seq, std::move(*again));
     if (auto problem = check_input(in, task, config.pixels())) return refusal(in.seq, *problem);
     auto admission = sequence.admit(in.seq, in.first);
+    stamp = in.stamp;
     std::string note = admission.note;
     // The updates started after the previous answer finish before this step is stored.
     learner->before_storing(agent_steps());
@@ -557,12 +560,12 @@ PlannerParams AgentRuntime::planner_params() const {
   return p;
 }
 
-TrainingStatsRecord AgentRuntime::report(double sim_time, bool log_csv) {
+TrainingStatsRecord AgentRuntime::report(bool log_csv) {
   auto& m = *impl_;
   ImaginationErrors errors;
   errors.probe = NAN;
   if (m.imagination) errors = m.imagination->take_errors();
-  return m.stats->report(sim_time, m.learner->updates(), errors, log_csv);
+  return m.stats->report(m.learner->updates(), errors, log_csv);
 }
 
 std::vector<double> AgentRuntime::episode_returns() const {

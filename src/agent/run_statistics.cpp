@@ -23,10 +23,11 @@ RunStatistics::RunStatistics(const std::string& csv_path, bool protocol_plans)
       last_eval_planner_(kNaN),
       csv_(std::make_unique<TrainingStatsCsv>(csv_path)) {}
 
-void RunStatistics::set_steps(uint64_t agent_steps, uint64_t env_steps) {
+void RunStatistics::set_steps(uint64_t agent_steps, uint64_t env_steps, double stamp) {
   std::lock_guard<std::mutex> lock(mutex_);
   agent_steps_ = agent_steps;
   env_steps_ = env_steps;
+  stamp_ = stamp;
 }
 
 void RunStatistics::learner_update(const std::map<std::string, double>& losses, double probe_loss) {
@@ -62,11 +63,11 @@ void RunStatistics::acted(const std::vector<double>& cq, double act_ms) {
   last_act_ms_ = act_ms;
 }
 
-TrainingStatsRecord RunStatistics::report(double sim_time, uint64_t updates,
-                                          const ImaginationErrors& errors, bool log_csv) {
+TrainingStatsRecord RunStatistics::report(uint64_t updates, const ImaginationErrors& errors,
+                                          bool log_csv) {
   std::lock_guard<std::mutex> lock(mutex_);
   TrainingStatsRecord r;
-  r.sim_time = sim_time;
+  r.sim_time = stamp_;
   r.env_steps = env_steps_;
   r.agent_steps = agent_steps_;
   r.updates = updates;

@@ -6,6 +6,7 @@ namespace prospec::ros_bridge {
 
 std::optional<std::string> to_agent_input(const prospec::Observation& msg, agent::AgentInput& out) {
   out.seq = msg.seq;
+  out.stamp = msg.header.stamp.toSec();
   out.episode = msg.episode;
   out.step = msg.step;
   out.first = msg.first;

@@ -344,7 +344,6 @@ void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation cons
   if (!msg->image.data.empty() && camera_pub_.getNumSubscribers() > 0) {
     camera_pub_.publish(msg->image);
   }
-  last_stamp_nsec_ = msg->header.stamp.toNSec();
   if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
       marker_pub_.getNumSubscribers() > 0) {
     marker_pub_.publish(to_marker_array(d.candidates, msg->header.stamp, options_.markers));
@@ -425,10 +424,8 @@ bool AgentNode::on_get_planner(prospec::GetPlannerParams::Request&,
 }
 
 void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {
-  ros::Time stamp;
-  stamp.fromNSec(last_stamp_nsec_);
-  auto record = runtime_->report(stamp.toSec(), true);
-  stats_pub_.publish(to_stats_message(record, stamp));
+  auto record = runtime_->report(true);
+  stats_pub_.publish(to_stats_message(record, ros::Time(record.sim_time)));
 }
 
 void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {

@@ -396,7 +396,7 @@ TEST(AgentRuntime, EvaluationEpisodesNeitherLearnNorStore) {
   EXPECT_EQ(evaluation, 42);  // two episodes of steps 0..20
   EXPECT_EQ(planned, 20);
   ASSERT_EQ(agent.evaluation_returns().size(), 2u);
-  auto r = agent.report(0, true);
+  auto r = agent.report(true);
   EXPECT_TRUE(std::isfinite(r.eval_return_policy));
   EXPECT_TRUE(std::isfinite(r.eval_return_planner));
   EXPECT_EQ(r.eval_return, r.eval_return_policy);
@@ -494,7 +494,7 @@ TEST(AgentRuntime, RealisedTracksAreTheTruePositionsOfTheStepsThatFollowed) {
   LockStepDriver driver(env, 40);
   const size_t t = 2;  // the small config's planner horizon
   auto played = play(agent, driver, 100);
-  agent.report(0, false);  // the averages start here
+  agent.report(false);  // the averages start here
   const auto more = play(agent, driver, 100);
   played.inputs.insert(played.inputs.end(), more.inputs.begin(), more.inputs.end());
   played.decisions.insert(played.decisions.end(), more.decisions.begin(), more.decisions.end());
@@ -524,7 +524,7 @@ TEST(AgentRuntime, RealisedTracksAreTheTruePositionsOfTheStepsThatFollowed) {
   // Episodes of 40 steps: the last t plans of each cannot complete, and none crosses a cut.
   EXPECT_GT(tracks, 75u);
   EXPECT_LT(tracks, 100u);
-  const auto r = agent.report(0, false);
+  const auto r = agent.report(false);
   EXPECT_EQ(r.imagination_checks, tracks);
   ASSERT_EQ(r.imagined_position_error.size(), t);
   for (size_t j = 0; j < t; ++j)
@@ -541,10 +541,10 @@ TEST(AgentRuntime, TheProbeLossFalls) {
   LockStepDriver driver(env, 100);
   play(agent, driver, 22);  // 20 random steps, then the first updates: an untrained probe
   agent.settle();
-  const float early = agent.report(0, false).probe_loss;
+  const float early = agent.report(false).probe_loss;
   play(agent, driver, 300);
   agent.settle();
-  const float late = agent.report(0, false).probe_loss;
+  const float late = agent.report(false).probe_loss;
   ASSERT_TRUE(std::isfinite(early));
   EXPECT_LT(late, 0.5f * early) << early << " -> " << late;
 }

@@ -21,13 +21,13 @@ TEST(RunStatistics, AnEvaluationsMeansPerModeAppearWhenItsLastEpisodeEnds) {
   RunStatistics s(fresh_csv("eval.csv"), /*protocol_plans=*/false);
   ImaginationErrors none;
   none.probe = NAN;
-  EXPECT_TRUE(std::isnan(s.report(0, 0, none, false).eval_return));
+  EXPECT_TRUE(std::isnan(s.report(0, none, false).eval_return));
   s.evaluation_episode(false, 10, false);
   s.evaluation_episode(false, 20, false);
   s.evaluation_episode(true, 40, false);
-  EXPECT_TRUE(std::isnan(s.report(0, 0, none, false).eval_return));  // not finished yet
+  EXPECT_TRUE(std::isnan(s.report(0, none, false).eval_return));  // not finished yet
   s.evaluation_episode(true, 50, true);
-  auto r = s.report(0, 0, none, false);
+  auto r = s.report(0, none, false);
   EXPECT_FLOAT_EQ(r.eval_return_policy, 15);
   EXPECT_FLOAT_EQ(r.eval_return_planner, 45);
   EXPECT_FLOAT_EQ(r.eval_return, 15);  // the protocol's mode: the policy mean
@@ -35,14 +35,14 @@ TEST(RunStatistics, AnEvaluationsMeansPerModeAppearWhenItsLastEpisodeEnds) {
   RunStatistics planning(fresh_csv("eval_planning.csv"), true);
   planning.evaluation_episode(true, 7, false);
   planning.evaluation_episode(false, 3, true);
-  EXPECT_FLOAT_EQ(planning.report(0, 0, none, false).eval_return, 7);
+  EXPECT_FLOAT_EQ(planning.report(0, none, false).eval_return, 7);
 }
 
 TEST(RunStatistics, TheCsvRowCarriesTheImaginationErrors) {
   const auto path = fresh_csv("row.csv");
   {
     RunStatistics s(path, false);
-    s.set_steps(10, 20);
+    s.set_steps(10, 20, 1.5);
     s.training_episode(3.5);
     s.learner_update({{"critic_loss", 0.25}}, 0.125);
     ImaginationErrors e;
@@ -51,8 +51,9 @@ TEST(RunStatistics, TheCsvRowCarriesTheImaginationErrors) {
     e.still_latent = {1.f, 2.f};
     e.probe = 0.0625f;
     e.checks = 4;
-    auto r = s.report(1.0, 5, e, true);
+    auto r = s.report(5, e, true);
     EXPECT_EQ(r.env_steps, 20u);
+    EXPECT_DOUBLE_EQ(r.sim_time, 1.5);  // the stamp that came with the counters
     EXPECT_FLOAT_EQ(r.critic_loss, 0.25f);
     EXPECT_FLOAT_EQ(r.probe_loss, 0.125f);
     EXPECT_FLOAT_EQ(r.episode_return, 3.5f);

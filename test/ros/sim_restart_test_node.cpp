@@ -250,7 +250,8 @@ TEST(SimRestart, AgentGoesOnWithoutABogusTransitionWhenTheSimulatorIsKilled) {
         (inc == 0 ? 0 : before) + Incarnation::count_at(sim.transitions_at, stamp);
     const uint64_t episodes =
         (inc == 0 ? 0 : old_sim.returns.size()) + Incarnation::count_at(sim.finished_at, stamp);
-    // The statistics timer reads the stamp just before the counters: at most one step later.
+    // The stamp comes with the counters (RunStatistics::set_steps); one step of slack for the
+    // test's own record, which may miss the observation SIGKILL cut between subscribers.
     EXPECT_GE(s.agent_steps, steps) << "stats " << i << " at " << stamp;
     EXPECT_LE(s.agent_steps, steps + 1)
         << "stats " << i << " at " << stamp << ": transitions that are not the simulator's";

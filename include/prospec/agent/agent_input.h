@@ -19,6 +19,9 @@ using TaskDescription = core::TaskDescription;
 // One observation (one agent step) of the environment.
 struct AgentInput {
   uint64_t seq = 0;  // strictly increasing over a simulator's life
+  // The observation's time stamp (s, the simulator's clock): the statistics report the stamp
+  // of the latest observation taken together with the counters it brought.
+  double stamp = 0;
   uint32_t episode = 0, step = 0;
   bool first = false, last = false, terminal = false;
   double reward = 0, discount = 1;

@@ -122,8 +122,9 @@ class AgentRuntime {
   PlannerParamsResult set_planner_params(int k, int t);
   PlannerParams planner_params() const;
 
-  // Current statistics; also appended to run_dir/training_stats.csv when `log_csv`.
-  TrainingStatsRecord report(double sim_time, bool log_csv);
+  // Current statistics (sim_time: the stamp of the latest observation taken, with the counters
+  // it brought); also appended to run_dir/training_stats.csv when `log_csv`.
+  TrainingStatsRecord report(bool log_csv);
   // Episode returns of finished training and evaluation episodes, in order.
   std::vector<double> episode_returns() const;
   std::vector<double> evaluation_returns() const;

@@ -23,7 +23,9 @@ class RunStatistics {
   // evaluation's headline figure (train.eval_with_planner).
   RunStatistics(const std::string& csv_path, bool protocol_plans);
 
-  void set_steps(uint64_t agent_steps, uint64_t env_steps);
+  // The counters after the observation stamped `stamp` (reported together, so that a report
+  // never pairs one observation's stamp with the next one's counts).
+  void set_steps(uint64_t agent_steps, uint64_t env_steps, double stamp);
   // The losses of the learner's latest update (each key keeps its latest value); `probe_loss`
   // NaN when the probe did not train.
   void learner_update(const std::map<std::string, double>& losses, double probe_loss);
@@ -35,8 +37,7 @@ class RunStatistics {
   void acted(const std::vector<double>& cq, double act_ms);
 
   // The record of this moment with the imagination errors averaged since the last report.
-  TrainingStatsRecord report(double sim_time, uint64_t updates, const ImaginationErrors& errors,
-                             bool log_csv);
+  TrainingStatsRecord report(uint64_t updates, const ImaginationErrors& errors, bool log_csv);
   std::vector<double> episode_returns() const;
   std::vector<double> evaluation_returns() const;
   uint64_t agent_steps() const;
@@ -53,6 +54,7 @@ class RunStatistics {
   std::vector<double> last_cq_;
   double last_act_ms_ = 0;
   uint64_t agent_steps_ = 0, env_steps_ = 0, episodes_ = 0;
+  double stamp_ = 0;
   uint64_t report_steps_ = 0, report_updates_ = 0;
   Clock::time_point report_time_ = Clock::now();
   std::unique_ptr<TrainingStatsCsv> csv_;

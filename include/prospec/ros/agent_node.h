@@ -25,7 +25,6 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
-#include <atomic>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -109,9 +108,6 @@ class AgentNode {
   std::optional<prospec::Action> last_answer_;
   ros::WallTime last_answer_time_;
   bool resent_ = false;
-  // Stamp of the latest observation: written by the observation callback, read by the stats
-  // timer on the service queue's threads.
-  std::atomic<uint64_t> last_stamp_nsec_{0};
   int planner_actions_ = 0;
   int realised_tracks_ = 0;
   bool finished_ = false;
