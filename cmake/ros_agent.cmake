@@ -53,6 +53,9 @@ target_link_libraries(prospec_ros_agent PUBLIC prospec_agent_runtime prospec_cor
   prospec_ros_common ${catkin_LIBRARIES})
 target_compile_options(prospec_ros_agent PRIVATE ${PROSPEC_WARNINGS})
 add_dependencies(prospec_ros_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+# The node's message conversions alone (no master).
+prospec_add_gtest(agent_conversions_test SOURCES test/ros/agent_conversions_test.cpp
+  LIBS prospec_ros_agent)
 
 add_executable(prospec_agent src/nodes/prospec_agent_main.cpp)
 target_link_libraries(prospec_agent prospec_ros_agent ${catkin_LIBRARIES})
