@@ -62,6 +62,11 @@ add_test(NAME prospec_train_signal_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_signal_test.sh
           $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(prospec_train_signal_test PROPERTIES TIMEOUT 300)
+# A run interrupted at an episode boundary and resumed gives the uninterrupted run's episodes.
+add_test(NAME prospec_train_resume_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_resume_test.sh
+          $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(prospec_train_resume_test PROPERTIES TIMEOUT 300)
 
 
 install(TARGETS prospec_core prospec_train

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# prospec_train --resume continues the run it stopped, not a similar one: a run interrupted at
+# an episode boundary and resumed from its checkpoint must give the same episodes (train.csv's
+# returns, to the printed digits) as the same run without the interruption, learning included
+# (with train.checkpoint_replay, the replay, networks, optimisers and every random stream are in
+# the checkpoint; without it the resumed run learns from an empty replay and diverges). Tiny
+# test config, walker_walk from state, one libtorch thread.
+#   train_resume_test.sh <prospec_train> <source dir>
+set -euo pipefail
+train="$1"
+src="$2"
+out="$(mktemp -d /tmp/prospec_train_resume.XXXXXX)"
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*"; for f in "$out"/*.log; do echo "--- $f:"; tail -20 "$f"; done; exit 1; }
+export OMP_NUM_THREADS=1
+
+# 500 agent steps per episode (action repeat 2), learning from agent step 20 on.
+common=(--config "$src/test/agent/small_state.yaml"
+  --set train.eval_every_env_steps=1000000 --set train.eval_episodes=0
+  --set train.log_every_episodes=1 --set train.checkpoint_every_env_steps=1000
+  --set train.checkpoint_replay=true)
+"$train" "${common[@]}" --out "$out/whole" --set train.total_env_steps=4000 >"$out/whole.log" 2>&1 ||
+  fail "the uninterrupted run failed"
+"$train" "${common[@]}" --out "$out/parts" --set train.total_env_steps=2000 >"$out/first.log" 2>&1 ||
+  fail "the first part failed"
+"$train" --resume "$out/parts/checkpoint" --set train.total_env_steps=4000 >"$out/second.log" 2>&1 ||
+  fail "the resumed part failed"
+grep -q "^resumed from .* at 2000 env steps" "$out/second.log" || fail "did not resume at 2000"
+
+returns() { awk -F, 'NR > 1 { print $1, $2, $3 }' "$1/train.csv"; }
+whole="$(returns "$out/whole")"
+parts="$(returns "$out/parts")"
+[ "$(echo "$whole" | wc -l)" -eq 4 ] || fail "expected 4 episodes, got: $whole"
+echo "uninterrupted: $(echo "$whole" | tr '\n' '|')"
+echo "resumed:       $(echo "$parts" | tr '\n' '|')"
+[ "$whole" = "$parts" ] || fail "the resumed run's episodes differ from the uninterrupted run's"
+echo "PASS: the same 4 episodes with and without the resume at 2000 env steps"
