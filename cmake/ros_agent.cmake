@@ -80,6 +80,8 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_options(agent_reproducible_test_node PRIVATE ${PROSPEC_WARNINGS})
     add_dependencies(agent_reproducible_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
       prospec_agent)
+    # Its negative control: the same pairs with free-running learners must differ.
+    add_rostest(test/ros/agent_async_differs.test DEPENDENCIES agent_reproducible_test_node)
   endif()
   # Stray observations and actions from a foreign node against a real lock-step run (issue 12).
   add_rostest_gtest(agent_fuzz_test_node test/ros/agent_fuzz.test

@@ -3,6 +3,9 @@
 // episode return, must be the same in both, whatever the scheduling of their threads and
 // processes. The runs are checked to have left the random phase and to have learned (updates)
 // and planned, so identical actions are not identical neutral or random actions.
+// With ~expect_same false (agent_async_differs.test: the same pairs in asynchronous mode) it is
+// the negative control: the learners run free, so the runs must differ somewhere; if they did
+// not, the equality above would prove nothing about the reproducible mode.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -65,9 +68,13 @@ TEST(AgentOverRos, SameSeedGivesTheSameRun) {
   ros::WallDuration(1.0).sleep();  // a few more steps and one more statistics message
   spinner.stop();
 
+  bool expect_same = true;
+  ros::NodeHandle("~").param("expect_same", expect_same, true);
   ASSERT_GE(a.episodes(), 1u) << "run_a did not finish an episode in time";
   ASSERT_GE(b.episodes(), 1u) << "run_b did not finish an episode in time";
-  EXPECT_EQ(a.returns[0], b.returns[0]);
+  if (expect_same) {
+    EXPECT_EQ(a.returns[0], b.returns[0]);
+  }
   EXPECT_GT(a.stats.updates, 100u);  // it learned: the actions below came from trained weights
   EXPECT_FALSE(a.stats.candidate_cq.empty());  // and the planner chose them
 
@@ -83,8 +90,12 @@ TEST(AgentOverRos, SameSeedGivesTheSameRun) {
     all_same_action = all_same_action && action == first_action;
   }
   EXPECT_GE(compared, 500u);
-  EXPECT_EQ(differing, 0u) << "of " << compared << " actions";
   EXPECT_FALSE(all_same_action);
+  if (!expect_same) {
+    EXPECT_GT(differing, 0u) << "asynchronous runs took the same " << compared << " actions";
+    return;
+  }
+  EXPECT_EQ(differing, 0u) << "of " << compared << " actions";
   size_t rewards_compared = 0;
   for (const auto& [seq, reward] : a.rewards) {
     auto it = b.rewards.find(seq);
