@@ -6,12 +6,11 @@
 // 2*Cin*k*k*Cout*Hout*Wout, linear 2*in*out; backward = 2x forward (input and weight grads).
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "prospec/core/augmentation.h"
@@ -211,25 +210,24 @@ void replay_memory() {
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  bool tuned = true;
-  for (int i = 1; i < argc; ++i) tuned &= std::strcmp(argv[i], "--glibc-default-malloc") != 0;
+  CLI::App app{"prospec_core_benchmark: encoder, sampling and update throughput of the core"};
+  bool glibc_malloc = false, quick = false, skip_replay = false, updates_only = false;
+  std::vector<int> threads = {1, 2};
+  app.add_flag("--glibc-default-malloc", glibc_malloc,
+               "leave glibc's malloc thresholds as they are");
+  app.add_flag("--quick", quick, "fewer repetitions");
+  app.add_flag("--no-replay", skip_replay, "skip the replay memory figure");
+  app.add_flag("--updates-only", updates_only, "only the update benchmarks");
+  app.add_option("--threads", threads, "libtorch thread counts to measure, e.g. 1,2")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1 << 30));
+  CLI11_PARSE(app, argc, argv);
+  const bool tuned = !glibc_malloc;
   if (tuned) keep_freed_memory_in_process();
   std::printf(
       "malloc: %s\n",
       tuned ? "big blocks kept in the heap (keep_freed_memory_in_process)"
             : "glibc default (mmap above 32 MB)");  // progress shows when redirected to a file
-  std::vector<int> threads = {1, 2};
-  bool quick = false, skip_replay = false, updates_only = false;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--quick")) quick = true;
-    if (!std::strcmp(argv[i], "--no-replay")) skip_replay = true;
-    if (!std::strcmp(argv[i], "--updates-only")) updates_only = true;
-    if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
-      threads.clear();
-      std::stringstream ss(argv[++i]);
-      for (std::string t; std::getline(ss, t, ',');) threads.push_back(std::stoi(t));
-    }
-  }
   std::printf("%s\n", torch::show_config().c_str());
   std::printf("mkldnn available: %s\n", at::hasMKLDNN() ? "yes" : "no");
   for (int t : threads) {

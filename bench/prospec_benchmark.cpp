@@ -8,11 +8,11 @@
 //      loss (each forward + backward, measured alone on the same sizes).
 //   prospec_benchmark [--threads N (1)] [--quick] [--no-pixel-updates]
 #include <torch/torch.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <functional>
 #include <map>
 #include <memory>
@@ -254,22 +254,15 @@ void update_benchmark(bool pixels, int reps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  keep_freed_memory_in_process();  // as prospec_train and prospec_agent run
+  CLI::App app{"prospec_benchmark: acting, planning and ProSpec update costs"};
   int threads = 1;
-  bool quick = false, pixel_updates = true;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
-      threads = std::max(1, std::atoi(argv[++i]));
-    } else if (!std::strcmp(argv[i], "--quick")) {
-      quick = true;
-    } else if (!std::strcmp(argv[i], "--no-pixel-updates")) {
-      pixel_updates = false;
-    } else {
-      std::fprintf(stderr,
-                   "usage: prospec_benchmark [--threads N] [--quick] [--no-pixel-updates]\n");
-      return 2;
-    }
-  }
+  bool quick = false, no_pixel_updates = false;
+  app.add_option("--threads", threads, "libtorch threads")->check(CLI::Range(1, 1 << 30));
+  app.add_flag("--quick", quick, "fewer repetitions");
+  app.add_flag("--no-pixel-updates", no_pixel_updates, "skip the pixel update benchmark");
+  CLI11_PARSE(app, argc, argv);
+  const bool pixel_updates = !no_pixel_updates;
+  keep_freed_memory_in_process();            // as prospec_train and prospec_agent run
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line, also into a file or a pipe
   torch::set_num_threads(threads);
   torch::manual_seed(1);

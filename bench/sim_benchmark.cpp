@@ -3,6 +3,7 @@
 // render+readback frames/s alone, each task at its benchmark action repeat.
 //   prospec_sim_benchmark [state_only_steps] [render_steps] [task | all]
 // scripts/bench_sim.sh compares the node's lock-step rate over ROS against these numbers.
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -55,14 +56,15 @@ double render_frames_per_second(const std::string& task, int frames) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int steps = argc > 1 ? std::atoi(argv[1]) : 20000;
-  const int render_steps = argc > 2 ? std::atoi(argv[2]) : 1000;
-  const std::string which = argc > 3 ? argv[3] : "walker_walk";
-  if (steps <= 0 || render_steps <= 0) {
-    std::fprintf(stderr, "usage: %s [state_only_steps > 0] [render_steps > 0] [task | all]\n",
-                 argv[0]);
-    return 2;
-  }
+  CLI::App app{"prospec_sim_benchmark: raw MuJoCo loop, Environment and rendering rates"};
+  int steps = 20000, render_steps = 1000;
+  std::string which = "walker_walk";
+  app.add_option("state_only_steps", steps, "steps without rendering")
+      ->check(CLI::Range(1, 1 << 30));
+  app.add_option("render_steps", render_steps, "steps with rendering")
+      ->check(CLI::Range(1, 1 << 30));
+  app.add_option("task", which, "a task, or all");
+  CLI11_PARSE(app, argc, argv);
   const std::vector<std::string> tasks =
       which == "all" ? prospec::sim::task_names() : std::vector<std::string>{which};
   for (const auto& task : tasks) {
