@@ -464,6 +464,9 @@ ServiceResult AgentRuntime::save_checkpoint(const std::string& path, bool includ
   result.path =
       path.empty() ? (std::filesystem::path(m.options.run_dir) / m.options.checkpoint_name).string()
                    : path;
+  // The checkpoint holds every update its replay owes, whatever the timing of the learner
+  // thread: the same state for the same data (the updates would run before the next step).
+  m.learner->settle(m.agent_steps());
   m.learner->pause();
   try {
     m.save_to(result.path, include_replay);

@@ -78,7 +78,13 @@ void LearnerSchedule::after_answer(int64_t agent_steps) {
 }
 
 void LearnerSchedule::settle(int64_t agent_steps) {
-  if (overlapping()) learner_->wait_for(updates_due(agent_steps));
+  if (!overlapping()) return;
+  // Between two observations the updates due have been started (after_answer) or, right after
+  // a checkpoint load, are owed to the next one: either way they run before the next step is
+  // stored, so running them now keeps the order of updates and replay additions.
+  const int64_t due = updates_due(agent_steps);
+  learner_->set_limit(due);
+  learner_->wait_for(due);
 }
 
 void LearnerSchedule::restart_at(int64_t updates_done) {

@@ -56,7 +56,9 @@ class LearnerSchedule {
   void before_acting(int64_t agent_steps);
   // The answer went out: overlapped reproducible mode starts the updates now due.
   void after_answer(int64_t agent_steps);
-  // Waits for the updates due (overlapped mode: they may still run after the last answer).
+  // Between two observations: runs the updates due and waits for them (overlapped mode: they
+  // may still run, or not have started yet, after the last answer). No-op otherwise, and while
+  // paused.
   void settle(int64_t agent_steps);
 
   void pause() { learner_->pause(); }  // returns once no update runs (evaluation, save, load)
