@@ -177,15 +177,16 @@ struct AgentRuntime::Impl {
         [this](const Latent& z0, const std::vector<std::vector<double>>& actions) {
           auto z = torch::from_blob(const_cast<float*>(z0.data()),
                                     {static_cast<int64_t>(z0.size())}, torch::kFloat32);
-          auto a = torch::empty({static_cast<int64_t>(actions.size()), task.action_dim},
-                                torch::kFloat32);
-          for (size_t i = 0; i < actions.size(); ++i) {
-            for (int j = 0; j < task.action_dim; ++j)
-              a[static_cast<int64_t>(i)][j] = static_cast<float>(actions[i][j]);
-          }
-          auto rolled = agent->imagine(z, a);
+          std::vector<float> flat;  // one copy, not a tensor index per element
+          flat.reserve(actions.size() * task.action_dim);
+          for (const auto& a : actions) flat.insert(flat.end(), a.begin(), a.end());
+          auto a =
+              torch::from_blob(flat.data(), {static_cast<int64_t>(actions.size()), task.action_dim},
+                               torch::kFloat32);
+          const Latent rolled = to_latent(agent->imagine(z, a));  // [T+1, D] row-major
           std::vector<Latent> out;
-          for (int64_t i = 0; i < rolled.size(0); ++i) out.push_back(to_latent(rolled[i]));
+          for (size_t i = 0; i < rolled.size(); i += z0.size())
+            out.emplace_back(rolled.begin() + i, rolled.begin() + i + z0.size());
           return out;
         });
   }
@@ -334,7 +335,7 @@ struct AgentRuntime::Impl {
       d.action = result->action;
       if (result->plan) {
         d.cq = to_doubles(result->plan->cq);
-        if (probe) d.candidates = probe->tracks(*result->plan, probe->body_position(in));
+        if (probe) d.candidates = probe->tracks(*result->plan, d.cq, probe->body_position(in));
       }
     }
     check_imagination(in, result ? &*result : nullptr, d);

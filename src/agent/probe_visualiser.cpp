@@ -45,6 +45,7 @@ void ProbeVisualiser::sync() {
 }
 
 std::vector<CandidateTrajectory> ProbeVisualiser::tracks(const core::PlanResult& plan,
+                                                         const std::vector<double>& cq,
                                                          const Point3& now) {
   torch::Tensor decoded;
   {
@@ -58,8 +59,6 @@ std::vector<CandidateTrajectory> ProbeVisualiser::tracks(const core::PlanResult&
     for (int64_t j = 0; j < steps; ++j) per_step[i][j] = {acc[i][j][0], acc[i][j][1], acc[i][j][2]};
   }
   auto points = integrate_probe_tracks(per_step, now, options_.control_timestep);
-  auto cq_tensor = plan.cq.to(torch::kCPU, torch::kFloat64).contiguous();
-  std::vector<double> cq(cq_tensor.data_ptr<double>(), cq_tensor.data_ptr<double>() + k);
   return rank_candidates(std::move(points), cq, static_cast<int>(plan.best));
 }
 

@@ -49,8 +49,10 @@ class ProbeVisualiser {
   double train(core::Learner& learner);
   // The acting head takes the training head's weights.
   void sync();
-  // The candidates of a plan as world tracks from the probe body's position now, ranked by CQ.
-  std::vector<CandidateTrajectory> tracks(const core::PlanResult& plan, const Point3& now);
+  // The candidates of a plan as world tracks from the probe body's position now, ranked by
+  // `cq` (the plan's, as doubles).
+  std::vector<CandidateTrajectory> tracks(const core::PlanResult& plan,
+                                          const std::vector<double>& cq, const Point3& now);
   // The acting head's decoding {vx, y, z} of one real latent.
   Point3 decode(const std::vector<float>& latent);
 
