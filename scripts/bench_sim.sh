@@ -38,7 +38,7 @@ export ROS_PACKAGE_PATH="$PWD:${ROS_PACKAGE_PATH:-}"
 port=$((12000 + RANDOM % 2000))
 export ROS_MASTER_URI="http://localhost:$port"
 node_rate() {  # $1 = render true|false, $2 = steps, $3 = task; prints agent-steps/s
-  nice -n 10 roslaunch -p "$port" prospec sim_benchmark.launch render:="$1" steps:="$2" \
+  nice -n 10 roslaunch -p "$port" "$PWD/launch/sim_benchmark.launch" render:="$1" steps:="$2" \
     task:="${3:-walker_walk}" 2>&1 |
     awk '/^node lock-step:/ {sub(/.*= /, ""); print $1; found = 1} END {exit !found}'
 }

@@ -111,7 +111,10 @@ class Soak:
         os.environ["ROS_HOME"] = os.path.join(self.out, "ros")
         os.environ["ROS_LOG_DIR"] = os.path.join(self.out, "ros", "log")
         overrides = "[train.total_env_steps=1000000000]"
-        cmd = ["roslaunch", "-p", str(port), "prospec", "train.launch", "task:=walker_walk",
+        # The launch file by its path: `roslaunch prospec train.launch` finds a second copy
+        # under install/ when the devel space (the source tree) is on ROS_PACKAGE_PATH.
+        cmd = ["roslaunch", "-p", str(port), os.path.join(ROOT, "launch", "train.launch"),
+               "task:=walker_walk",
                "obs:=state", "robot_state_publisher:=false", f"seed:={self.args.seed}",
                f"config:={os.path.abspath(self.args.config)}", f"overrides:={overrides}",
                f"run_dir:={os.path.join(self.out, 'run')}"]

@@ -21,7 +21,7 @@ run_dir="$(mktemp -d /tmp/prospec_screenshot_XXXX)"
 cleanup() { kill -INT "${launch:-0}" 2>/dev/null || true; sleep 5; kill "$xvfb" 2>/dev/null || true; }
 trap cleanup EXIT
 export DISPLAY="$display" ROS_MASTER_URI="http://localhost:$port"
-roslaunch -p "$port" prospec train.launch rviz:=true resume:="$checkpoint" run_dir:="$run_dir" \
+roslaunch -p "$port" "$here/../launch/train.launch" rviz:=true resume:="$checkpoint" run_dir:="$run_dir" \
   task:=walker_walk "$@" >"$run_dir/launch.log" 2>&1 &
 launch=$!
 sleep "$wait_s"

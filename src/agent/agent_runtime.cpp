@@ -290,15 +290,15 @@ struct AgentRuntime::Impl {
            (options.mode == LearnerMode::kReproducible && options.overlap_updates);
   }
 
-  // The probe's held-out error and the imagination check, from this step's real latent (the
-  // plan's z_0, or the acting encoder's when no plan ran).
+  // The probe's held-out error and the imagination check, from this step's real latent: the
+  // one the action was chosen from, or (initial random actions) the acting encoder's now.
   void check_imagination(const AgentInput& in, const core::ActResult* result, Decision& d) {
     if (!imagination) return;
     const bool planned = result && result->plan;
     const bool sample_probe = step_targets_valid && probe_held_out();
     if (!planned && !sample_probe && !imagination->waiting()) return;
-    const Latent latent =
-        planned ? to_latent(result->plan->latents[0][0]) : to_latent(agent->latent_now());
+    const Latent latent = to_latent(result && result->latent.defined() ? result->latent
+                                                                       : agent->latent_now());
     if (sample_probe) {
       imagination->probe_sample(probe->decode(latent),
                                 {step_targets[0], step_targets[1], step_targets[2]});

@@ -125,6 +125,7 @@ ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic, bool wi
   }
   action = action.to(torch::kCPU, torch::kFloat64).contiguous();
   result.action.assign(action.data_ptr<double>(), action.data_ptr<double>() + action.numel());
+  result.latent = z[0];
   return result;
 }
 

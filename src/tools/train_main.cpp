@@ -24,6 +24,7 @@
 
 #include "planner_diagnostics.h"
 #include "prospec/core/agent.h"
+#include "prospec/core/checkpoint.h"
 #include "prospec/core/config.h"
 #include "prospec/core/error_text.h"
 #include "prospec/core/malloc_tuning.h"
@@ -128,6 +129,11 @@ class Trainer {
 
   void resume(const std::string& checkpoint) {
     agent_.load_checkpoint(checkpoint);
+    if (!fs::exists(fs::path(checkpoint) / prospec::core::kCheckpointReplayFile))
+      std::fprintf(stderr,
+                   "warning: %s holds no replay (saved with train.checkpoint_replay=false): the "
+                   "learner goes on from an empty replay, not as the interrupted run would\n",
+                   checkpoint.c_str());
     std::printf("resumed from %s at %lld env steps (%lld episodes)\n", checkpoint.c_str(),
                 static_cast<long long>(agent_.progress().env_steps),
                 static_cast<long long>(agent_.progress().episodes));

@@ -108,6 +108,11 @@ TEST(ProSpecIntegrationTest, EvaluationActsWithThePolicyOrThePlanner) {
   const auto mean = agent.learner().actor()->mean_action(z)[0].to(torch::kFloat64);
   ASSERT_EQ(policy.action.size(), 2u);
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(policy.action[i], mean[i].item<double>(), 1e-6);
+  // Each result carries the latent it acted from: the encoder's (the plan's z_0 when planned).
+  ASSERT_TRUE(policy.latent.defined());
+  EXPECT_TRUE(torch::allclose(policy.latent, z[0]));
+  EXPECT_TRUE(torch::allclose(planned.latent, z[0]));
+  EXPECT_TRUE(torch::allclose(planned.plan->latents[0][0], z[0]));
 }
 
 TEST(ProSpecIntegrationTest, ResumeIsExactWithTheAuxiliaryObjective) {

@@ -2,9 +2,9 @@
 # prospec_train --resume continues the run it stopped, not a similar one: a run interrupted at
 # an episode boundary and resumed from its checkpoint must give the same episodes (train.csv's
 # returns, to the printed digits) as the same run without the interruption, learning included
-# (with train.checkpoint_replay, the replay, networks, optimisers and every random stream are in
-# the checkpoint; without it the resumed run learns from an empty replay and diverges). Tiny
-# test config, walker_walk from state, one libtorch thread.
+# (by default, train.checkpoint_replay, the replay, networks, optimisers and every random stream
+# are in the checkpoint). A checkpoint saved without its replay resumes with a warning that says
+# so. Tiny test config, walker_walk from state, one libtorch thread.
 #   train_resume_test.sh <prospec_train> <source dir>
 set -euo pipefail
 train="$1"
@@ -17,8 +17,7 @@ export OMP_NUM_THREADS=1
 # 500 agent steps per episode (action repeat 2), learning from agent step 20 on.
 common=(--config "$src/test/agent/small_state.yaml"
   --set train.eval_every_env_steps=1000000 --set train.eval_episodes=0
-  --set train.log_every_episodes=1 --set train.checkpoint_every_env_steps=1000
-  --set train.checkpoint_replay=true)
+  --set train.log_every_episodes=1 --set train.checkpoint_every_env_steps=1000)
 "$train" "${common[@]}" --out "$out/whole" --set train.total_env_steps=4000 >"$out/whole.log" 2>&1 ||
   fail "the uninterrupted run failed"
 "$train" "${common[@]}" --out "$out/parts" --set train.total_env_steps=2000 >"$out/first.log" 2>&1 ||
@@ -26,6 +25,7 @@ common=(--config "$src/test/agent/small_state.yaml"
 "$train" --resume "$out/parts/checkpoint" --set train.total_env_steps=4000 >"$out/second.log" 2>&1 ||
   fail "the resumed part failed"
 grep -q "^resumed from .* at 2000 env steps" "$out/second.log" || fail "did not resume at 2000"
+grep -q "holds no replay" "$out/second.log" && fail "warned of a missing replay that was saved"
 
 returns() { awk -F, 'NR > 1 { print $1, $2, $3 }' "$1/train.csv"; }
 whole="$(returns "$out/whole")"
@@ -34,4 +34,10 @@ parts="$(returns "$out/parts")"
 echo "uninterrupted: $(echo "$whole" | tr '\n' '|')"
 echo "resumed:       $(echo "$parts" | tr '\n' '|')"
 [ "$whole" = "$parts" ] || fail "the resumed run's episodes differ from the uninterrupted run's"
+"$train" "${common[@]}" --out "$out/noreplay" --set train.total_env_steps=1000 \
+  --set train.checkpoint_replay=false >"$out/noreplay.log" 2>&1 || fail "the run without replay failed"
+"$train" --resume "$out/noreplay/checkpoint" --set train.total_env_steps=1000 \
+  >"$out/noreplay_resume.log" 2>&1 || fail "resuming the checkpoint without replay failed"
+grep -q "holds no replay" "$out/noreplay_resume.log" ||
+  fail "resuming a checkpoint without replay gave no warning"
 echo "PASS: the same 4 episodes with and without the resume at 2000 env steps"

@@ -39,6 +39,9 @@ class FrameStack {
 struct ActResult {
   std::vector<double> action;      // what to execute, within the spec's bounds
   std::optional<PlanResult> plan;  // the imagined trajectories when the planner chose it
+  // The acting encoder's latent of the observation acted on [D] (undefined for the initial
+  // random actions): what that step's imagination check starts from, not encoded twice.
+  torch::Tensor latent;
 };
 
 class ActingModel {

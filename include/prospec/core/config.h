@@ -100,7 +100,10 @@ struct TrainConfig {
   int64_t eval_every_env_steps = 10000;  // ours (CURL evaluates every 10k env steps)
   int eval_episodes = 10;                // Table 14
   int64_t checkpoint_every_env_steps = 50000;  // ours
-  bool checkpoint_replay = false;  // also save the replay buffer in periodic checkpoints
+  // Periodic checkpoints also hold the replay buffer, so that a resume continues the same run
+  // (without it a resumed learner restarts from an empty replay). Pixels at Table 14's
+  // capacity make that ~2 GB per checkpoint: set false where disk matters more than resuming.
+  bool checkpoint_replay = true;
   int log_every_episodes = 1;
   // The evaluation protocol: false = the policy mean, planner off (the paper's supplement: "the
   // planning branch is disabled during evaluation and inference"); true = the planner acts.
