@@ -297,8 +297,8 @@ struct AgentRuntime::Impl {
     const bool planned = result && result->plan;
     const bool sample_probe = step_targets_valid && probe_held_out();
     if (!planned && !sample_probe && !imagination->waiting()) return;
-    const Latent latent = to_latent(result && result->latent.defined() ? result->latent
-                                                                       : agent->latent_now());
+    const Latent latent =
+        to_latent(result && result->latent.defined() ? result->latent : agent->latent_now());
     if (sample_probe) {
       imagination->probe_sample(probe->decode(latent),
                                 {step_targets[0], step_targets[1], step_targets[2]});

@@ -34,7 +34,11 @@ std::string format_progress(const ProgressSample& previous, const ProgressSample
                 static_cast<unsigned long long>(c.total_env_steps), c.episodes, c.last_return,
                 c.last_eval, static_cast<unsigned long long>(now.updates));
   char tail[256];
-  if (steps == 0 || !(seconds > 0)) {
+  if (now.env_steps < previous.env_steps) {
+    // A loaded checkpoint set the counters back: this interval's steps cannot be counted.
+    std::snprintf(tail, sizeof tail, "counters set back from %llu env steps (a checkpoint loaded)",
+                  static_cast<unsigned long long>(previous.env_steps));
+  } else if (steps == 0 || !(seconds > 0)) {
     std::snprintf(tail, sizeof tail,
                   "no env step in the last %.0f s (waiting for the simulator's observations, or a "
                   "checkpoint / evaluation under way)",
@@ -52,6 +56,11 @@ std::string format_progress(const ProgressSample& previous, const ProgressSample
 
 std::string ProgressReporter::line(const ProgressSample& now) {
   std::string out = format_progress(previous_, now, context_);
+  if (now.env_steps < previous_.env_steps) {  // a checkpoint loaded: measure the pace anew
+    learning_start_.reset();
+    previous_ = now;
+    return out;
+  }
   if (!estimated_) {
     // An interval that learned from its start to its end measures the learning pace.
     if (!learning_start_ && previous_.updates > 0) learning_start_ = previous_;

@@ -203,6 +203,23 @@ TEST(ProgressReport, AnIntervalWithoutStepsSaysSoInsteadOfAZeroEta) {
   EXPECT_EQ(line.find('\n'), std::string::npos);
 }
 
+TEST(ProgressReport, CountersSetBackByALoadSayWhatHappened) {
+  ProgressContext c;
+  c.total_env_steps = 500000;
+  const auto line = format_progress({0, 9000, 4000}, {10, 4200, 2100}, c);
+  EXPECT_NE(line.find("counters set back from 9000 env steps"), std::string::npos) << line;
+  EXPECT_EQ(line.find("no env step"), std::string::npos) << line;
+  EXPECT_EQ(line.find("ETA"), std::string::npos) << line;
+  // The pace estimate spans no load: measured from the first learning interval after it.
+  ProgressReporter r(c, {0, 1000, 10});
+  r.line({10, 1000, 10});   // the pace is measured from here on, once steps and updates move
+  r.line({20, 500, 5});     // loaded: back to 500
+  r.line({30, 1500, 505});  // 1000 env steps in the 10 s since the load
+  const auto estimate = r.estimate();
+  ASSERT_TRUE(estimate.has_value());
+  EXPECT_NE(estimate->find("(100.0 env steps/s"), std::string::npos) << *estimate;
+}
+
 TEST(ProgressReport, RateAndEtaOverTheInterval) {
   ProgressContext c;
   c.total_env_steps = 500000;

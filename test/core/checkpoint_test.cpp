@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "prospec/core/agent.h"
+#include "toy_agent_spec.h"
 
 namespace prospec::core {
 namespace {
@@ -35,16 +36,6 @@ Config toy_config(const std::string& task = "cartpole_swingup") {
           "replay.capacity=1000", "prospec.planner_enabled=false", "prospec.prediction_loss=false",
           "prospec.cycle_loss=false", "system.seed=7"});
   return c;
-}
-
-AgentSpec toy_spec() {
-  AgentSpec s;
-  s.task = "toy";
-  s.state_dim = 3;
-  s.action_dim = 2;
-  s.action_low = {-1, -1};
-  s.action_high = {1, 1};
-  return s;
 }
 
 // Runs `steps` agent steps of training (act, step, observe, update, sync).
@@ -84,7 +75,7 @@ class CheckpointTest : public ::testing::Test {
 };
 
 TEST_F(CheckpointTest, ResumeGivesIdenticalParameters) {
-  Agent uninterrupted(toy_config(), toy_spec());
+  Agent uninterrupted(toy_config(), toy_agent_spec(3));
   ToyTask task;
   train(uninterrupted, task, 60);  // 6 episodes; 40 updates after the random steps
   uninterrupted.save_checkpoint(path("at60"), /*with_replay=*/true);
@@ -92,7 +83,7 @@ TEST_F(CheckpointTest, ResumeGivesIdenticalParameters) {
   train(uninterrupted, task, 40);
   const auto expected = snapshot(uninterrupted);
 
-  Agent resumed(toy_config(), toy_spec());
+  Agent resumed(toy_config(), toy_agent_spec(3));
   resumed.load_checkpoint(path("at60"));
   EXPECT_EQ(resumed.progress().agent_steps, 60);
   EXPECT_EQ(resumed.learner().update_count(), 41);
@@ -103,7 +94,7 @@ TEST_F(CheckpointTest, ResumeGivesIdenticalParameters) {
 }
 
 TEST_F(CheckpointTest, RoundTripRestoresEverythingAndOverwritesAtomically) {
-  Agent agent(toy_config(), toy_spec());
+  Agent agent(toy_config(), toy_agent_spec(3));
   ToyTask task;
   train(agent, task, 30);
   agent.save_checkpoint(path("c"), false);
@@ -113,7 +104,7 @@ TEST_F(CheckpointTest, RoundTripRestoresEverythingAndOverwritesAtomically) {
   for (const auto& entry : fs::directory_iterator(dir_)) {
     EXPECT_EQ(entry.path().filename(), "c") << "temporary left behind";
   }
-  Agent copy(toy_config(), toy_spec());
+  Agent copy(toy_config(), toy_agent_spec(3));
   copy.load_checkpoint(path("c"));
   EXPECT_TRUE(same(snapshot(copy), snapshot(agent)));
   EXPECT_EQ(copy.learner().replay().total_steps_added(),
@@ -125,7 +116,7 @@ TEST_F(CheckpointTest, RoundTripRestoresEverythingAndOverwritesAtomically) {
 class BadCheckpointTest : public CheckpointTest {
  protected:
   void expect_refused(const std::string& dir, const std::string& message_part) {
-    Agent agent(toy_config(), toy_spec());
+    Agent agent(toy_config(), toy_agent_spec(3));
     ToyTask task;
     train(agent, task, 30);
     const auto before = snapshot(agent);
@@ -140,7 +131,8 @@ class BadCheckpointTest : public CheckpointTest {
     EXPECT_EQ(agent.progress().agent_steps, steps);
     train(agent, task, 1);  // still usable
   }
-  std::string good_checkpoint(const Config& config = toy_config(), AgentSpec spec = toy_spec()) {
+  std::string good_checkpoint(const Config& config = toy_config(),
+                              AgentSpec spec = toy_agent_spec(3)) {
     Agent other(config, spec);
     ToyTask task;
     train(other, task, 25);
@@ -186,17 +178,17 @@ TEST_F(BadCheckpointTest, OtherProSpecNetworks) {
 TEST_F(CheckpointTest, KeysThatDoNotDefineTheStateMayDiffer) {
   Config other = toy_config();
   apply_overrides(other, {"sac.batch_size=8", "prospec.planner_candidates=5"});
-  Agent saved(other, toy_spec());
+  Agent saved(other, toy_agent_spec(3));
   ToyTask task;
   train(saved, task, 25);
   saved.save_checkpoint(path("c"), false);
-  Agent agent(toy_config(), toy_spec());
+  Agent agent(toy_config(), toy_agent_spec(3));
   agent.load_checkpoint(path("c"));
   EXPECT_TRUE(same(snapshot(agent), snapshot(saved)));
 }
 
 TEST_F(CheckpointTest, ExtraFilesAreWrittenIntoTheDirectoryBeforeItIsRenamed) {
-  Agent agent(toy_config(), toy_spec());
+  Agent agent(toy_config(), toy_agent_spec(3));
   ToyTask task;
   train(agent, task, 25);
   agent.save_checkpoint(path("c"), false, [&](const std::string& tmp) {
@@ -219,7 +211,7 @@ TEST_F(CheckpointTest, ExtraFilesAreWrittenIntoTheDirectoryBeforeItIsRenamed) {
   for (const auto& entry : fs::directory_iterator(dir_)) {
     EXPECT_EQ(entry.path().filename(), "c") << "temporary left behind";
   }
-  Agent reloaded(toy_config(), toy_spec());
+  Agent reloaded(toy_config(), toy_agent_spec(3));
   reloaded.load_checkpoint(path("c"));
   EXPECT_EQ(reloaded.progress().agent_steps, 25);
 }

@@ -7,6 +7,7 @@
 
 #include "prospec/core/agent.h"
 #include "prospec/core/latent_dynamics.h"
+#include "toy_agent_spec.h"
 
 namespace prospec::core {
 namespace {
@@ -21,15 +22,6 @@ Config prospec_config() {
           "prospec.projection_dim=16", "prospec.cycle_batch=4", "prospec.virtual_trajectories=2",
           "prospec.cycle_rampup_end_env_steps=0", "system.seed=5"});
   return c;
-}
-
-AgentSpec spec() {
-  AgentSpec s;
-  s.task = "toy";
-  s.action_dim = 2;
-  s.action_low = {-1, -1};
-  s.action_high = {1, 1};
-  return s;
 }
 
 // Frames whose brightness follows a simple action-driven state: deterministic given actions.
@@ -65,7 +57,7 @@ std::map<std::string, double> train(Agent& agent, ToyPixels& env, int steps) {
 }
 
 TEST(ProSpecIntegrationTest, AuxiliaryLossTrainsDynamicsAndPlannerActs) {
-  Agent agent(prospec_config(), spec());
+  Agent agent(prospec_config(), toy_agent_spec(0));
   ASSERT_NE(agent.learner().auxiliary(), nullptr);
   ASSERT_TRUE(agent.acting().planner_enabled());
   auto dynamics = agent.learner().dynamics();
@@ -92,7 +84,7 @@ TEST(ProSpecIntegrationTest, AuxiliaryLossTrainsDynamicsAndPlannerActs) {
 // The evaluation protocol's two modes: the policy mean with the planner off (the paper's
 // default), and the planner with candidate 0 the mean.
 TEST(ProSpecIntegrationTest, EvaluationActsWithThePolicyOrThePlanner) {
-  Agent agent(prospec_config(), spec());
+  Agent agent(prospec_config(), toy_agent_spec(0));
   ToyPixels env;
   train(agent, env, 24);
   agent.begin_evaluation_episode(env.observation());
@@ -118,13 +110,13 @@ TEST(ProSpecIntegrationTest, EvaluationActsWithThePolicyOrThePlanner) {
 TEST(ProSpecIntegrationTest, ResumeIsExactWithTheAuxiliaryObjective) {
   const auto dir =
       (fs::temp_directory_path() / ("prospec_aux_ckpt_" + std::to_string(::getpid()))).string();
-  Agent a(prospec_config(), spec());
+  Agent a(prospec_config(), toy_agent_spec(0));
   ToyPixels env;
   train(a, env, 24);  // 3 episodes
   a.save_checkpoint(dir, true);
   ToyPixels env_at_save = env;
   train(a, env, 16);
-  Agent b(prospec_config(), spec());
+  Agent b(prospec_config(), toy_agent_spec(0));
   b.load_checkpoint(dir);
   train(b, env_at_save, 16);
   auto ta = a.learner().state_tensors(), tb = b.learner().state_tensors();

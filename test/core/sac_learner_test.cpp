@@ -7,19 +7,10 @@
 #include <vector>
 
 #include "prospec/core/agent.h"
+#include "toy_agent_spec.h"
 
 namespace prospec::core {
 namespace {
-
-AgentSpec state_spec() {
-  AgentSpec s;
-  s.task = "toy";
-  s.state_dim = 3;
-  s.action_dim = 2;
-  s.action_low = {-1, -1};
-  s.action_high = {1, 1};
-  return s;
-}
 
 Config small_state_config(std::vector<std::string> extra = {}) {
   Config c = parse_config("");
@@ -74,7 +65,7 @@ void expect_ema(const std::vector<torch::Tensor>& target_before, const torch::nn
 
 // Table 14: the target encoder every update (EMA 0.05), the Q targets every 2 (EMA 0.01).
 TEST(LearnerSchedule, TargetEncoderEveryUpdateCriticTargetEverySecond) {
-  Agent agent(small_state_config(), state_spec());
+  Agent agent(small_state_config(), toy_agent_spec(3));
   fill(agent, 40);
   auto& l = agent.learner();
   ASSERT_EQ(l.config().sac.encoder_target_update_every_updates, 1);
@@ -95,7 +86,7 @@ TEST(LearnerSchedule, TargetEncoderEveryUpdateCriticTargetEverySecond) {
 TEST(LearnerSchedule, EachTargetPeriodIsItsOwnValue) {
   Agent agent(small_state_config({"sac.encoder_target_update_every_updates=3",
                                   "sac.critic_target_update_every_updates=1"}),
-              state_spec());
+              toy_agent_spec(3));
   fill(agent, 40);
   auto& l = agent.learner();
   for (int update = 0; update < 4; ++update) {
@@ -118,7 +109,7 @@ TEST(LearnerSchedule, InitialExplorationCountsEnvSteps) {
     Config c = small_state_config(
         {"sac.initial_random_env_steps=1000", "env.action_repeat=" + std::to_string(repeat)});
     EXPECT_EQ(c.initial_random_agent_steps(), agent_steps);
-    Agent agent(c, state_spec());
+    Agent agent(c, toy_agent_spec(3));
     fill(agent, agent_steps - 1);
     EXPECT_FALSE(agent.ready_to_update()) << "repeat " << repeat;
     agent.observe({0.1, -0.2}, 0.5, 1.0, observation(agent_steps), false);
@@ -139,7 +130,7 @@ TEST(LearnerSchedule, CycleRampUpCountsEnvStepsAtAnyActionRepeat) {
                                    "prospec.virtual_trajectories=2", "prospec.projection_hidden=16",
                                    "prospec.projection_dim=16", "prospec.dynamics_hidden=16",
                                    "prospec.cycle_rampup_end_env_steps=400"});
-    Agent agent(c, state_spec());
+    Agent agent(c, toy_agent_spec(3));
     agent.begin_episode(observation(0));
     std::map<std::string, double> stats;
     for (int t = 1; t <= agent_steps; ++t) {
