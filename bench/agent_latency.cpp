@@ -4,6 +4,10 @@
 // After `~warmup` s it measures for `~duration` s, prints one line of results and exits
 // (required="true" in the benchmark launch ends the run):
 //   agent_latency: steps N in S s: R agent steps/s | obs->action latency median M ms, p99 P ms
+//   (A answered) | control period T ms: L late, U unanswered = F % missed
+// The control period is the median gap between observations: with a free-running simulator an
+// observation is missed when its answer comes later than one period or never (the simulator
+// then holds the previous action for a step); in lock-step every observation waits for its answer.
 #include <ros/ros.h>
 
 #include <algorithm>
@@ -31,6 +35,8 @@ class LatencyMeter {
     measuring_ = true;
     start_ = ros::WallTime::now();
     latencies_ms_.clear();
+    gaps_ms_.clear();
+    arrived_.clear();
     steps_ = 0;
   }
 
@@ -39,21 +45,38 @@ class LatencyMeter {
     const double seconds = (ros::WallTime::now() - start_).toSec();
     auto v = latencies_ms_;
     std::sort(v.begin(), v.end());
-    auto pct = [&v](double q) {
-      return v.empty() ? NAN : v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
-    };
+    const double period = percentile(gaps_ms_, 0.5);
+    const size_t late = static_cast<size_t>(
+        std::count_if(v.begin(), v.end(), [period](double ms) { return ms > period; }));
+    // Still waiting now: unanswered unless it arrived within the last period.
+    const auto now = ros::WallTime::now();
+    size_t unanswered = 0;
+    for (const auto& [seq, when] : arrived_) unanswered += (now - when).toSec() * 1e3 > period;
+    const size_t observed = v.size() + unanswered;
     std::printf(
         "agent_latency: steps %zu in %.1f s: %.1f agent steps/s | obs->action latency "
-        "median %.2f ms, p99 %.2f ms (%zu answered)\n",
-        steps_, seconds, steps_ / seconds, pct(0.5), pct(0.99), v.size());
+        "median %.2f ms, p99 %.2f ms (%zu answered) | control period %.1f ms: %zu late, %zu "
+        "unanswered = %.2f %% missed\n",
+        steps_, seconds, steps_ / seconds, percentile(v, 0.5), percentile(v, 0.99), v.size(),
+        period, late, unanswered, observed ? 100.0 * (late + unanswered) / observed : 0.0);
     std::fflush(stdout);
   }
 
  private:
+  static double percentile(std::vector<double> v, double q) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
+  }
+
   void on_obs(const prospec::Observation::ConstPtr& msg) {
+    const auto now = ros::WallTime::now();
     std::lock_guard<std::mutex> lock(mutex_);
-    arrived_[msg->seq] = ros::WallTime::now();
-    if (measuring_) ++steps_;
+    if (!measuring_) return;
+    if (!last_obs_.isZero()) gaps_ms_.push_back((now - last_obs_).toSec() * 1e3);
+    last_obs_ = now;
+    arrived_[msg->seq] = now;
+    ++steps_;
   }
   void on_action(const prospec::Action::ConstPtr& msg) {
     const auto now = ros::WallTime::now();
@@ -67,7 +90,8 @@ class LatencyMeter {
   std::mutex mutex_;
   ros::Subscriber obs_sub_, action_sub_;
   std::unordered_map<uint64_t, ros::WallTime> arrived_;
-  std::vector<double> latencies_ms_;
+  std::vector<double> latencies_ms_, gaps_ms_;
+  ros::WallTime last_obs_;
   size_t steps_ = 0;
   bool measuring_ = false;
   ros::WallTime start_;

@@ -85,7 +85,8 @@ std::vector<ConfigField> make_fields() {
   sac.add("encoder_target_update_every_updates", &SacConfig::encoder_target_update_every_updates,
           at_least(1));
   sac.add("initial_random_env_steps", &SacConfig::initial_random_env_steps, at_least(0));
-  sac.add("updates_per_step", &SacConfig::updates_per_step, at_least(1));
+  sac.add("updates_per_step", &SacConfig::updates_per_step,
+          at_least(0, "0 = act only, no learning (a trained policy deployed)"));
   sac.add("grad_clip_norm", &SacConfig::grad_clip_norm, at_least(0, "0 = no clipping"));
   sac.add("target_entropy", &SacConfig::target_entropy, at_most(0, "0 = automatic -|A|"));
   sac.add("encoder_micro_batch", &SacConfig::encoder_micro_batch,

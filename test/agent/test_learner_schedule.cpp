@@ -49,6 +49,25 @@ TEST(LearnerSchedule, UpdatesDueStartAtTheFirstUpdateStep) {
   EXPECT_EQ(s->updates_due(7), 6);
 }
 
+TEST(LearnerSchedule, ZeroUpdatesPerStepActsWithoutLearningInEitherMode) {
+  for (const auto mode : {LearnerMode::kReproducible, LearnerMode::kAsynchronous}) {
+    Counting c;
+    LearnerScheduleOptions o;
+    o.mode = mode;
+    o.first_update_agent_steps = 1;
+    o.updates_per_step = 0;
+    auto s = schedule(c, o);
+    for (int64_t steps = 1; steps < 50; ++steps) {
+      EXPECT_EQ(s->updates_due(steps), 0);
+      s->before_storing(steps);
+      s->before_acting(steps);
+      s->after_answer(steps);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    EXPECT_EQ(c.updates, 0);
+  }
+}
+
 TEST(LearnerSchedule, WithoutOverlapAnObservationWaitsForItsUpdatesBeforeActing) {
   Counting c;
   LearnerScheduleOptions o;
