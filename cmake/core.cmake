@@ -14,6 +14,9 @@ set(PROSPEC_CORE_SOURCES
   src/core/checkpoint.cpp
   src/core/agent.cpp
   src/core/error_text.cpp
+  src/core/dense_layer.cpp      # packed small-batch layers (torch-free)
+  src/core/fast_actor.cpp       # the actor on DenseLayers (torch-free)
+  src/core/fast_critic.cpp      # the twin-Q critic on DenseLayers (torch-free)
 )
 
 # ---- PROSPEC block (flow dynamics, planner, ProSpec losses; owned by PROSPEC) ----
@@ -23,6 +26,8 @@ list(APPEND PROSPEC_CORE_SOURCES
   src/core/flow_dynamics.cpp        # FlowDynamics (FDM)
   src/core/mlp_dynamics.cpp         # MlpDynamics (ProSpec-MLP)
   src/core/prospective_planner.cpp  # Algorithm 1
+  src/core/fast_flow_step.cpp       # one flow step on DenseLayers (torch-free)
+  src/core/fast_acting.cpp          # the acting copy's policy and planner on packed weights
   src/core/prospec_objective.cpp    # prediction + cycle-consistency losses
   src/core/prospec_factory.cpp      # make_latent_dynamics / make_prospec_objective / planner
 )
@@ -79,6 +84,9 @@ prospec_add_gtest(flow_dynamics_test SOURCES test/core/flow_dynamics_test.cpp LI
 prospec_add_gtest(mlp_dynamics_test SOURCES test/core/mlp_dynamics_test.cpp LIBS prospec_core)
 prospec_add_gtest(prospective_planner_test
   SOURCES test/core/prospective_planner_test.cpp LIBS prospec_core)
+prospec_add_gtest(dense_layer_test SOURCES test/core/dense_layer_test.cpp LIBS prospec_core)
+# FastActing (and through it FastActor, FastCritic, FastFlowStep) against the libtorch path.
+prospec_add_gtest(fast_acting_test SOURCES test/core/fast_acting_test.cpp LIBS prospec_core)
 prospec_add_gtest(prospec_objective_test
   SOURCES test/core/prospec_objective_test.cpp LIBS prospec_core)
 add_executable(prospec_benchmark bench/prospec_benchmark.cpp)

@@ -43,6 +43,7 @@ system:
   device: cpu             # cuda where available (prospec_train --set system.device=cuda)
   learner_threads: 1      # ours: see docs/BENCHMARKS.md "Learning core"
   acting_threads: 1       # batch-1 inference is fastest on one thread here
+  fast_acting: true       # policy + planner on packed weights (false: the libtorch modules)
 prospec:
   planner_enabled: true   # Table 14 k = 3, t = 6 (prospec_config.h defaults)
   prediction_loss: true   # lambda_pred = 1 (Table 14)

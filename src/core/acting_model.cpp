@@ -3,6 +3,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "prospec/core/fast_acting.h"
+#include "prospec/core/flow_dynamics.h"
 #include "prospec/core/generators.h"
 #include "prospec/core/latent_dynamics.h"
 #include "prospec/core/prospec_factory.h"
@@ -70,6 +72,17 @@ ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
     view_ = std::make_unique<Augmenter>(
         Augmenter::centre_only(config.env.render_size, config.env.image_size));
   }
+  if (config.system.fast_acting && device_.is_cpu()) {
+    fast_ = std::make_unique<FastActing>();
+    load_fast_acting();
+  }
+}
+
+ActingModel::~ActingModel() = default;
+
+void ActingModel::load_fast_acting() {
+  // The ProSpec-MLP ablation's dynamics has no packed form: it plans on libtorch.
+  fast_->load(*actor_, *critic_, dynamic_cast<FlowDynamics*>(dynamics_.get()));
 }
 
 void ActingModel::sync_from(const Learner& learner) {
@@ -80,6 +93,7 @@ void ActingModel::sync_from(const Learner& learner) {
   if (dynamics_ && learner.dynamics()) {
     copy_parameters(static_cast<const torch::nn::Module&>(*learner.dynamics()), *dynamics_);
   }
+  if (fast_) load_fast_acting();
 }
 
 torch::Tensor ActingModel::encode(const torch::Tensor& obs) {
@@ -117,8 +131,12 @@ ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic, bool wi
   torch::Tensor action;
   if (with_planner && planner_ && dynamics_) {
     result.plan =
-        planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic, acting_generator_);
+        fast_ && fast_->can_plan()
+            ? fast_->plan(*planner_, z, deterministic, acting_generator_)
+            : planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic, acting_generator_);
     action = result.plan->action;
+  } else if (fast_) {
+    action = fast_->policy_action(z, deterministic, acting_generator_);
   } else {
     action =
         deterministic ? actor_->mean_action(z)[0] : actor_->sample(z, acting_generator_).action[0];

@@ -113,6 +113,7 @@ std::vector<ConfigField> make_fields() {
   system.add("device", &SystemConfig::device, one_of({"cpu", "cuda"}));
   system.add("learner_threads", &SystemConfig::learner_threads, within(1, 256));
   system.add("acting_threads", &SystemConfig::acting_threads, within(1, 256));
+  system.add("fast_acting", &SystemConfig::fast_acting, any_value());
   system.add("seed", &SystemConfig::seed, any_value());
 
   SectionFields<ProSpecConfig> p(fields, "prospec", &Config::prospec);

@@ -44,9 +44,12 @@ struct ActResult {
   torch::Tensor latent;
 };
 
+class FastActing;
+
 class ActingModel {
  public:
   ActingModel(const Config& config, const AgentSpec& spec);
+  ~ActingModel();
 
   // Copies the learner's online networks (and dynamics) under learner.weights_mutex(): safe to
   // call while the learner's thread runs update(); never concurrently with act() on *this.
@@ -71,6 +74,8 @@ class ActingModel {
   void load(torch::serialize::InputArchive& archive);
 
  private:
+  void load_fast_acting();  // packs the current acting weights into fast_
+
   Config config_;
   AgentSpec spec_;
   torch::Device device_;
@@ -79,6 +84,8 @@ class ActingModel {
   Critic critic_{nullptr};
   std::shared_ptr<LatentDynamics> dynamics_;
   std::optional<ProspectivePlanner> planner_;
+  // The policy and planner on packed weights (system.fast_acting on CPU); repacked at each sync.
+  std::unique_ptr<FastActing> fast_;
   std::unique_ptr<Augmenter> view_;  // centre crop
   at::Generator acting_generator_, exploration_generator_;
 };

@@ -117,6 +117,11 @@ struct SystemConfig {
   // fastest there (docs/BENCHMARKS.md, "Thread counts").
   int learner_threads = 1;
   int acting_threads = 1;
+  // The acting copy's policy, critic and flow dynamics on packed weights without libtorch's
+  // per-op dispatch (FastActing): the same actions and plans to float rounding, the same random
+  // draws, about 3x less planner time per action (docs/BENCHMARKS.md, "ProSpec components").
+  // CPU only (device cuda acts on libtorch); false acts on the libtorch networks.
+  bool fast_acting = true;
   uint64_t seed = 1;
 };
 

@@ -40,6 +40,7 @@ class FlowDynamics : public LatentDynamics {
                                                           int64_t steps) override;
   int64_t latent_dim() const override { return latent_dim_; }
   int64_t action_dim() const override { return action_dim_; }
+  double scale_bound() const { return scale_bound_; }
 
   // W [(D-d), D] with W W^T = I. Differentiable in V (with grad mode on); under no-grad it is
   // cached until V changes (the planner calls forward t times per action).

@@ -56,6 +56,8 @@ class ActorImpl : public torch::nn::Module {
   PolicySample sample(const torch::Tensor& z, c10::optional<at::Generator> gen = c10::nullopt);
   torch::Tensor mean_action(const torch::Tensor& z);  // tanh(mean), the deterministic policy
   int64_t action_dim() const { return action_dim_; }
+  double log_std_min() const { return log_std_min_; }
+  double log_std_max() const { return log_std_max_; }
 
  private:
   int64_t action_dim_;

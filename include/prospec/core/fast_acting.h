@@ -1,0 +1,60 @@
+#pragma once
+// The acting copy's post-encoder networks on packed weights (system.fast_acting): the policy
+// action and the prospective plan of ProspectivePlanner::plan, computed with FastActor,
+// FastCritic and FastFlowStep instead of libtorch modules. The same candidates are scored the
+// same way (CQ_i = sum_j gamma^j min(Q1, Q2)(z_j, a_j)), the Gaussian noise is drawn from the
+// caller's generator with the same torch::randn calls in the same order, so the generator's
+// stream, the chosen candidate and the actions equal the libtorch path's to float rounding
+// (tested in fast_acting_test.cpp). The encoder stays libtorch; the latent comes in as a tensor.
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "prospec/core/fast_actor.h"
+#include "prospec/core/fast_critic.h"
+#include "prospec/core/fast_flow_step.h"
+#include "prospec/core/prospective_planner.h"
+
+namespace prospec::core {
+
+class ActorImpl;
+class CriticImpl;
+class FlowDynamics;
+
+class FastActing {
+ public:
+  // Packs the networks' current weights (copied: later changes to the modules need another
+  // load). `dynamics` may be null (no planning then). Throws std::invalid_argument when the
+  // modules' parameters are not the layouts of networks.h / flow_dynamics.h.
+  void load(const ActorImpl& actor, const CriticImpl& critic, FlowDynamics* dynamics);
+
+  bool can_plan() const { return has_flow_; }
+
+  // ActorImpl::mean_action(z)[0] (deterministic) or ActorImpl::sample(z, gen).action[0]:
+  // z [1, D] -> action [A].
+  torch::Tensor policy_action(const torch::Tensor& z, bool deterministic, at::Generator& gen);
+
+  // ProspectivePlanner::plan(z, actor, critic, dynamics, deterministic, gen) with `planner`'s
+  // k, t, discount and rollout policy. Throws std::logic_error unless can_plan(), and
+  // std::invalid_argument unless z is [1, D].
+  PlanResult plan(const ProspectivePlanner& planner, const torch::Tensor& z, bool deterministic,
+                  at::Generator& gen);
+
+ private:
+  // z as a contiguous CPU float [1, D] (kept alive in z_).
+  const float* latent(const torch::Tensor& z, const char* who);
+
+  FastActor actor_;
+  FastCritic critic_;
+  FastFlowStep flow_;
+  bool has_flow_ = false;
+  int64_t latent_dim_ = 0, action_dim_ = 0;
+  torch::Tensor z_;
+  // Per imagined step j, the k latents [k, D] and actions [k, A]; then the critic's rows
+  // [k (t+1), D + A] in candidate-major order and their min-Q.
+  std::vector<float> latents_, actions_, critic_input_, q_;
+};
+
+}  // namespace prospec::core

@@ -1,0 +1,190 @@
+// FastActing against the libtorch networks it replaces: the plan of ProspectivePlanner (chosen
+// candidate, actions, latents, CQ) and the plain policy, to float rounding, over many random
+// latents, generator seeds, k and t, stochastic and deterministic, both rollout policies; the
+// generator's stream stays the one the libtorch path consumes. Then ActingModel with
+// system.fast_acting on and off acts alike.
+#include "prospec/core/fast_acting.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <tuple>
+
+#include "prospec/core/acting_model.h"
+#include "prospec/core/flow_dynamics.h"
+#include "prospec/core/networks.h"
+#include "prospec/core/sac_learner.h"
+
+namespace prospec::core {
+namespace {
+
+constexpr int64_t kLatent = 50;
+constexpr int64_t kAction = 6;
+
+at::Generator generator(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
+
+double max_difference(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a - b).abs().max().item<double>();
+}
+
+// The next draw of both generators is the same: both paths consumed the same stream.
+void expect_same_stream(at::Generator& a, at::Generator& b) {
+  EXPECT_TRUE(torch::randn({4}, a).equal(torch::randn({4}, b)));
+}
+
+struct Networks {
+  Actor actor;
+  Critic critic;
+  FlowDynamics dynamics{kLatent, kAction, 64, 2.0};
+  FastActing fast;
+
+  explicit Networks(int64_t hidden)
+      : actor(kLatent, kAction, sized(hidden)), critic(kLatent, kAction, sized(hidden)) {
+    torch::NoGradGuard no_grad;
+    // Non-zero coupling outputs (they start at zero) and a critic whose values differ between
+    // candidates by more than rounding. Stronger couplings make the 6-step chain chaotic (scales
+    // up to e^2 a step): float rounding then grows past any fixed tolerance on either path.
+    for (auto& p : dynamics.parameters()) p.add_(0.05 * torch::randn_like(p));
+    for (auto& p : critic->parameters()) p.add_(0.02 * torch::randn_like(p));
+    fast.load(*actor, *critic, &dynamics);
+  }
+  static NetworkConfig sized(int64_t hidden) {
+    NetworkConfig config;
+    config.hidden_dim = hidden;
+    return config;
+  }
+};
+
+// The libtorch plan vs the fast one from the same latent and generator seed; whether they chose
+// the same candidate.
+bool expect_same_plan(Networks& n, const ProspectivePlanner& planner, const torch::Tensor& z,
+                      bool deterministic, uint64_t seed) {
+  auto gen_torch = generator(seed), gen_fast = generator(seed);
+  const auto expected = planner.plan(z, *n.actor, *n.critic, n.dynamics, deterministic, gen_torch);
+  const auto got = n.fast.plan(planner, z, deterministic, gen_fast);
+  const std::string where = "k " + std::to_string(planner.candidates()) + " t " +
+                            std::to_string(planner.horizon()) + " seed " + std::to_string(seed) +
+                            (deterministic ? " deterministic" : " stochastic") +
+                            (planner.rollout() == RolloutPolicy::kMean ? " mean" : " sample");
+  if (got.latents.sizes() != expected.latents.sizes() ||
+      got.actions.sizes() != expected.actions.sizes() || got.cq.sizes() != expected.cq.sizes()) {
+    ADD_FAILURE() << where << ": shapes differ";
+    return false;
+  }
+  EXPECT_LT(max_difference(got.actions, expected.actions), 2e-5) << where;
+  const double latent_scale = 1 + expected.latents.abs().max().item<double>();
+  EXPECT_LT(max_difference(got.latents, expected.latents), 1e-5 * latent_scale) << where;
+  const double cq_scale = 1 + expected.cq.abs().max().item<double>();
+  EXPECT_LT(max_difference(got.cq, expected.cq), 1e-5 * cq_scale) << where;
+  // The same candidate, unless two CQs are within rounding of each other.
+  if (got.best != expected.best) {
+    EXPECT_LT(
+        std::abs(expected.cq[got.best].item<double>() - expected.cq[expected.best].item<double>()),
+        1e-5 * cq_scale)
+        << where;
+  }
+  EXPECT_LT(max_difference(got.action, expected.actions[got.best][0]), 2e-5) << where;
+  expect_same_stream(gen_torch, gen_fast);
+  return got.best == expected.best;
+}
+
+TEST(FastActingTest, PlansAsTheLibtorchPlannerDoes) {
+  torch::manual_seed(21);
+  Networks n(128);
+  int differing_best = 0, plans = 0;
+  for (auto [k, t] : {std::tuple{3, 6}, {9, 3}, {1, 6}, {4, 0}, {2, 1}}) {
+    for (auto rollout : {RolloutPolicy::kSample, RolloutPolicy::kMean}) {
+      const ProspectivePlanner planner(k, t, 0.99, rollout);
+      for (int trial = 0; trial < 12; ++trial) {
+        const auto z = torch::tanh(2 * torch::randn({1, kLatent}));
+        for (bool deterministic : {false, true}) {
+          differing_best += !expect_same_plan(n, planner, z, deterministic, 100 + trial);
+          ++plans;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(differing_best, 0) << "of " << plans << " plans";
+}
+
+TEST(FastActingTest, PlansAsTheLibtorchPlannerDoesAtTable14Sizes) {
+  torch::manual_seed(22);
+  Networks n(1024);  // Table 14: actor and critic 1024 wide
+  const ProspectivePlanner planner(3, 6, 0.99);
+  for (int trial = 0; trial < 6; ++trial) {
+    const auto z = torch::tanh(2 * torch::randn({1, kLatent}));
+    for (bool deterministic : {false, true}) expect_same_plan(n, planner, z, deterministic, trial);
+  }
+}
+
+TEST(FastActingTest, PolicyActionIsTheActorsSampleOrMean) {
+  torch::manual_seed(23);
+  Networks n(128);
+  torch::NoGradGuard no_grad;
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto z = torch::tanh(2 * torch::randn({1, kLatent}));
+    auto gen_torch = generator(trial), gen_fast = generator(trial);
+    const auto sampled = n.actor->sample(z, gen_torch).action[0];
+    EXPECT_LT(max_difference(n.fast.policy_action(z, false, gen_fast), sampled), 2e-5);
+    expect_same_stream(gen_torch, gen_fast);
+    const auto mean = n.actor->mean_action(z)[0];
+    EXPECT_LT(max_difference(n.fast.policy_action(z, true, gen_fast), mean), 2e-5);
+    expect_same_stream(gen_torch, gen_fast);  // the mean draws nothing
+  }
+}
+
+TEST(FastActingTest, BadInputsAreRefused) {
+  torch::manual_seed(24);
+  Networks n(32);
+  auto gen = generator(1);
+  const ProspectivePlanner planner(3, 2, 0.99);
+  EXPECT_THROW(n.fast.plan(planner, torch::zeros({2, kLatent}), false, gen), std::invalid_argument);
+  EXPECT_THROW(n.fast.policy_action(torch::zeros({1, kLatent + 1}), false, gen),
+               std::invalid_argument);
+  FastActing without_dynamics;
+  without_dynamics.load(*n.actor, *n.critic, nullptr);
+  EXPECT_FALSE(without_dynamics.can_plan());
+  EXPECT_THROW(without_dynamics.plan(planner, torch::zeros({1, kLatent}), false, gen),
+               std::logic_error);
+}
+
+// ActingModel with fast_acting on and off, synced from one learner: the same actions (the
+// planner's and the plain policy's, stochastic and deterministic) for the same observations.
+TEST(FastActingTest, ActingModelActsAlikeWithAndWithoutFastActing) {
+  Config config = parse_config("");
+  apply_overrides(config, {"env.observation=state", "network.hidden_dim=64",
+                           "prospec.dynamics_hidden=32", "replay.capacity=100", "system.seed=3"});
+  AgentSpec spec;
+  spec.task = "toy";
+  spec.state_dim = 5;
+  spec.action_dim = 2;
+  spec.action_low = {-1, -1};
+  spec.action_high = {1, 1};
+  Learner learner(config, spec);
+  {
+    torch::NoGradGuard no_grad;  // non-trivial dynamics, as after some training
+    auto& dynamics = static_cast<torch::nn::Module&>(*learner.dynamics());
+    for (auto& p : dynamics.parameters()) p.add_(0.2 * torch::randn_like(p));
+  }
+  ActingModel fast(config, spec);
+  Config slow_config = config;
+  slow_config.system.fast_acting = false;
+  ActingModel slow(slow_config, spec);
+  fast.sync_from(learner);
+  slow.sync_from(learner);
+  for (int step = 0; step < 20; ++step) {
+    const auto obs = torch::randn({5});
+    const bool deterministic = step % 3 == 0, with_planner = step % 4 != 1;
+    const auto a = fast.act(obs, deterministic, with_planner);
+    const auto b = slow.act(obs, deterministic, with_planner);
+    ASSERT_EQ(a.action.size(), b.action.size());
+    for (size_t i = 0; i < a.action.size(); ++i) EXPECT_NEAR(a.action[i], b.action[i], 2e-5);
+    ASSERT_EQ(a.plan.has_value(), b.plan.has_value());
+    if (a.plan) {
+      EXPECT_EQ(a.plan->best, b.plan->best);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace prospec::core
