@@ -1,26 +1,34 @@
 // prospec_benchmark: what the ProSpec components cost on this CPU (docs/BENCHMARKS.md,
 // "ProSpec components").
 //   1. One action at batch 1 through ActingModel::act (encoder + policy, or encoder + planner):
-//      plain policy vs planner (k=3, t=6) and (k=9, t=3), pixels and state; also plan() alone.
+//      plain policy vs planner (k=3, t=6) and (k=9, t=3), pixels and state, each on the libtorch
+//      networks and on FastActing (system.fast_acting), all interleaved; also plan() alone on
+//      both paths, and what this CPU streams (read bandwidth, DenseLayer's GEMV rate) against
+//      the bytes of weights one plan reads.
 //   2. One Learner::update() at batch 512 without the ProSpec losses, with the prediction loss,
 //      with prediction + cycle loss (pixels and state), and where the extra time goes: the
 //      target encoder on the U future observations, the rest of the prediction loss, the cycle
 //      loss (each forward + backward, measured alone on the same sizes).
-//   prospec_benchmark [--threads N (1)] [--quick] [--no-pixel-updates]
+//   prospec_benchmark [--threads N (1)] [--quick] [--no-pixel-updates] [--cpu-time] [--acting-only]
 #include <torch/torch.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "prospec/core/acting_model.h"
 #include "prospec/core/config.h"
+#include "prospec/core/dense_layer.h"
+#include "prospec/core/fast_acting.h"
+#include "prospec/core/flow_dynamics.h"
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/prospec_factory.h"
@@ -33,6 +41,19 @@ namespace {
 using namespace prospec::core;
 using Clock = std::chrono::steady_clock;
 
+// --cpu-time: time by this thread's CPU time instead of the wall clock. On the shared, niced
+// machine a wall-clock median also counts the time other processes held the core.
+bool use_cpu_time = false;
+
+double now_ms() {
+  if (use_cpu_time) {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+  }
+  return std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count();
+}
+
 struct Timing {
   double median_ms, mean_ms;
 };
@@ -43,9 +64,9 @@ Timing time_ms(F&& f, int warmup, int reps) {
   for (int i = 0; i < warmup; ++i) f();
   std::vector<double> ms;
   for (int i = 0; i < reps; ++i) {
-    const auto start = Clock::now();
+    const double start = now_ms();
     f();
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    ms.push_back(now_ms() - start);
   }
   double sum = 0;
   for (double m : ms) sum += m;
@@ -88,9 +109,9 @@ std::vector<double> interleaved_medians(const std::vector<std::function<void()>>
   std::vector<std::vector<double>> ms(calls.size());
   for (int round = 0; round < warmup + reps; ++round) {
     for (size_t i = 0; i < calls.size(); ++i) {
-      const auto start = Clock::now();
+      const double start = now_ms();
       calls[i]();
-      const double took = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      const double took = now_ms() - start;
       if (round >= warmup) ms[i].push_back(took);
     }
   }
@@ -102,6 +123,8 @@ std::vector<double> interleaved_medians(const std::vector<std::function<void()>>
   return medians;
 }
 
+// Each variant on both paths: [2 i] on the libtorch networks, [2 i + 1] on FastActing. The
+// planner's added cost is over the plain policy of the same path.
 void acting_benchmark(bool pixels, int reps) {
   const auto spec = walker_spec();
   const std::vector<std::pair<const char*, std::vector<std::string>>> variants = {
@@ -113,17 +136,65 @@ void acting_benchmark(bool pixels, int reps) {
   std::vector<std::function<void()>> calls;
   const auto obs = observation(make_config(pixels, {}), spec);
   for (const auto& variant : variants) {
-    models.push_back(std::make_unique<ActingModel>(make_config(pixels, variant.second), spec));
-    auto* model = models.back().get();
-    calls.emplace_back([model, &obs] { (void)model->act(obs, false); });
+    for (const char* fast : {"system.fast_acting=false", "system.fast_acting=true"}) {
+      auto overrides = variant.second;
+      overrides.push_back(fast);
+      models.push_back(std::make_unique<ActingModel>(make_config(pixels, overrides), spec));
+      auto* model = models.back().get();
+      calls.emplace_back([model, &obs] { (void)model->act(obs, false); });
+    }
   }
   const auto medians = interleaved_medians(calls, 5, reps);
   for (size_t i = 0; i < variants.size(); ++i) {
-    std::printf("act %-6s %-16s median %7.3f ms", pixels ? "pixels" : "state", variants[i].first,
-                medians[i]);
-    if (i > 0) std::printf("  (+%.3f ms over plain)", medians[i] - medians[0]);
-    std::printf("\n");
+    for (size_t path = 0; path < 2; ++path) {
+      const double ms = medians[2 * i + path];
+      std::printf("act %-6s %-16s %-8s median %7.3f ms", pixels ? "pixels" : "state",
+                  variants[i].first, path == 0 ? "libtorch" : "fast", ms);
+      if (i > 0) std::printf("  (+%.3f ms over plain, same path)", ms - medians[path]);
+      std::printf("\n");
+    }
   }
+}
+
+// ----- what the CPU streams -----
+
+int64_t numel(const torch::nn::Module& module) {
+  int64_t n = 0;
+  for (const auto& p : module.parameters()) n += p.numel();
+  return n;
+}
+
+// GB/s of a 64-bit XOR over `bytes` (re-read `passes` times; the first pass is a warm-up).
+double read_bandwidth(int64_t bytes, int passes) {
+  std::vector<uint64_t> buffer(static_cast<size_t>(bytes / 8), 1);
+  uint64_t sink = 0;
+  std::vector<double> ms;
+  for (int pass = 0; pass <= passes; ++pass) {
+    const double start = now_ms();
+    uint64_t x = 0;
+    for (const uint64_t v : buffer) x ^= v;
+    sink += x;
+    if (pass > 0) ms.push_back(now_ms() - start);
+  }
+  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+  if (sink == 42) std::printf(" ");  // keeps the reads
+  return static_cast<double>(bytes) / (ms[ms.size() / 2] * 1e6);
+}
+
+// DenseLayer on `rows` rows through `layers` distinct 1024 x 1024 layers in turn (so that the
+// weights come from where a plan's do, not from L2): GB/s of weights and GFLOP/s.
+std::pair<double, double> dense_rate(int64_t rows, int layers, int reps) {
+  const auto w = torch::randn({1024, 1024}) * 0.03;
+  const auto b = torch::zeros({1024});
+  std::vector<DenseLayer> stack;
+  for (int i = 0; i < layers; ++i)
+    stack.emplace_back(w.data_ptr<float>(), b.data_ptr<float>(), 1024, 1024);
+  std::vector<float> x(static_cast<size_t>(rows * 1024), 0.5f), y(x.size());
+  int next = 0;
+  const auto t =
+      time_ms([&] { stack[next++ % layers].apply(x.data(), rows, y.data(), true); }, layers, reps);
+  const double bytes = 1024.0 * 1024 * 4;
+  return {bytes / (t.median_ms * 1e6), 2.0 * rows * 1024 * 1024 / (t.median_ms * 1e6)};
 }
 
 void planner_only_benchmark(int reps) {
@@ -142,12 +213,17 @@ void planner_only_benchmark(int reps) {
   const auto z21 = torch::tanh(torch::randn({21, 50}));
   const auto a21 = torch::rand({21, 6}) * 2 - 1;
   ProspectivePlanner p36(3, 6, 0.99), p93(9, 3, 0.99), p16(1, 6, 0.99);
+  FastActing fast;
+  fast.load(*actor, *critic, dynamic_cast<FlowDynamics*>(dynamics.get()));
   const auto m = interleaved_medians(
       {[&] { (void)actor->sample(z, gen); }, [&] { (void)actor->sample(zk, gen); },
        [&] { (void)dynamics->forward(zk, ak); }, [&] { (void)critic->min_q(z21, a21); },
        [&] { (void)p36.plan(z, *actor, *critic, *dynamics, false, gen); },
        [&] { (void)p93.plan(z, *actor, *critic, *dynamics, false, gen); },
-       [&] { (void)p16.plan(z, *actor, *critic, *dynamics, false, gen); }},
+       [&] { (void)p16.plan(z, *actor, *critic, *dynamics, false, gen); },
+       [&] { (void)fast.policy_action(z, false, gen); },
+       [&] { (void)fast.plan(p36, z, false, gen); }, [&] { (void)fast.plan(p93, z, false, gen); },
+       [&] { (void)fast.plan(p16, z, false, gen); }},
       5, reps);
   std::printf("policy sample [1, D] (latent -> action):  median %7.3f ms\n", m[0]);
   std::printf(
@@ -157,6 +233,47 @@ void planner_only_benchmark(int reps) {
   std::printf("plan() k=3 t=6 (latent -> action):        median %7.3f ms\n", m[4]);
   std::printf("plan() k=9 t=3 (latent -> action):        median %7.3f ms\n", m[5]);
   std::printf("plan() k=1 t=6 (latent -> action):        median %7.3f ms\n", m[6]);
+  std::printf("fast policy sample [1, D]:                 median %7.3f ms\n", m[7]);
+  std::printf("fast plan() k=3 t=6 / k=9 t=3 / k=1 t=6:   median %7.3f / %.3f / %.3f ms\n", m[8],
+              m[9], m[10]);
+  std::printf(
+      "added over the policy sample: libtorch k=3 t=6 +%.3f, k=9 t=3 +%.3f ms; "
+      "fast +%.3f, +%.3f ms\n",
+      m[4] - m[0], m[5] - m[0], m[8] - m[7], m[9] - m[7]);
+
+  // The machine's limit for the fast path: each plan reads the actor's weights once per step
+  // (t+1 passes, sequential: a_j needs z_j), the critic's once and the flow's t times; the
+  // actor (4.5 MB at Table 14) does not fit this CPU's L2, so every pass streams it again.
+  const double actor_mb = 4e-6 * static_cast<double>(numel(*actor));
+  const double critic_mb = 4e-6 * static_cast<double>(numel(*critic));
+  const double flow_mb = 4e-6 * static_cast<double>(numel(*dynamics));
+  for (auto [k, t, ms] : {std::tuple{3, 6, m[8]}, {9, 3, m[9]}}) {
+    const double mb = (t + 1) * actor_mb + critic_mb + t * flow_mb;
+    std::printf("fast plan() k=%d t=%d reads %.1f MB of weights: %.1f GB/s achieved\n", k, t, mb,
+                mb / ms);
+  }
+  std::printf(
+      "read bandwidth (64-bit XOR): %.1f GB/s over %.1f MB (the weights of actor + "
+      "critic + flow), %.1f GB/s over 256 MB\n",
+      read_bandwidth(static_cast<int64_t>((actor_mb + critic_mb + flow_mb) * 1e6), 20),
+      actor_mb + critic_mb + flow_mb, read_bandwidth(int64_t{256} << 20, 5));
+  for (int64_t rows : {1, 3, 21}) {
+    const auto [gbs, gflops] = dense_rate(rows, 8, reps);
+    std::printf(
+        "DenseLayer [%2lld, 1024] x 1024^2 over 8 layers (32 MB): %.1f GB/s, %.1f GFLOP/s\n",
+        static_cast<long long>(rows), gbs, gflops);
+  }
+  std::printf("DenseLayer kernel: %s\n", DenseLayer::vectorised() ? "AVX-512" : "portable");
+  // What a sync costs on each path (prospec_train syncs after every update): libtorch copies the
+  // learner's modules, fast acting packs the learner's actor and critic instead of copying them.
+  const auto config = make_config(false, {});
+  Learner learner(config, walker_spec());
+  ActingModel slow(make_config(false, {"system.fast_acting=false"}), walker_spec());
+  ActingModel quick(config, walker_spec());
+  const auto sync = interleaved_medians(
+      {[&] { slow.sync_from(learner); }, [&] { quick.sync_from(learner); }}, 2, 20);
+  std::printf("sync_from (state, Table 14 sizes): libtorch %.2f ms, fast %.2f ms\n", sync[0],
+              sync[1]);
 }
 
 // ----- 2. updates -----
@@ -260,17 +377,21 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "libtorch threads")->check(CLI::Range(1, 1 << 30));
   app.add_flag("--quick", quick, "fewer repetitions");
   app.add_flag("--no-pixel-updates", no_pixel_updates, "skip the pixel update benchmark");
+  app.add_flag("--cpu-time", use_cpu_time, "time by thread CPU time, not the wall clock");
+  bool acting_only = false;
+  app.add_flag("--acting-only", acting_only, "acting and planning only (no update benchmark)");
   CLI11_PARSE(app, argc, argv);
   const bool pixel_updates = !no_pixel_updates;
   keep_freed_memory_in_process();            // as prospec_train and prospec_agent run
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line, also into a file or a pipe
   torch::set_num_threads(threads);
   torch::manual_seed(1);
-  std::printf("threads %d\n", threads);
+  std::printf("threads %d, %s\n", threads, use_cpu_time ? "thread CPU time" : "wall clock");
   const int act_reps = quick ? 50 : 300;
   acting_benchmark(false, act_reps);
   acting_benchmark(true, quick ? 20 : 100);
   planner_only_benchmark(act_reps);
+  if (acting_only) return 0;
   update_benchmark(false, quick ? 4 : 10);
   if (pixel_updates) update_benchmark(true, quick ? 2 : 4);
   return 0;

@@ -3,7 +3,8 @@
 # with the planner (k=3 t=6, k=9 t=3) vs the plain policy, pixels and state; plan() and its
 # parts; one Learner::update() at batch 512 without / with the ProSpec losses and where the
 # extra time goes. Single thread, niced (the machine is shared).
-#   usage: scripts/bench_prospec.sh [--quick] [--no-pixel-updates] [--threads N]
+#   usage: scripts/bench_prospec.sh [--quick] [--no-pixel-updates] [--threads N] [--cpu-time]
+#          [--acting-only]
 #   env:   BUILD_DIR (build_dev)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

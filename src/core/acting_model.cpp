@@ -88,11 +88,18 @@ void ActingModel::load_fast_acting() {
 void ActingModel::sync_from(const Learner& learner) {
   std::lock_guard<std::mutex> lock(learner.weights_mutex());
   copy_parameters(*learner.encoder(), *encoder_);
-  copy_parameters(*learner.actor(), *actor_);
-  copy_parameters(*learner.critic(), *critic_);
   if (dynamics_ && learner.dynamics()) {
     copy_parameters(static_cast<const torch::nn::Module&>(*learner.dynamics()), *dynamics_);
   }
+  if (fast_ && (!planner_ || fast_->can_plan())) {
+    // The fast path does all of the actor's and critic's acting work, so its packed weights are
+    // the acting copy: packed straight from the learner's (prospec_train syncs after every
+    // update; a second copy into actor_ and critic_, which nothing would read, costs as much).
+    fast_->load(*learner.actor(), *learner.critic(), dynamic_cast<FlowDynamics*>(dynamics_.get()));
+    return;
+  }
+  copy_parameters(*learner.actor(), *actor_);
+  copy_parameters(*learner.critic(), *critic_);
   if (fast_) load_fast_acting();
 }
 

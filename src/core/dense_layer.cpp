@@ -125,14 +125,16 @@ DenseLayer::DenseLayer(const float* weight, const float* bias, int64_t in, int64
     group_offsets_.push_back(dst - packed_.data());
     const int64_t width = std::min(kGroupPanels, panels - first) * kPanel;
     const int64_t start = first * kPanel;
-    // Tiles of 16 inputs: each output's 16 weights are read as one cache line and land in a
-    // 16 x width destination tile that stays in L1 (repacking runs at every sync).
+    // 16 outputs at a time: each input's 16 weights fill one destination cache line, read from
+    // 16 source rows walked front to back (streams the prefetchers follow). Column by column
+    // over all 64 rows, or row by row with scattered stores, made a sync 4x slower than a copy.
     const int64_t valid = std::min(width, out - start);
-    for (int64_t i0 = 0; i0 < in; i0 += 16) {
-      const int64_t tile = std::min<int64_t>(16, in - i0);
-      for (int64_t l = 0; l < valid; ++l) {
-        const float* src = weight + (start + l) * in + i0;
-        for (int64_t ii = 0; ii < tile; ++ii) dst[(i0 + ii) * width + l] = src[ii];
+    for (int64_t l0 = 0; l0 < valid; l0 += kPanel) {
+      const int64_t lanes = std::min(kPanel, valid - l0);
+      const float* src = weight + (start + l0) * in;
+      for (int64_t i = 0; i < in; ++i) {
+        float* line = dst + i * width + l0;
+        for (int64_t l = 0; l < lanes; ++l) line[l] = src[l * in + i];
       }
     }
     dst += in * width;
