@@ -72,7 +72,9 @@ ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
     view_ = std::make_unique<Augmenter>(
         Augmenter::centre_only(config.env.render_size, config.env.image_size));
   }
-  if (config.system.fast_acting && device_.is_cpu()) {
+  // Only with the planner: for the plain policy alone the packed path saves ~0.5 ms per action
+  // while its sync (repacking) costs ~5 ms more than libtorch's copy (docs/BENCHMARKS.md).
+  if (config.system.fast_acting && device_.is_cpu() && planner_) {
     fast_ = std::make_unique<FastActing>();
     load_fast_acting();
   }

@@ -120,7 +120,8 @@ struct SystemConfig {
   // The acting copy's policy, critic and flow dynamics on packed weights without libtorch's
   // per-op dispatch (FastActing): the same actions and plans to float rounding, the same random
   // draws, about 3x less planner time per action (docs/BENCHMARKS.md, "ProSpec components").
-  // CPU only (device cuda acts on libtorch); false acts on the libtorch networks.
+  // CPU and planner only (device cuda, and the plain policy of ProSpec-NP, act on libtorch,
+  // whose sync is cheaper than repacking); false acts on the libtorch networks.
   bool fast_acting = true;
   uint64_t seed = 1;
 };
