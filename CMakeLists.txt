@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.16)
 project(prospec LANGUAGES C CXX)
 
 # Layers (see docs/architecture.md):
-#   prospec_sim, prospec_sim_urdf  MuJoCo tasks + OSMesa renderer; URDF kinematics. No ROS, no torch
+#   prospec_sim, prospec_sim_urdf  MuJoCo tasks + OSMesa/EGL renderer; URDF kinematics. No ROS, no torch
 #   prospec_core                   learning on libtorch, no ROS
 #   prospec_agent_runtime          the agent node's ROS-free part (core)
 #   prospec_ros_common, prospec_ros_sim, prospec_ros_agent
@@ -31,8 +31,9 @@ find_package(Torch REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
-find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+# Headers only: the renderer loads libOSMesa.so.8 or libEGL.so.1 at run time (cmake/sim.cmake).
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+find_path(EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
 
 set(PROSPEC_HAVE_ROS OFF)
 if(PROSPEC_WITH_ROS)

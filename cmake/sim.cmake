@@ -1,4 +1,4 @@
-# sim component: MuJoCo tasks + OSMesa renderer (no ROS, no torch). See docs/development.md.
+# sim component: MuJoCo tasks + OSMesa/EGL renderer (no ROS, no torch). See docs/development.md.
 add_library(prospec_sim
   src/sim/tolerance.cpp
   src/sim/task.cpp
@@ -10,13 +10,19 @@ add_library(prospec_sim
   src/sim/cheetah_run_task.cpp
   src/sim/ball_in_cup_task.cpp
   src/sim/randomizers.cpp
+  src/sim/render_backend.cpp
+  src/sim/osmesa_context.cpp
+  src/sim/egl_context.cpp
+  src/sim/gl_context_factory.cpp
   src/sim/offscreen_renderer.cpp
   src/sim/environment.cpp)
 target_include_directories(prospec_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_include_directories(prospec_sim SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
-# OSMesa only (no libGL / libEGL): MuJoCo 2.2 picks its GL entry points from what is loaded.
-target_link_libraries(prospec_sim PUBLIC mujoco::mujoco PRIVATE ${OSMESA_LIBRARY})
+target_include_directories(prospec_sim SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR} ${EGL_INCLUDE_DIR})
+# Neither libOSMesa nor libEGL is linked: the chosen backend dlopens its library (MuJoCo 2.2 takes
+# its GL entry points from whichever of eglGetProcAddress / OSMesaGetProcAddress is global, so
+# both loaded globally would break OSMesa). Only their headers are needed to build.
+target_link_libraries(prospec_sim PUBLIC mujoco::mujoco PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(prospec_sim PRIVATE ${PROSPEC_WARNINGS})
 set_target_properties(prospec_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS prospec_sim
@@ -30,6 +36,9 @@ prospec_add_gtest(test_sim_models SOURCES test/sim/test_models.cpp LIBS prospec_
 prospec_add_gtest(test_sim_environment SOURCES test/sim/test_environment.cpp LIBS prospec_sim)
 prospec_add_gtest(test_sim_observations SOURCES test/sim/test_observations.cpp LIBS prospec_sim)
 prospec_add_gtest(test_sim_stepping SOURCES test/sim/test_stepping.cpp LIBS prospec_sim)
+# OSMesa and EGL render the same pixels (each backend in its own child process).
+prospec_add_gtest(test_sim_render_backends SOURCES test/sim/test_render_backends.cpp
+  LIBS prospec_sim)
 
 # URDF forward kinematics (urdfdom, Eigen): a separate library so prospec_sim needs no urdfdom.
 find_package(urdfdom QUIET)

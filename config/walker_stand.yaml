@@ -8,6 +8,8 @@ env:
   render_size: 100        # not in the paper: CURL renders 100x100 and random-crops to 84
   image_size: 84          # Table 14 observation downsampling (84, 84)
   frame_stack: 3          # Table 14
+render:
+  backend: osmesa         # ours: osmesa | egl | auto (README "On a GPU")
 augmentation:
   mode: crop              # Table 14 random crop (offsets 0..16 inclusive)
   intensity: true         # Table 14 intensity

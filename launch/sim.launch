@@ -5,6 +5,8 @@
        action_repeat   0 = the task's benchmark default (walker, finger 2; cartpole 8;
                        reacher, cheetah, ball_in_cup 4)
        render          false: state only, empty images, no GL context
+       render_backend  osmesa | egl (a GPU, else Mesa surfaceless: the same pixels) | auto
+                       (EGL where it works, else OSMesa)
        image_width/height, camera (MJCF camera id; 0 = DMC's benchmark camera)
        seed            initial seed of the simulator's random stream (std::mt19937_64)
        lock_step       true: step once per action answering the latest observation's seq;
@@ -28,6 +30,7 @@
   <arg name="task" default="walker_walk"/>
   <arg name="action_repeat" default="0"/>
   <arg name="render" default="true"/>
+  <arg name="render_backend" default="osmesa"/>
   <arg name="image_width" default="84"/>
   <arg name="image_height" default="84"/>
   <arg name="camera" default="0"/>
@@ -50,6 +53,7 @@
     <param name="task" value="$(arg task)"/>
     <param name="action_repeat" value="$(arg action_repeat)"/>
     <param name="render" value="$(arg render)"/>
+    <param name="render_backend" value="$(arg render_backend)"/>
     <param name="image_width" value="$(arg image_width)"/>
     <param name="image_height" value="$(arg image_height)"/>
     <param name="camera" value="$(arg camera)"/>

@@ -30,12 +30,15 @@
   <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)_$(arg obs)_seed$(arg seed)"/>
   <!-- The simulator renders env.render_size (config/<task>.yaml: 100) for the agent. -->
   <arg name="render_size" default="100"/>
+  <!-- osmesa | egl | auto: the simulator's GL (README "On a GPU"); device:=cuda pairs with egl. -->
+  <arg name="render_backend" default="osmesa"/>
   <!-- The task's URDF, empty where there is none yet (only the walker has one). -->
   <arg name="urdf" default="$(eval find('prospec') + '/models/walker.urdf' if arg('task').startswith('walker_') else '')"/>
 
   <include file="$(find prospec)/launch/sim.launch">
     <arg name="task" value="$(arg task)"/>
     <arg name="render" value="$(eval arg('obs') == 'pixels' or arg('rviz'))"/>
+    <arg name="render_backend" value="$(arg render_backend)"/>
     <arg name="image_width" value="$(arg render_size)"/>
     <arg name="image_height" value="$(arg render_size)"/>
     <arg name="seed" value="$(arg seed)"/>

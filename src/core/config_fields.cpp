@@ -49,6 +49,10 @@ std::vector<ConfigField> make_fields() {
   env.add("frame_stack", &EnvConfig::frame_stack, within(1, 16), kMustMatch);
   env.add("camera", &EnvConfig::camera, at_least(0));
 
+  SectionFields<RenderConfig> render(fields, "render", &Config::render);
+  // The names of prospec::sim::parse_render_backend (the core does not link the simulator).
+  render.add("backend", &RenderConfig::backend, one_of({"osmesa", "egl", "auto"}));
+
   SectionFields<AugmentationConfig> aug(fields, "augmentation", &Config::augmentation);
   aug.add("mode", &AugmentationConfig::mode, one_of({"crop", "shift", "none"}));
   aug.add("pad", &AugmentationConfig::pad, within(0, 32));

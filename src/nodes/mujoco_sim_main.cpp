@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     prospec::ros_bridge::MujocoSimNode node(nh, private_nh,
                                             prospec::ros_bridge::read_sim_node_options(private_nh));
     node.start();
-    // One thread: stepping, rendering (OSMesa context) and publishing stay on it.
+    // One thread: stepping, rendering (GL context) and publishing stay on it.
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL("mujoco_sim: %s", e.what());

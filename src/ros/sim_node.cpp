@@ -40,6 +40,13 @@ SimNodeOptions read_sim_node_options(const ros::NodeHandle& pnh) {
   pnh.param<std::string>("task", e.task, e.task);
   e.action_repeat = checked_param(pnh, "action_repeat", 0, 0);
   pnh.param("render", e.render, e.render);
+  std::string backend;
+  pnh.param<std::string>("render_backend", backend, sim::render_backend_name(e.render_backend));
+  try {
+    e.render_backend = sim::parse_render_backend(backend);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string("parameter ~render_backend: ") + error.what());
+  }
   e.image_width = checked_param(pnh, "image_width", e.image_width, 1);
   e.image_height = checked_param(pnh, "image_height", e.image_height, 1);
   e.camera = checked_param(pnh, "camera", e.camera, 0);

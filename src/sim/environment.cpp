@@ -138,8 +138,8 @@ Environment::Environment(const EnvironmentOptions& options) : impl_(std::make_un
   e.task->check_model(e.model);
   e.data = mj_makeData(e.model);
   if (options.render)
-    e.renderer = std::make_unique<OffscreenRenderer>(e.model, options.image_width,
-                                                     options.image_height, options.camera);
+    e.renderer = std::make_unique<OffscreenRenderer>(
+        e.model, options.image_width, options.image_height, options.camera, options.render_backend);
   e.rng.seed(options.seed);
   e.physics_steps_per_env_step = e.task->physics_steps_per_env_step();
   e.env_steps_per_episode = e.task->env_steps_per_episode();

@@ -1,33 +1,29 @@
 #include "prospec/sim/offscreen_renderer.h"
 
-#include <GL/osmesa.h>
 #include <mujoco/mujoco.h>
 
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
+#include "prospec/sim/gl_context_factory.h"
+
 namespace prospec::sim {
 
 struct OffscreenRenderer::Impl {
   mjModel* model = nullptr;
   int width = 0, height = 0;
-  OSMesaContext gl = nullptr;
-  std::vector<uint8_t> gl_buffer;  // OSMesa's default framebuffer (unused: we draw offscreen)
+  std::unique_ptr<GlContext> gl;
   std::vector<uint8_t> bottom_up;  // mjr_readPixels output, before the row flip
   mjvScene scene;
   mjrContext context;
   mjvCamera camera;
   mjvOption option;
   bool scene_made = false, context_made = false;
-
-  void make_current() {
-    if (!OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, width, height))
-      throw std::runtime_error("OSMesaMakeCurrent failed");
-  }
 };
 
-OffscreenRenderer::OffscreenRenderer(mjModel* model, int width, int height, int camera)
+OffscreenRenderer::OffscreenRenderer(mjModel* model, int width, int height, int camera,
+                                     RenderBackend backend)
     : impl_(std::make_unique<Impl>()) {
   if (width <= 0 || height <= 0 || width > 4096 || height > 4096)
     throw std::invalid_argument("image size must be in 1..4096, got " + std::to_string(width) +
@@ -42,11 +38,8 @@ OffscreenRenderer::OffscreenRenderer(mjModel* model, int width, int height, int 
   model->vis.global.offwidth = width;
   model->vis.global.offheight = height;
 
-  // RGBA, 24-bit depth, 8-bit stencil, no accumulation buffer.
-  r.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
-  if (!r.gl) throw std::runtime_error("OSMesaCreateContextExt failed");
-  r.gl_buffer.resize(static_cast<size_t>(width) * height * 4);
-  r.make_current();
+  r.gl = make_gl_context(backend, width, height);
+  r.gl->make_current();
 
   mjv_defaultScene(&r.scene);
   mjv_makeScene(model, &r.scene, 2000);
@@ -67,18 +60,23 @@ OffscreenRenderer::OffscreenRenderer(mjModel* model, int width, int height, int 
 
 OffscreenRenderer::~OffscreenRenderer() {
   Impl& r = *impl_;
-  if (r.gl) OSMesaMakeCurrent(r.gl, r.gl_buffer.data(), GL_UNSIGNED_BYTE, r.width, r.height);
+  // mjr_freeContext deletes GL objects: the context must be current (the GlContext goes after).
+  try {
+    if (r.gl) r.gl->make_current();
+  } catch (const std::runtime_error&) {  // a destructor must not throw; the GL objects leak
+    return;
+  }
   if (r.context_made) mjr_freeContext(&r.context);
   if (r.scene_made) mjv_freeScene(&r.scene);
-  if (r.gl) OSMesaDestroyContext(r.gl);
 }
 
 int OffscreenRenderer::width() const { return impl_->width; }
 int OffscreenRenderer::height() const { return impl_->height; }
+const std::string& OffscreenRenderer::description() const { return impl_->gl->description(); }
 
 void OffscreenRenderer::render(const mjData* data, std::vector<uint8_t>& rgb) {
   Impl& r = *impl_;
-  r.make_current();
+  r.gl->make_current();
   // mjv_updateScene takes a non-const mjData (it does not modify the physics state).
   mjv_updateScene(r.model, const_cast<mjData*>(data), &r.option, nullptr, &r.camera, mjCAT_ALL,
                   &r.scene);

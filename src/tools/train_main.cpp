@@ -176,6 +176,8 @@ class Trainer {
     o.task = c.env.task;
     o.action_repeat = c.env.action_repeat;
     o.render = c.pixels();
+    // Validated by the config (osmesa | egl | auto), so this parse cannot fail.
+    o.render_backend = prospec::sim::parse_render_backend(c.render.backend);
     o.image_width = o.image_height = c.env.render_size;
     o.camera = c.env.camera;
     o.seed = c.system.seed;

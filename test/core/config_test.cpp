@@ -161,6 +161,7 @@ size_t fields_in(const std::string& section) {
 // written nor validated: caught here.
 TEST(ConfigTest, TheFieldListNamesEveryMember) {
   EXPECT_EQ(fields_in("env"), member_count<EnvConfig>());
+  EXPECT_EQ(fields_in("render"), member_count<RenderConfig>());
   EXPECT_EQ(fields_in("augmentation"), member_count<AugmentationConfig>());
   EXPECT_EQ(fields_in("network"), member_count<NetworkConfig>());
   EXPECT_EQ(fields_in("sac"), member_count<SacConfig>());
@@ -169,7 +170,7 @@ TEST(ConfigTest, TheFieldListNamesEveryMember) {
   EXPECT_EQ(fields_in("train"), member_count<TrainConfig>());
   EXPECT_EQ(fields_in("system"), member_count<SystemConfig>());
   EXPECT_EQ(fields_in("prospec"), member_count<ProSpecConfig>());
-  EXPECT_EQ(member_count<Config>(), 9u);     // the sections above
+  EXPECT_EQ(member_count<Config>(), 10u);    // the sections above
   EXPECT_EQ(member_count<EnvConfig>(), 7u);  // the counter itself counts
 }
 

@@ -120,8 +120,18 @@ struct SystemConfig {
   uint64_t seed = 1;
 };
 
+// How camera images are rendered (the trainer's simulator; the ROS simulator node takes its
+// ~render_backend parameter instead).
+struct RenderConfig {
+  // osmesa | egl | auto. osmesa: Mesa's software GL, what docs/BENCHMARKS.md measured; egl: a GPU
+  // through EGL (or Mesa surfaceless on a CPU: the same pixels, test_sim_render_backends); auto:
+  // EGL where a context can be made, else OSMesa with a one-line log of why.
+  std::string backend = "osmesa";
+};
+
 struct Config {
   EnvConfig env;
+  RenderConfig render;
   AugmentationConfig augmentation;
   NetworkConfig network;
   SacConfig sac;

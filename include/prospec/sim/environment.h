@@ -1,8 +1,8 @@
 // A DeepMind-Control-style task (walker stand/walk/run, cartpole swingup, finger spin, reacher
 // easy, cheetah run, ball_in_cup catch; make_task / task_names in task.h) on MuJoCo, with
-// optional OSMesa pixel rendering. No ROS, no torch: the ROS node and the headless trainer both
-// drive this class. Not thread-safe: use one Environment from one thread at a time (several
-// Environments in one process are fine; each has its own GL context).
+// optional pixel rendering (OSMesa or EGL: offscreen_renderer.h). No ROS, no torch: the ROS node
+// and the headless trainer both drive this class. Not thread-safe: use one Environment from one
+// thread at a time (several Environments in one process are fine; each has its own GL context).
 // Instability: when MuJoCo flags bad qpos/qvel/qacc (it then resets mjData itself) or the state
 // turns non-finite, the agent step ends the episode with last = unstable = true (not terminal,
 // reward of the completed env steps only), the state is reset to the model's default so the
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "prospec/core/task_description.h"
+#include "prospec/sim/render_backend.h"
 
 namespace prospec::sim {
 
@@ -26,6 +27,9 @@ struct EnvironmentOptions {
   // cheetah and ball_in_cup 4).
   int action_repeat = 0;
   bool render = true;  // false: state only (no GL context at all)
+  // The GL library that renders (render_backend.h). OSMesa by default: the figures in
+  // docs/BENCHMARKS.md were rendered with it; EGL gives the same pixels (test_sim_render_backends).
+  RenderBackend render_backend = RenderBackend::kOsmesa;
   int image_width = 84, image_height = 84;
   int camera = 0;
   uint64_t seed = 0;
@@ -66,7 +70,7 @@ struct JointReading {
 class Environment {
  public:
   // Throws std::invalid_argument on an unknown task, bad sizes or a missing/invalid model file,
-  // std::runtime_error when the OSMesa context cannot be created.
+  // std::runtime_error when the GL context cannot be created.
   explicit Environment(const EnvironmentOptions& options);
   ~Environment();
   Environment(const Environment&) = delete;
