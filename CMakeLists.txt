@@ -7,10 +7,14 @@ project(prospec LANGUAGES C CXX)
 #   prospec_agent_runtime          the agent node's ROS-free part (core)
 #   prospec_ros_common, prospec_ros_sim, prospec_ros_agent
 #                                  thin ROS adapters of the two nodes (only when catkin is found)
-# Without catkin (a GPU box with its own libtorch) core, sim, the trainer and benchmarks build alone.
+# Without catkin, or with -DPROSPEC_WITH_ROS=OFF (a GPU box with its own libtorch: -DTorch_DIR=...),
+# core, sim, the agent runtime, the trainer, the benchmarks and their gtests build alone.
 # A test that needs a missing tool is not registered, and configuring says so.
 
-set(CMAKE_CXX_STANDARD 17)
+# C++17 at least; a libtorch that needs more says so through its target's compile features.
+if(NOT DEFINED CMAKE_CXX_STANDARD)
+  set(CMAKE_CXX_STANDARD 17)
+endif()
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
@@ -28,6 +32,13 @@ endif()
 
 find_package(mujoco REQUIRED)
 find_package(Torch REQUIRED)
+# TorchConfig puts its C++ ABI flag on the torch target; our other libraries (yaml-cpp, gtest)
+# are Debian's, built with the new ABI, so an old-ABI libtorch would fail at link time.
+if(TORCH_CXX_FLAGS MATCHES "_GLIBCXX_USE_CXX11_ABI=0")
+  message(FATAL_ERROR "prospec: the libtorch in ${Torch_DIR} uses the pre-C++11 ABI "
+    "(_GLIBCXX_USE_CXX11_ABI=0); Debian's yaml-cpp needs the C++11 ABI: use a cxx11-abi libtorch")
+endif()
+message(STATUS "prospec: libtorch ${Torch_VERSION} from ${Torch_DIR}")
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
@@ -60,9 +71,19 @@ if(PROSPEC_HAVE_ROS)
   set(PROSPEC_LIB_DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   set(PROSPEC_SHARE_DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 else()
+  if(PROSPEC_WITH_ROS)
+    message(STATUS "prospec: catkin/roscpp not found: building without ROS")
+  endif()
+  message(STATUS "prospec: ROS-free build (libraries, prospec_train, benchmarks, core/sim/agent "
+    "gtests); skipped: messages, services, the mujoco_sim and prospec_agent nodes, rostests, "
+    "catkin_lint")
   enable_testing()
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
+  find_package(GTest QUIET)
+  if(GTest_FOUND)
+    include(GoogleTest)
+  else()
+    message(STATUS "prospec: no GTest (Debian: libgtest-dev), the gtests are not built")
+  endif()
   set(PROSPEC_BIN_DESTINATION bin)
   set(PROSPEC_LIB_DESTINATION lib)
   set(PROSPEC_SHARE_DESTINATION share/prospec)
@@ -79,6 +100,8 @@ function(prospec_add_gtest name)
     if(TARGET ${name})
       target_link_libraries(${name} gtest_main)
     endif()
+  elseif(NOT GTest_FOUND)
+    return()
   else()
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} GTest::gtest_main)
@@ -115,8 +138,10 @@ include(cmake/sim.cmake)
 include(cmake/core.cmake)
 if(PROSPEC_HAVE_ROS)
   include(cmake/ros_sim.cmake)
-  include(cmake/ros_agent.cmake)
 endif()
+# ros_agent.cmake starts with the ROS-free agent runtime and its gtests, and returns before the
+# node when there is no ROS.
+include(cmake/ros_agent.cmake)
 
 install(DIRECTORY include/prospec/ DESTINATION include/prospec)
 foreach(dir launch config models rviz)

@@ -41,6 +41,10 @@ prospec_add_gtest(test_agent_runtime SOURCES test/agent/test_agent_runtime.cpp
   test/agent/test_probe_head.cpp
   LIBS prospec_agent_runtime prospec_sim)
 
+# Everything below needs ROS (CMakeLists.txt includes this file in the ROS-free build too).
+if(NOT PROSPEC_HAVE_ROS)
+  return()
+endif()
 
 # The prospec_agent node: ROS plumbing over the runtime (no torch in these TUs).
 add_library(prospec_ros_agent STATIC

@@ -92,7 +92,7 @@ std::pair<torch::Tensor, torch::Tensor> ActorImpl::forward(const torch::Tensor& 
   return {out[0], log_std};
 }
 
-PolicySample ActorImpl::sample(const torch::Tensor& z, c10::optional<at::Generator> gen) {
+PolicySample ActorImpl::sample(const torch::Tensor& z, OptionalGenerator gen) {
   auto [mu, log_std] = forward(z);
   auto noise =
       torch::randn(mu.sizes(), gen, torch::TensorOptions().dtype(mu.dtype())).to(mu.device());

@@ -57,7 +57,7 @@ void ProspectivePlanner::set_params(int k, int horizon) {
 
 PlanResult ProspectivePlanner::plan(const torch::Tensor& z, ActorImpl& actor, CriticImpl& critic,
                                     LatentDynamics& dynamics, bool deterministic,
-                                    c10::optional<at::Generator> gen) const {
+                                    OptionalGenerator gen) const {
   if (!z.defined() || z.dim() != 2 || z.size(0) != 1 || z.size(1) != dynamics.latent_dim()) {
     throw std::invalid_argument("ProspectivePlanner::plan: z must be [1, " +
                                 std::to_string(dynamics.latent_dim()) + "]");

@@ -1,5 +1,8 @@
 #include "prospec/sim/egl_context.h"
 
+// Newer eglplatform.h include the X11 headers unless told not to: no window here, and the GPU
+// machine has no X11 headers.
+#define EGL_NO_X11
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GL/gl.h>

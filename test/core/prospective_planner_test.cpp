@@ -172,7 +172,7 @@ TEST(ProspectivePlannerTest, ParamsChangeBetweenActionsAndBadValuesChangeNothing
   EXPECT_THROW(ProspectivePlanner(3, 6, 0.0), std::invalid_argument);
   EXPECT_THROW(ProspectivePlanner(3, 6, 1.5), std::invalid_argument);
   EXPECT_THROW(planner.plan(torch::zeros({2, kLatent}), *f.actor, *f.critic, f.dynamics, false,
-                            c10::nullopt),
+                            kNoGenerator),
                std::invalid_argument);
   EXPECT_THROW(parse_rollout_policy("greedy"), std::invalid_argument);
 }

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "prospec/core/config.h"
+#include "prospec/core/optional_generator.h"
 
 namespace prospec::core {
 
@@ -53,7 +54,7 @@ class ActorImpl : public torch::nn::Module {
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& z);
   // Reparameterised sample; the Gaussian noise is drawn on the CPU from `gen` (a CPU generator)
   // and moved to z's device, so the same seed gives the same actions on every device.
-  PolicySample sample(const torch::Tensor& z, c10::optional<at::Generator> gen = c10::nullopt);
+  PolicySample sample(const torch::Tensor& z, OptionalGenerator gen = kNoGenerator);
   torch::Tensor mean_action(const torch::Tensor& z);  // tanh(mean), the deterministic policy
   int64_t action_dim() const { return action_dim_; }
 

@@ -48,8 +48,7 @@ class ProspectivePlanner {
   // under torch::NoGradGuard: it trains nothing. `gen` (CPU generator) drives every draw;
   // without it the global generator is used.
   PlanResult plan(const torch::Tensor& z, ActorImpl& actor, CriticImpl& critic,
-                  LatentDynamics& dynamics, bool deterministic,
-                  c10::optional<at::Generator> gen) const;
+                  LatentDynamics& dynamics, bool deterministic, OptionalGenerator gen) const;
 
  private:
   int k_;
