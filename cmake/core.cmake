@@ -57,6 +57,9 @@ prospec_add_gtest(prospec_core_test
 prospec_add_gtest(prospec_core_learning_test
   SOURCES test/core/learning_test.cpp
   LIBS prospec_core prospec_sim)
+# The pixel update and acting on a CUDA device (skipped without one; scripts/device/gpu_run.sh).
+prospec_add_gtest(prospec_core_cuda_test SOURCES test/core/cuda_test.cpp
+  LIBS prospec_core prospec_sim)
 # SIGINT / SIGTERM mid-episode: prospec_train stops within seconds and --resume goes on.
 add_test(NAME prospec_train_signal_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_signal_test.sh
