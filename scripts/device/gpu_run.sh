@@ -100,12 +100,13 @@ cmake -S "$root" -B "$build" "${cmake_args[@]}" >"$out/cmake.log" 2>&1 ||
   { tail -30 "$out/cmake.log"; fail "cmake configure (see cmake.log)"; }
 grep -E '^-- prospec:' "$out/cmake.log" | tee -a "$log"
 build_start=$(date +%s)
-cmake --build "$build" -j"$(nproc)" --target prospec_train prospec_core_test >"$out/build.log" 2>&1 ||
+targets=(prospec_train prospec_core_test prospec_core_cuda_test)
+cmake --build "$build" -j"$(nproc)" --target "${targets[@]}" >"$out/build.log" 2>&1 ||
   { tail -30 "$out/build.log"; fail "build (see build.log)"; }
-say "built prospec_train and prospec_core_test in $(($(date +%s) - build_start)) s"
+say "built ${targets[*]} in $(($(date +%s) - build_start)) s"
 grep -i 'warning:' "$out/build.log" | head -5 | tee -a "$log" || true
 
-# ---- 3. the core gtests (libtorch on this machine; CPU tensors: the tests choose no device) ----
+# ---- 3. the core gtests (CPU tensors: they choose no device) and the CUDA one ----
 test_limit=$(((budget - $(elapsed)) / 4))
 [ "$test_limit" -gt 240 ] && test_limit=240
 test_start=$(date +%s)
@@ -114,6 +115,12 @@ if timeout "$test_limit" "$build/prospec_core_test" --gtest_brief=1 \
   say "prospec_core_test passed in $(($(date +%s) - test_start)) s"
 else
   say "prospec_core_test FAILED or ran past $test_limit s (core_test.log); training anyway"
+fi
+# The pixel update on the GPU (skips itself without CUDA).
+if timeout 120 "$build/prospec_core_cuda_test" >"$out/cuda_test.log" 2>&1; then
+  say "prospec_core_cuda_test: $(grep -Eo '(PASSED|SKIPPED).*' "$out/cuda_test.log" | head -1)"
+else
+  say "prospec_core_cuda_test FAILED (cuda_test.log); training anyway"
 fi
 
 # ---- 4. train for the time left ----
