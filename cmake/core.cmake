@@ -40,11 +40,11 @@ set_target_properties(prospec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Headless trainer: core + sim, no ROS.
 add_executable(prospec_train src/tools/train_main.cpp src/tools/planner_diagnostics.cpp)
-target_link_libraries(prospec_train prospec_core prospec_sim)
+target_link_libraries(prospec_train prospec_core prospec_sim CLI11::CLI11)
 target_compile_options(prospec_train PRIVATE ${PROSPEC_WARNINGS})
 
 add_executable(prospec_core_benchmark bench/core_benchmark.cpp)
-target_link_libraries(prospec_core_benchmark prospec_core)
+target_link_libraries(prospec_core_benchmark prospec_core CLI11::CLI11)
 target_compile_options(prospec_core_benchmark PRIVATE ${PROSPEC_WARNINGS})
 
 
@@ -85,7 +85,7 @@ prospec_add_gtest(prospective_planner_test
 prospec_add_gtest(prospec_objective_test
   SOURCES test/core/prospec_objective_test.cpp LIBS prospec_core)
 add_executable(prospec_benchmark bench/prospec_benchmark.cpp)
-target_link_libraries(prospec_benchmark prospec_core)
+target_link_libraries(prospec_benchmark prospec_core CLI11::CLI11)
 target_compile_options(prospec_benchmark PRIVATE ${PROSPEC_WARNINGS})
 # --- end ProSpec components ---
 

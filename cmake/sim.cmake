@@ -60,6 +60,6 @@ endif()
 
 # Raw in-process simulator throughput (docs/BENCHMARKS.md, scripts/bench_sim.sh).
 add_executable(prospec_sim_benchmark bench/sim_benchmark.cpp)
-target_link_libraries(prospec_sim_benchmark prospec_sim)
+target_link_libraries(prospec_sim_benchmark prospec_sim CLI11::CLI11)
 target_compile_options(prospec_sim_benchmark PRIVATE ${PROSPEC_WARNINGS})
 install(TARGETS prospec_sim_benchmark RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})

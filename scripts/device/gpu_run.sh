@@ -13,7 +13,8 @@
 # For a CPU rehearsal: PROSPEC_GPU_DEVICE=cpu, a small budget and PROSPEC_GPU_SETS="sac.batch_size=8
 # ..." (extra --set overrides, space-separated). Other settings: PROSPEC_GPU_PREFIX (default
 # /tmp/prospec-prefix), PROSPEC_GPU_BUILD (default /tmp/prospec-gpu-build), PROSPEC_TORCH_DIR (a
-# TorchConfig.cmake directory; default: python3's torch, else the system's).
+# TorchConfig.cmake directory; default: python3's torch, else the system's),
+# PROSPEC_GPU_TEST_FILTER (a gtest filter for prospec_core_test, default all).
 set -euo pipefail
 start=$(date +%s)
 out="${1:?usage: scripts/device/gpu_run.sh OUT_DIR}"
@@ -77,7 +78,8 @@ done
 sed -i 's|/usr/include/libqhull_r/|${_IMPORT_PREFIX}/include/libqhull_r/|' \
   "$lib/cmake/mujoco/mujocoTargets.cmake"
 export LD_LIBRARY_PATH="$lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
-if ! /sbin/ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1 '; then
+# (grep without -q: an early exit would make ldconfig's SIGPIPE fail the pipeline.)
+if ! /sbin/ldconfig -p 2>/dev/null | grep 'libEGL.so.1 ' >/dev/null; then
   say "no libEGL.so.1 on this machine: using Debian's glvnd loader from the prefix"
   export LD_LIBRARY_PATH="$LD_LIBRARY_PATH:$glvnd_lib"
 fi
@@ -111,6 +113,7 @@ test_limit=$(((budget - $(elapsed)) / 4))
 [ "$test_limit" -gt 240 ] && test_limit=240
 test_start=$(date +%s)
 if timeout "$test_limit" "$build/prospec_core_test" --gtest_brief=1 \
+  --gtest_filter="${PROSPEC_GPU_TEST_FILTER:-*}" \
   --gtest_output="xml:$out/prospec_core_test.xml" >"$out/core_test.log" 2>&1; then
   say "prospec_core_test passed in $(($(date +%s) - test_start)) s"
 else
