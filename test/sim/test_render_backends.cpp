@@ -25,8 +25,9 @@ namespace prospec::sim {
 namespace {
 
 // Largest and mean absolute difference per 8-bit channel allowed between the two backends.
-// Measured on Mesa 22.3 (llvmpipe behind both): max 0, mean 0 over these 24 frames; the margin
-// leaves room for a Mesa update changing one backend's rasteriser settings before the other's.
+// Measured with Mesa 22.3 (Debian 12) and 25.0 (Debian 13), llvmpipe behind both: max 0, mean 0
+// over these 24 frames; the margin leaves room for a Mesa update changing one backend's
+// rasteriser settings before the other's.
 constexpr int kMaxChannelDifference = 8;
 constexpr double kMeanChannelDifference = 0.05;
 
