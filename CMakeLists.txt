@@ -2,15 +2,19 @@ cmake_minimum_required(VERSION 3.16)
 project(prospec LANGUAGES C CXX)
 
 # Layers (see docs/architecture.md):
-#   prospec_sim, prospec_sim_urdf  MuJoCo tasks + OSMesa renderer; URDF kinematics. No ROS, no torch
+#   prospec_sim, prospec_sim_urdf  MuJoCo tasks + OSMesa/EGL renderer; URDF kinematics. No ROS, no torch
 #   prospec_core                   learning on libtorch, no ROS
 #   prospec_agent_runtime          the agent node's ROS-free part (core)
 #   prospec_ros_common, prospec_ros_sim, prospec_ros_agent
 #                                  thin ROS adapters of the two nodes (only when catkin is found)
-# Without catkin (a GPU box with its own libtorch) core, sim, the trainer and benchmarks build alone.
+# Without catkin, or with -DPROSPEC_WITH_ROS=OFF (a GPU box with its own libtorch: -DTorch_DIR=...),
+# core, sim, the agent runtime, the trainer, the benchmarks and their gtests build alone.
 # A test that needs a missing tool is not registered, and configuring says so.
 
-set(CMAKE_CXX_STANDARD 17)
+# C++17 at least; a libtorch that needs more says so through its target's compile features.
+if(NOT DEFINED CMAKE_CXX_STANDARD)
+  set(CMAKE_CXX_STANDARD 17)
+endif()
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
@@ -28,11 +32,20 @@ endif()
 
 find_package(mujoco REQUIRED)
 find_package(Torch REQUIRED)
+# TorchConfig puts its C++ ABI flag on the torch target; our other libraries (yaml-cpp, gtest)
+# are Debian's, built with the new ABI, so an old-ABI libtorch would fail at link time.
+if(TORCH_CXX_FLAGS MATCHES "_GLIBCXX_USE_CXX11_ABI=0")
+  message(FATAL_ERROR "prospec: the libtorch in ${Torch_DIR} uses the pre-C++11 ABI "
+    "(_GLIBCXX_USE_CXX11_ABI=0); Debian's yaml-cpp needs the C++11 ABI: use a cxx11-abi libtorch")
+endif()
+message(STATUS "prospec: libtorch ${Torch_VERSION} from ${Torch_DIR}")
 find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)  # prospec_train's command line (header-only)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
-find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+# Headers only: the renderer loads libOSMesa.so.8 or libEGL.so.1 at run time (cmake/sim.cmake).
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+find_path(EGL_INCLUDE_DIR EGL/egl.h REQUIRED)
 
 set(PROSPEC_HAVE_ROS OFF)
 if(PROSPEC_WITH_ROS)
@@ -59,9 +72,19 @@ if(PROSPEC_HAVE_ROS)
   set(PROSPEC_LIB_DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   set(PROSPEC_SHARE_DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 else()
+  if(PROSPEC_WITH_ROS)
+    message(STATUS "prospec: catkin/roscpp not found: building without ROS")
+  endif()
+  message(STATUS "prospec: ROS-free build (libraries, prospec_train, benchmarks, core/sim/agent "
+    "gtests); skipped: messages, services, the mujoco_sim and prospec_agent nodes, rostests, "
+    "catkin_lint")
   enable_testing()
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
+  find_package(GTest QUIET)
+  if(GTest_FOUND)
+    include(GoogleTest)
+  else()
+    message(STATUS "prospec: no GTest (Debian: libgtest-dev), the gtests are not built")
+  endif()
   set(PROSPEC_BIN_DESTINATION bin)
   set(PROSPEC_LIB_DESTINATION lib)
   set(PROSPEC_SHARE_DESTINATION share/prospec)
@@ -78,6 +101,8 @@ function(prospec_add_gtest name)
     if(TARGET ${name})
       target_link_libraries(${name} gtest_main)
     endif()
+  elseif(NOT GTest_FOUND)
+    return()
   else()
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} GTest::gtest_main)
@@ -114,8 +139,10 @@ include(cmake/sim.cmake)
 include(cmake/core.cmake)
 if(PROSPEC_HAVE_ROS)
   include(cmake/ros_sim.cmake)
-  include(cmake/ros_agent.cmake)
 endif()
+# ros_agent.cmake starts with the ROS-free agent runtime and its gtests, and returns before the
+# node when there is no ROS.
+include(cmake/ros_agent.cmake)
 
 install(DIRECTORY include/prospec/ DESTINATION include/prospec)
 foreach(dir launch config models rviz)
