@@ -56,6 +56,10 @@ struct RunRecorder {
     std::lock_guard<std::mutex> lock(mutex);
     return returns.size();
   }
+  uint64_t updates() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return stats.updates;
+  }
 };
 
 TEST(AgentOverRos, SameSeedGivesTheSameRun) {
@@ -63,8 +67,12 @@ TEST(AgentOverRos, SameSeedGivesTheSameRun) {
   ros::AsyncSpinner spinner(2);
   spinner.start();
   const auto end = ros::WallTime::now() + ros::WallDuration(240);
-  while (ros::ok() && ros::WallTime::now() < end && (a.episodes() < 1 || b.episodes() < 1))
-    ros::WallDuration(0.05).sleep();
+  // Until both finished an episode and learned: in reproducible mode the updates come with the
+  // steps; in async mode the learners run at their own pace, which acting may outrun.
+  auto done = [&] {
+    return a.episodes() >= 1 && b.episodes() >= 1 && a.updates() > 100u && b.updates() > 100u;
+  };
+  while (ros::ok() && ros::WallTime::now() < end && !done()) ros::WallDuration(0.05).sleep();
   ros::WallDuration(1.0).sleep();  // a few more steps and one more statistics message
   spinner.stop();
 
