@@ -43,8 +43,7 @@ class LatencyMeter {
   void report() {
     std::lock_guard<std::mutex> lock(mutex_);
     const double seconds = (ros::WallTime::now() - start_).toSec();
-    auto v = latencies_ms_;
-    std::sort(v.begin(), v.end());
+    const auto& v = latencies_ms_;
     const double period = percentile(gaps_ms_, 0.5);
     const size_t late = static_cast<size_t>(
         std::count_if(v.begin(), v.end(), [period](double ms) { return ms > period; }));

@@ -72,20 +72,17 @@ ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
     view_ = std::make_unique<Augmenter>(
         Augmenter::centre_only(config.env.render_size, config.env.image_size));
   }
-  // Only with the planner: for the plain policy alone the packed path saves ~0.5 ms per action
-  // while its sync (repacking) costs ~5 ms more than libtorch's copy (docs/BENCHMARKS.md).
-  if (config.system.fast_acting && device_.is_cpu() && planner_) {
+  // Only where it plans: for the plain policy alone the packed path saves ~0.5 ms per action
+  // while its sync (repacking) costs ~5 ms more than libtorch's copy (docs/BENCHMARKS.md); the
+  // ProSpec-MLP ablation's dynamics has no packed form, so it acts on libtorch throughout.
+  auto* flow = dynamic_cast<FlowDynamics*>(dynamics_.get());
+  if (config.system.fast_acting && device_.is_cpu() && planner_ && flow) {
     fast_ = std::make_unique<FastActing>();
-    load_fast_acting();
+    fast_->load(*actor_, *critic_, flow);
   }
 }
 
 ActingModel::~ActingModel() = default;
-
-void ActingModel::load_fast_acting() {
-  // The ProSpec-MLP ablation's dynamics has no packed form: it plans on libtorch.
-  fast_->load(*actor_, *critic_, dynamic_cast<FlowDynamics*>(dynamics_.get()));
-}
 
 void ActingModel::sync_from(const Learner& learner) {
   std::lock_guard<std::mutex> lock(learner.weights_mutex());
@@ -93,7 +90,7 @@ void ActingModel::sync_from(const Learner& learner) {
   if (dynamics_ && learner.dynamics()) {
     copy_parameters(static_cast<const torch::nn::Module&>(*learner.dynamics()), *dynamics_);
   }
-  if (fast_ && (!planner_ || fast_->can_plan())) {
+  if (fast_) {
     // The fast path does all of the actor's and critic's acting work, so its packed weights are
     // the acting copy: packed straight from the learner's (prospec_train syncs after every
     // update; a second copy into actor_ and critic_, which nothing would read, costs as much).
@@ -102,7 +99,6 @@ void ActingModel::sync_from(const Learner& learner) {
   }
   copy_parameters(*learner.actor(), *actor_);
   copy_parameters(*learner.critic(), *critic_);
-  if (fast_) load_fast_acting();
 }
 
 torch::Tensor ActingModel::encode(const torch::Tensor& obs) {
@@ -140,9 +136,8 @@ ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic, bool wi
   torch::Tensor action;
   if (with_planner && planner_ && dynamics_) {
     result.plan =
-        fast_ && fast_->can_plan()
-            ? fast_->plan(*planner_, z, deterministic, acting_generator_)
-            : planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic, acting_generator_);
+        fast_ ? fast_->plan(*planner_, z, deterministic, acting_generator_)
+              : planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic, acting_generator_);
     action = result.plan->action;
   } else if (fast_) {
     action = fast_->policy_action(z, deterministic, acting_generator_);

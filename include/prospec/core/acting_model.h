@@ -74,8 +74,6 @@ class ActingModel {
   void load(torch::serialize::InputArchive& archive);
 
  private:
-  void load_fast_acting();  // packs the current acting weights into fast_
-
   Config config_;
   AgentSpec spec_;
   torch::Device device_;
