@@ -221,7 +221,7 @@ void planner_only_benchmark(int reps) {
        [&] { (void)p36.plan(z, *actor, *critic, *dynamics, false, gen); },
        [&] { (void)p93.plan(z, *actor, *critic, *dynamics, false, gen); },
        [&] { (void)p16.plan(z, *actor, *critic, *dynamics, false, gen); },
-       [&] { (void)fast.policy_action(z, false, gen); },
+       [&] { (void)fast.policy_actions(z, false, gen); },
        [&] { (void)fast.plan(p36, z, false, gen); }, [&] { (void)fast.plan(p93, z, false, gen); },
        [&] { (void)fast.plan(p16, z, false, gen); }},
       5, reps);

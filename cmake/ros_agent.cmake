@@ -86,6 +86,11 @@ if(CATKIN_ENABLE_TESTING)
       prospec_agent)
     # Its negative control: the same pairs with free-running learners must differ.
     add_rostest(test/ros/agent_async_differs.test DEPENDENCIES agent_reproducible_test_node)
+    # Two simulators feeding each agent (issue 13): the same seeds give the same run in
+    # reproducible mode, and differ in async mode.
+    add_rostest(test/ros/agent_reproducible_streams.test DEPENDENCIES agent_reproducible_test_node)
+    add_rostest(test/ros/agent_async_differs_streams.test
+      DEPENDENCIES agent_reproducible_test_node)
   endif()
   # Stray observations and actions from a foreign node against a real lock-step run (issue 12).
   add_rostest_gtest(agent_fuzz_test_node test/ros/agent_fuzz.test
@@ -103,6 +108,15 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(sim_restart_test_node ${catkin_LIBRARIES})
     target_compile_options(sim_restart_test_node PRIVATE ${PROSPEC_WARNINGS})
     add_dependencies(sim_restart_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
+      prospec_agent)
+  endif()
+  # Two simulators, one killed mid-run: the other goes on, the killed one rejoins (issue 13).
+  add_rostest_gtest(sims_restart_test_node test/ros/sims_restart.test
+    test/ros/sims_restart_test_node.cpp)
+  if(TARGET sims_restart_test_node)
+    target_link_libraries(sims_restart_test_node ${catkin_LIBRARIES})
+    target_compile_options(sims_restart_test_node PRIVATE ${PROSPEC_WARNINGS})
+    add_dependencies(sims_restart_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
       prospec_agent)
   endif()
   # SIGINT / SIGTERM to the agent under roslaunch end it in time with a loadable autosave, and

@@ -32,6 +32,8 @@ world_frame: world
 marker_width: 0.01
 chosen_marker_width: 0.03
 exit_when_done: true        # stop after train.total_env_steps with run_dir/final
+stream_timeout: 5.0         # several simulators, reproducible: a round waits this long (s) for
+                            # a silent one, then goes on without it until it publishes again
 resend_after: 5.0           # s without a new observation after an answer: send it once more
 allowed_observation_publishers: []  # observations only from the node behind describe_service
                             # (the simulator) and these node names; "*" = from anyone

@@ -20,6 +20,10 @@
   <!-- Observations are taken from the node behind $(arg sim)/describe only; more node names
        (e.g. a real robot driver) here, "*" = anyone. -->
   <arg name="allowed_observation_publishers" default="[]"/>
+  <!-- sims > 1: the simulators sim0/mujoco_sim .. (launch/sims.launch), one stream each;
+       simulators: their node names instead (e.g. "[sim0/mujoco_sim, lab2/mujoco_sim]"). -->
+  <arg name="sims" default="1"/>
+  <arg name="simulators" default="[]"/>
 
   <node pkg="prospec" type="prospec_agent" name="prospec" output="$(arg output)"
         required="$(arg required)">
@@ -38,6 +42,8 @@
     <param name="run_dir" value="$(arg run_dir)"/>
     <param name="describe_service" value="/$(arg sim)/describe"/>
     <rosparam param="allowed_observation_publishers" subst_value="true">$(arg allowed_observation_publishers)</rosparam>
+    <param name="sims" value="$(arg sims)"/>
+    <rosparam param="simulators" subst_value="true">$(arg simulators)</rosparam>
     <remap from="observation" to="/$(arg sim)/observation"/>
     <remap from="action" to="/$(arg sim)/action"/>
   </node>

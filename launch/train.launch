@@ -11,6 +11,9 @@
        sim_respawn (default true): a simulator that dies is started again and the agent goes on
        where it was (the cut episode ends there, no transition across the cut); the agent stays
        required, so its end ends the launch (resume:=latest takes up its autosave).
+       sims:=N (default 1): N lock-step simulators (namespaces sim0 .. sim<N-1>, seeds seed ..
+       seed + N - 1) feed the one agent, each its own stream of episodes (launch/sims.launch;
+       simulators on other hosts: see there). Only sim0 publishes tf; no /clock then.
        Headless by default; progress is printed every 10 s. train_walker.launch is this file
        under its old name. -->
   <arg name="task" default="walker_walk"/>
@@ -18,8 +21,10 @@
   <arg name="rviz" default="false"/>
   <arg name="robot_state_publisher" default="true"/>
   <arg name="sim_respawn" default="true"/>
+  <arg name="sim_respawn_delay" default="1.0"/>  <!-- s before a dead simulator is restarted -->
   <arg name="device" default="cpu"/>
   <arg name="seed" default="1"/>
+  <arg name="sims" default="1"/>
   <arg name="resume" default=""/>
   <arg name="k" default="-1"/>   <!-- -1: the config's planner_candidates (Table 14: 3) -->
   <arg name="t" default="-1"/>   <!-- -1: the config's planner_horizon (Table 14: 6) -->
@@ -35,7 +40,7 @@
   <!-- The task's URDF, empty where there is none yet (only the walker has one). -->
   <arg name="urdf" default="$(eval find('prospec') + '/models/walker.urdf' if arg('task').startswith('walker_') else '')"/>
 
-  <include file="$(find prospec)/launch/sim.launch">
+  <include if="$(eval arg('sims') == 1)" file="$(find prospec)/launch/sim.launch">
     <arg name="task" value="$(arg task)"/>
     <arg name="render" value="$(eval arg('obs') == 'pixels' or arg('rviz'))"/>
     <arg name="render_backend" value="$(arg render_backend)"/>
@@ -45,13 +50,24 @@
     <arg name="lock_step" value="true"/>
     <arg name="publish_clock" value="true"/>
     <arg name="respawn" value="$(arg sim_respawn)"/>
+    <arg name="respawn_delay" value="$(arg sim_respawn_delay)"/>
     <arg name="publish_body_tf"
          value="$(eval not (arg('robot_state_publisher') and arg('urdf') != ''))"/>
+  </include>
+  <include if="$(eval arg('sims') > 1)" file="$(find prospec)/launch/sims.launch">
+    <arg name="n" value="$(arg sims)"/>
+    <arg name="task" value="$(arg task)"/>
+    <arg name="render" value="$(eval arg('obs') == 'pixels' or arg('rviz'))"/>
+    <arg name="render_backend" value="$(arg render_backend)"/>
+    <arg name="render_size" value="$(arg render_size)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="respawn" value="$(arg sim_respawn)"/>
+    <arg name="respawn_delay" value="$(arg sim_respawn_delay)"/>
   </include>
 
   <!-- robot_state_publisher reads robot_description once, at its start: set it here rather
        than wait for the simulator to (the simulator sets the same file, checked by urdfdom). -->
-  <group if="$(eval arg('robot_state_publisher') and arg('urdf') != '')">
+  <group if="$(eval arg('sims') == 1 and arg('robot_state_publisher') and arg('urdf') != '')">
     <param name="robot_description" textfile="$(arg urdf)"/>
     <node pkg="robot_state_publisher" type="robot_state_publisher"
           name="robot_state_publisher"/>
@@ -70,6 +86,7 @@
     <arg name="resume" value="$(arg resume)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="run_dir" value="$(arg run_dir)"/>
+    <arg name="sims" value="$(arg sims)"/>
   </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -6,8 +6,10 @@
   <arg name="rviz" default="false"/>
   <arg name="robot_state_publisher" default="true"/>
   <arg name="sim_respawn" default="true"/>
+  <arg name="sim_respawn_delay" default="1.0"/>  <!-- s before a dead simulator is restarted -->
   <arg name="device" default="cpu"/>
   <arg name="seed" default="1"/>
+  <arg name="sims" default="1"/>
   <arg name="resume" default=""/>
   <arg name="k" default="-1"/>
   <arg name="t" default="-1"/>

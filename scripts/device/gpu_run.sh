@@ -6,7 +6,7 @@
 # 2. builds prospec_train and the core gtests ROS-free against the machine's PyTorch libtorch;
 # 3. runs the core gtests;
 # 4. trains pixel walker_walk (config/walker_walk.yaml: Table 14; system.device=cuda,
-#    render.backend=egl, sac.encoder_micro_batch=0) for the time left;
+#    render.backend=egl) for the time left;
 # 5. writes OUT_DIR/summary.md: env steps/s, updates/s at batch 512, projected time to 100k env
 #    steps, GPU memory (nvidia-smi), next to train.csv, eval.csv, curve.svg and the logs.
 # Everything, build included, fits in PROSPEC_GPU_BUDGET_S seconds (default 540 = 9 minutes).
@@ -130,7 +130,6 @@ fi
 left=$((budget - $(elapsed) - 25))  # 25 s for the checkpoint on SIGINT and the summary
 [ "$left" -ge 20 ] || fail "only $left s left for training"
 sets=(system.device="$device" render.backend=egl)
-[ "$device" = cuda ] && sets+=(sac.encoder_micro_batch=0)  # micro-batching is a CPU remedy
 # shellcheck disable=SC2206
 sets+=(${PROSPEC_GPU_SETS:-} train.checkpoint_replay=false)
 set_args=()

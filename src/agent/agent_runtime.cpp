@@ -60,6 +60,11 @@ void check_fit(const core::Config& config, const TaskDescription& task) {
 }
 
 void check_options(const RuntimeOptions& options) {
+  if (options.streams < 1 || options.streams > core::ReplayBuffer::kMaxStreams) {
+    throw std::invalid_argument("streams must be in [1, " +
+                                std::to_string(core::ReplayBuffer::kMaxStreams) + "], got " +
+                                std::to_string(options.streams));
+  }
   if (options.max_planner_candidates < 1 || options.max_planner_horizon < 1 ||
       options.max_planner_candidates > core::kMaxPlannerCandidates ||
       options.max_planner_horizon > core::kMaxPlannerHorizon) {
@@ -101,16 +106,22 @@ struct AgentRuntime::Impl {
   std::unique_ptr<ImaginationCheck> imagination;  // null without the probe
   std::unique_ptr<RunStatistics> stats;           // made once the config is known to fit
 
+  // One simulator's place in its stream and episode (the acting thread's).
+  struct Stream {
+    ObservationSequencer sequence;
+    EpisodeMode episode;   // the mode of the running episode
+    bool running = false;  // an episode started and has not reached 'last'
+    std::vector<double> prev_action;
+    double episode_return = 0;
+    std::vector<float> step_targets;  // the probe's targets of the current step
+    bool step_targets_valid = false;  // ... and they are real (no velocity at a segment's start)
+  };
+
   // The acting thread's state, under acting_mutex.
   std::mutex acting_mutex;
-  ObservationSequencer sequence;
+  std::vector<Stream> streams;
   std::optional<EvaluationSchedule> evaluations;
   Milestone autosaves;
-  EpisodeMode episode;  // the mode of the running episode
-  std::vector<double> prev_action;
-  double episode_return = 0;
-  std::vector<float> step_targets;  // the probe's targets of the current step
-  bool step_targets_valid = false;  // ... and they are real (no velocity at a segment's start)
   bool shut_down = false;
 
   // Planner parameters requested through the service (applied before the next action).
@@ -210,46 +221,67 @@ struct AgentRuntime::Impl {
     if (config.pixels()) obs.image = in.image;
     obs.state = in.state;
     if (probe) {
-      step_targets = probe->targets(in, segment_start);
-      obs.extras = step_targets;
+      auto& targets = streams[in.stream].step_targets;
+      targets = probe->targets(in, segment_start);
+      obs.extras = targets;
     }
     return obs;
   }
 
-  void finish_episode() {
-    if (episode.evaluation) {
-      stats->evaluation_episode(episode.with_planner, episode_return,
-                                !evaluations->evaluation_pending());
+  // No stream but `except` runs an evaluation episode.
+  bool no_other_evaluation(int except) const {
+    for (size_t i = 0; i < streams.size(); ++i) {
+      if (static_cast<int>(i) != except && streams[i].episode.evaluation) return false;
+    }
+    return true;
+  }
+
+  void finish_episode(int stream) {
+    auto& s = streams[stream];
+    s.running = false;
+    if (s.episode.evaluation) {
+      // An evaluation is complete once no episode of it is still to start or still running.
+      stats->evaluation_episode(s.episode.with_planner, s.episode_return,
+                                !evaluations->evaluation_pending() && no_other_evaluation(stream));
     } else {
-      stats->training_episode(episode_return);
+      stats->training_episode(s.episode_return);
     }
   }
 
-  void break_segment() {
-    sequence.break_segment();
-    if (imagination) imagination->break_segment();
+  void break_segment(int stream) {
+    streams[stream].sequence.break_segment();
+    if (imagination && stream == 0) imagination->break_segment();
+  }
+
+  void break_all_segments() {
+    for (size_t i = 0; i < streams.size(); ++i) break_segment(static_cast<int>(i));
   }
 
   void begin_segment(const AgentInput& in) {
+    auto& s = streams[in.stream];
     if (in.first) {
-      episode = evaluations->next_episode();
-      episode_return = 0;
+      if (s.running) evaluations->retry(s.episode);  // cut short (a restart): run it again
+      s.episode = evaluations->next_episode();
+      s.episode_return = 0;
+      s.running = true;
     }
-    if (imagination) imagination->break_segment();
+    if (imagination && in.stream == 0) imagination->break_segment();
     auto obs = replay_observation(in, true);
-    episode.evaluation ? agent->begin_evaluation_episode(obs) : agent->begin_episode(obs);
-    sequence.open_segment();
+    s.episode.evaluation ? agent->begin_evaluation_episode(obs, in.stream)
+                         : agent->begin_episode(obs, in.stream);
+    s.sequence.open_segment();
   }
 
   void continue_segment(const AgentInput& in) {
+    auto& s = streams[in.stream];
     auto obs = replay_observation(in, false);
-    episode_return += in.reward;
-    if (episode.evaluation) {
-      agent->observe_evaluation(obs);
+    s.episode_return += in.reward;
+    if (s.episode.evaluation) {
+      agent->observe_evaluation(obs, in.stream);
       return;
     }
     const double discount = in.terminal ? 0.0 : in.discount;
-    agent->observe(prev_action, in.reward, discount, obs, in.last);
+    agent->observe(s.prev_action, in.reward, discount, obs, in.last, in.stream);
     const int64_t env_now = agent->progress().env_steps;
     evaluations->on_training_step(env_now);  // an evaluation due starts with the next episode
     if (autosaves.reached(env_now)) autosave();
@@ -285,17 +317,19 @@ struct AgentRuntime::Impl {
   // Whether the probe has not trained on the current observation when it is decoded: always in
   // evaluation (never stored); in training only when the learner waits for the answer
   // (overlapped reproducible mode), else an update may already have sampled the step.
-  bool probe_held_out() const {
-    return episode.evaluation ||
+  bool probe_held_out(int stream) const {
+    return streams[stream].episode.evaluation ||
            (options.mode == LearnerMode::kReproducible && options.overlap_updates);
   }
 
   // The probe's held-out error and the imagination check, from this step's real latent: the
   // one the action was chosen from, or (initial random actions) the acting encoder's now.
   void check_imagination(const AgentInput& in, const core::ActResult* result, Decision& d) {
-    if (!imagination) return;
+    if (!imagination || in.stream != 0) return;
+    const auto& s = streams[0];
+    const auto& step_targets = s.step_targets;
     const bool planned = result && result->plan;
-    const bool sample_probe = step_targets_valid && probe_held_out();
+    const bool sample_probe = s.step_targets_valid && probe_held_out(0);
     if (!planned && !sample_probe && !imagination->waiting()) return;
     const Latent latent =
         to_latent(result && result->latent.defined() ? result->latent : agent->latent_now());
@@ -311,96 +345,188 @@ struct AgentRuntime::Impl {
                                      in.last ? std::vector<double>{} : d.action, chosen);
   }
 
-  Decision act(const AgentInput& in, Clock::time_point start) {
-    Decision d;
-    d.answer = true;
-    d.seq = in.seq;
-    d.evaluation = episode.evaluation;
-    std::optional<core::ActResult> result;
-    if (in.last) {
-      // The episode is over: no action of ours is executed, so spend no planning on it.
-      d.action = core::neutral_action(task);
-    } else {
-      if (episode.evaluation) {
+  // Acts on the inputs marked in `acting` (taken and stored already), one batched pass for all
+  // that need an action; fills their decisions.
+  void act(const std::vector<AgentInput>& inputs, const std::vector<bool>& acting,
+           std::vector<Decision>& out, Clock::time_point start) {
+    std::vector<core::ActRequest> requests;
+    std::vector<size_t> requested;  // which input each request is for
+    bool evaluating = false;
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      if (!acting[i] || inputs[i].last) continue;  // an episode's end: no action is executed
+      const auto& episode = streams[inputs[i].stream].episode;
+      requests.push_back(
+          {inputs[i].stream, episode.evaluation, !episode.evaluation || episode.with_planner});
+      requested.push_back(i);
+      evaluating = evaluating || episode.evaluation;
+    }
+    std::vector<core::ActResult> results;
+    double act_ms = 0;
+    if (!requests.empty()) {
+      if (evaluating) {
         learner->pause();  // evaluation: no learning
       } else {
         learner->resume();
         learner->before_acting(agent_steps());
       }
       apply_planner_params();
-      d.random = !episode.evaluation && agent_steps() < config.initial_random_agent_steps();
       const auto act_start = Clock::now();
-      result = agent->act(episode.evaluation, !episode.evaluation || episode.with_planner);
-      d.act_ms = ms_since(act_start);
-      d.action = result->action;
-      if (result->plan) {
-        d.cq = to_doubles(result->plan->cq);
-        if (probe) d.candidates = probe->tracks(*result->plan, d.cq, probe->body_position(in));
-      }
+      results = agent->act(requests);
+      act_ms = ms_since(act_start);
     }
-    check_imagination(in, result ? &*result : nullptr, d);
-    prev_action = d.action;
-    d.latency_ms = ms_since(start);
-    if (!in.last && !d.random) stats->acted(d.cq, d.act_ms);
-    return d;
+    const bool exploring = agent_steps() < config.initial_random_agent_steps();
+    size_t next_result = 0;
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      if (!acting[i]) continue;
+      const auto& in = inputs[i];
+      auto& s = streams[in.stream];
+      Decision& d = out[i];
+      d.answer = true;
+      d.evaluation = s.episode.evaluation;
+      const core::ActResult* result = nullptr;
+      if (in.last) {
+        d.action = core::neutral_action(task);
+      } else {
+        result = &results[next_result++];
+        d.random = !s.episode.evaluation && exploring;
+        d.act_ms = act_ms;
+        d.action = result->action;
+        if (result->plan) {
+          d.cq = to_doubles(result->plan->cq);
+          if (probe && in.stream == 0) {
+            d.candidates = probe->tracks(*result->plan, d.cq, probe->body_position(in));
+          }
+        }
+      }
+      check_imagination(in, result, d);
+      s.prev_action = d.action;
+      d.latency_ms = ms_since(start);
+      if (!in.last && !d.random) stats->acted(d.cq, d.act_ms);
+    }
   }
 
-  Decision repeat(uint64_t seq, std::vector<double> action) const {
+  Decision repeat(int stream, uint64_t seq, std::vector<double> action) const {
     Decision d;
     d.answer = true;
     d.repeated = true;
+    d.stream = stream;
     d.seq = seq;
     d.action = std::move(action);
     return d;
   }
 
-  Decision refusal(uint64_t seq, const std::string& problem) {
+  Decision refusal(int stream, uint64_t seq, const std::string& problem) {
+    auto& sequence = streams[stream].sequence;
     // The simulator publishes an unanswered observation again after a while: one answered
     // already gets the same answer again and nothing else happens.
-    if (auto again = sequence.repeat_answer(seq)) return repeat(seq, std::move(*again));
+    if (auto again = sequence.repeat_answer(seq)) return repeat(stream, seq, std::move(*again));
     // Not stored, and the step chain is broken: the next good observation starts a new
     // segment. It is still answered (neutral action) so a lock-step simulator never waits for
     // an answer that will not come. The stream position stays: a bad observation's seq is no
     // evidence of where the stream is.
     Decision refused;
+    refused.stream = stream;
     refused.seq = seq;
-    break_segment();
-    refused.note = "refused observation " + std::to_string(seq) + ": " + problem;
+    break_segment(stream);
+    refused.note =
+        "refused observation " + std::to_string(seq) + stream_label(stream) + ": " + problem;
     refused.answer = true;
     refused.action = core::neutral_action(task);
     sequence.remember_answer(seq, refused.action);
     return refused;
   }
 
-  Decision observe(const AgentInput& in) {
+  // " of stream n" where there are several, so a note names the simulator.
+  std::string stream_label(int stream) const {
+    return streams.size() > 1 ? " of stream " + std::to_string(stream) : "";
+  }
+
+  // Why `inputs` cannot be taken together (a stream outside the runtime's, or twice).
+  std::optional<std::string> stream_problem(const std::vector<AgentInput>& inputs) const {
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      const int s = inputs[i].stream;
+      if (s < 0 || s >= static_cast<int>(streams.size())) {
+        return "observation " + std::to_string(inputs[i].seq) + " names stream " +
+               std::to_string(s) + ", but the agent has " + std::to_string(streams.size());
+      }
+      for (size_t j = 0; j < i; ++j) {
+        if (inputs[j].stream == s) return "stream " + std::to_string(s) + " given twice";
+      }
+    }
+    return std::nullopt;
+  }
+
+  std::vector<Decision> observe(const std::vector<AgentInput>& inputs) {
     const auto start = Clock::now();
-    if (auto again = sequence.repeat_answer(in.seq)) return repeat(in.seq, std::move(*again));
-    if (auto problem = check_input(in, task, config.pixels())) return refusal(in.seq, *problem);
-    auto admission = sequence.admit(in.seq, in.first);
-    stamp = in.stamp;
-    std::string note = admission.note;
-    // The updates started after the previous answer finish before this step is stored.
-    learner->before_storing(agent_steps());
-    if (auto bad_reward = reward_problem(in)) {
-      note = "observation " + std::to_string(in.seq) + ": " + *bad_reward +
-             ": transition dropped, new segment";
-      admission.continues = false;
+    std::vector<Decision> out(inputs.size());
+    if (auto problem = stream_problem(inputs)) {
+      for (size_t i = 0; i < inputs.size(); ++i) {
+        out[i].stream = inputs[i].stream;
+        out[i].seq = inputs[i].seq;
+        out[i].note = "refused: " + *problem;
+      }
+      return out;
     }
-    if (admission.continues) {
-      continue_segment(in);
-    } else {
-      begin_segment(in);
+    std::vector<bool> acting(inputs.size(), false);
+    bool storing = false, training = false;
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      const auto& in = inputs[i];
+      auto& s = streams[in.stream];
+      if (auto again = s.sequence.repeat_answer(in.seq)) {
+        out[i] = repeat(in.stream, in.seq, std::move(*again));
+        continue;
+      }
+      if (auto problem = check_input(in, task, config.pixels())) {
+        out[i] = refusal(in.stream, in.seq, *problem);
+        continue;
+      }
+      auto admission = s.sequence.admit(in.seq, in.first);
+      stamp = in.stamp;
+      std::string note = admission.note.empty() ? "" : admission.note + stream_label(in.stream);
+      // The updates started after the previous answer finish before this step is stored.
+      if (!storing) learner->before_storing(agent_steps());
+      storing = true;
+      if (auto bad_reward = reward_problem(in)) {
+        note = "observation " + std::to_string(in.seq) + stream_label(in.stream) + ": " +
+               *bad_reward + ": transition dropped, new segment";
+        admission.continues = false;
+      }
+      if (admission.continues) {
+        continue_segment(in);
+      } else {
+        begin_segment(in);
+      }
+      s.step_targets_valid = admission.continues && probe != nullptr;
+      if (in.last) finish_episode(in.stream);
+      out[i].stream = in.stream;
+      out[i].seq = in.seq;
+      out[i].note = note;
+      acting[i] = true;
+      training = training || !s.episode.evaluation;
     }
-    step_targets_valid = admission.continues && probe != nullptr;
-    if (in.last) finish_episode();
+    if (!storing) return out;
     publish_counters();
-    auto d = act(in, start);
-    if (in.last) break_segment();
-    if (!episode.evaluation) learner->after_answer(agent_steps());
-    if (auto failure = learner->error()) note += (note.empty() ? "" : "; ") + *failure;
-    d.note = note;
-    sequence.remember_answer(d.seq, d.action);
-    return d;
+    act(inputs, acting, out, start);
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      if (acting[i] && inputs[i].last) break_segment(inputs[i].stream);
+    }
+    if (training) learner->after_answer(agent_steps());
+    const auto failure = learner->error();
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      if (!acting[i]) continue;
+      if (failure) out[i].note += (out[i].note.empty() ? "" : "; ") + *failure;
+      streams[inputs[i].stream].sequence.remember_answer(out[i].seq, out[i].action);
+    }
+    return out;
+  }
+
+  void leave(int stream) {
+    if (stream < 0 || stream >= static_cast<int>(streams.size())) return;
+    auto& s = streams[stream];
+    break_segment(stream);
+    if (s.running) evaluations->retry(s.episode);  // an evaluation episode it ran runs again
+    s.episode = EpisodeMode{};
+    s.running = false;
   }
 };
 
@@ -411,6 +537,7 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
   use_torch_threads(config.system.acting_threads);
   check_fit(config, task);
   check_options(options);
+  m.streams.resize(options.streams);
   if (options.probe) m.config.replay.store_body_positions = true;
   m.agent = std::make_unique<core::Agent>(
       m.config, core::agent_spec(task, options.probe ? kProbeTargetDim : 0));
@@ -449,12 +576,39 @@ Decision AgentRuntime::on_observation(const AgentInput& input) {
     d.note = "the agent is shutting down";
     return d;
   }
-  return impl_->observe(input);
+  return std::move(impl_->observe({input}).front());
 }
 
-Decision AgentRuntime::refuse(uint64_t seq, const std::string& problem) {
+std::vector<Decision> AgentRuntime::on_observations(const std::vector<AgentInput>& inputs) {
   std::lock_guard<std::mutex> lock(impl_->acting_mutex);
-  return impl_->refusal(seq, problem);
+  use_torch_threads(impl_->config.system.acting_threads);
+  if (impl_->shut_down) {
+    std::vector<Decision> out(inputs.size());
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      out[i].stream = inputs[i].stream;
+      out[i].seq = inputs[i].seq;
+      out[i].note = "the agent is shutting down";
+    }
+    return out;
+  }
+  return impl_->observe(inputs);
+}
+
+Decision AgentRuntime::refuse(uint64_t seq, const std::string& problem, int stream) {
+  std::lock_guard<std::mutex> lock(impl_->acting_mutex);
+  if (stream < 0 || stream >= static_cast<int>(impl_->streams.size())) {
+    Decision d;
+    d.stream = stream;
+    d.seq = seq;
+    d.note = "refused observation " + std::to_string(seq) + ": no stream " + std::to_string(stream);
+    return d;
+  }
+  return impl_->refusal(stream, seq, problem);
+}
+
+void AgentRuntime::stream_left(int stream) {
+  std::lock_guard<std::mutex> lock(impl_->acting_mutex);
+  impl_->leave(stream);
 }
 
 ServiceResult AgentRuntime::save_checkpoint(const std::string& path, bool include_replay) {
@@ -511,8 +665,11 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
   if (head) m.probe->adopt(std::move(head));
   const auto progress = m.agent->progress();
   m.learner->restart_at(m.agent->learner().update_count());
-  m.break_segment();  // the next observation starts a new segment
-  m.episode = EpisodeMode{};
+  m.break_all_segments();  // each stream's next observation starts a new segment
+  for (auto& stream : m.streams) {
+    stream.episode = EpisodeMode{};
+    stream.running = false;
+  }
   m.reschedule(progress.env_steps);
   m.publish_counters();
   m.learner->resume();

@@ -24,6 +24,10 @@ EpisodeMode EvaluationSchedule::next_episode() {
   return mode;
 }
 
+void EvaluationSchedule::retry(const EpisodeMode& abandoned) {
+  if (abandoned.evaluation) queue_.push_front(abandoned.with_planner);
+}
+
 void EvaluationSchedule::restart(int64_t now) {
   queue_.clear();
   milestone_.restart(now);

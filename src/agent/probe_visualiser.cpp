@@ -29,9 +29,12 @@ Point3 ProbeVisualiser::body_position(const AgentInput& input) const {
 
 std::vector<float> ProbeVisualiser::targets(const AgentInput& input, bool segment_start) {
   const Point3 p = body_position(input);
+  const auto stream = static_cast<size_t>(std::max(0, input.stream));
+  if (stream >= previous_x_.size()) previous_x_.resize(stream + 1, 0.0);
+  double& previous_x = previous_x_[stream];
   const double vx =
-      segment_start ? 0.0 : (p[0] - previous_x_) / std::max(options_.control_timestep, 1e-9);
-  previous_x_ = p[0];
+      segment_start ? 0.0 : (p[0] - previous_x) / std::max(options_.control_timestep, 1e-9);
+  previous_x = p[0];
   return {static_cast<float>(vx), static_cast<float>(p[1]), static_cast<float>(p[2])};
 }
 

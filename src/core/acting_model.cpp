@@ -102,23 +102,29 @@ void ActingModel::sync_from(const Learner& learner) {
 }
 
 torch::Tensor ActingModel::encode(const torch::Tensor& obs) {
+  if (!obs.defined()) throw std::invalid_argument("ActingModel: no observation");
+  return encode_batch(obs.unsqueeze(0));
+}
+
+torch::Tensor ActingModel::encode_batch(const torch::Tensor& obs) {
   torch::NoGradGuard no_grad;
   if (config_.pixels()) {
     const int64_t c = 3 * config_.env.frame_stack, r = config_.env.render_size;
-    if (obs.dim() != 3 || obs.size(0) != c || obs.size(1) != r || obs.size(2) != r) {
+    if (obs.dim() != 4 || obs.size(0) < 1 || obs.size(1) != c || obs.size(2) != r ||
+        obs.size(3) != r) {
       std::ostringstream msg;
-      msg << "ActingModel: expected pixels [" << c << ", " << r << ", " << r << "], got "
+      msg << "ActingModel: expected pixels [N, " << c << ", " << r << ", " << r << "], got "
           << obs.sizes();
       throw std::invalid_argument(msg.str());
     }
-    return encoder_->forward(view_->centre(obs.unsqueeze(0).to(device_)));
+    return encoder_->forward(view_->centre(obs.to(device_)));
   }
-  if (obs.dim() != 1 || obs.size(0) != spec_.state_dim) {
+  if (obs.dim() != 2 || obs.size(0) < 1 || obs.size(1) != spec_.state_dim) {
     std::ostringstream msg;
-    msg << "ActingModel: expected state [" << spec_.state_dim << "], got " << obs.sizes();
+    msg << "ActingModel: expected state [N, " << spec_.state_dim << "], got " << obs.sizes();
     throw std::invalid_argument(msg.str());
   }
-  return encoder_->forward(obs.unsqueeze(0).to(device_, torch::kFloat32));
+  return encoder_->forward(obs.to(device_, torch::kFloat32));
 }
 
 torch::Tensor ActingModel::imagine(const torch::Tensor& z0, const torch::Tensor& actions) {
@@ -130,25 +136,40 @@ torch::Tensor ActingModel::imagine(const torch::Tensor& z0, const torch::Tensor&
 }
 
 ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic, bool with_planner) {
+  if (!obs.defined()) throw std::invalid_argument("ActingModel: no observation");
+  return std::move(act_batch(obs.unsqueeze(0), deterministic, with_planner).front());
+}
+
+std::vector<ActResult> ActingModel::act_batch(const torch::Tensor& obs, bool deterministic,
+                                              bool with_planner) {
   torch::NoGradGuard no_grad;
-  auto z = encode(obs);
-  ActResult result;
-  torch::Tensor action;
+  auto z = encode_batch(obs);
+  const int64_t n = z.size(0);
+  std::vector<ActResult> results(n);
+  torch::Tensor actions;  // [N, A]
   if (with_planner && planner_ && dynamics_) {
-    result.plan =
-        fast_ ? fast_->plan(*planner_, z, deterministic, acting_generator_)
-              : planner_->plan(z, *actor_, *critic_, *dynamics_, deterministic, acting_generator_);
-    action = result.plan->action;
+    auto plans = fast_ ? fast_->plan_batch(*planner_, z, deterministic, acting_generator_)
+                       : planner_->plan_batch(z, *actor_, *critic_, *dynamics_, deterministic,
+                                              acting_generator_);
+    std::vector<torch::Tensor> chosen;
+    for (int64_t i = 0; i < n; ++i) {
+      chosen.push_back(plans[i].action);
+      results[i].plan = std::move(plans[i]);
+    }
+    actions = torch::stack(chosen);
   } else if (fast_) {
-    action = fast_->policy_action(z, deterministic, acting_generator_);
+    actions = fast_->policy_actions(z, deterministic, acting_generator_);
   } else {
-    action =
-        deterministic ? actor_->mean_action(z)[0] : actor_->sample(z, acting_generator_).action[0];
+    actions = deterministic ? actor_->mean_action(z) : actor_->sample(z, acting_generator_).action;
   }
-  action = action.to(torch::kCPU, torch::kFloat64).contiguous();
-  result.action.assign(action.data_ptr<double>(), action.data_ptr<double>() + action.numel());
-  result.latent = z[0];
-  return result;
+  actions = actions.to(torch::kCPU, torch::kFloat64).contiguous();
+  const int64_t a = actions.size(1);
+  for (int64_t i = 0; i < n; ++i) {
+    const double* row = actions.data_ptr<double>() + i * a;
+    results[i].action.assign(row, row + a);
+    results[i].latent = z[i];
+  }
+  return results;
 }
 
 std::vector<double> ActingModel::random_action() {

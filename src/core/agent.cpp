@@ -67,67 +67,116 @@ Agent::Agent(const Config& config, const AgentSpec& spec)
       spec_(spec),
       learner_(std::make_unique<Learner>(config, spec)),
       acting_(std::make_unique<ActingModel>(config, spec)) {
-  if (config.pixels()) {
-    frames_ = std::make_unique<FrameStack>(config.env.frame_stack, config.env.render_size,
-                                           config.env.render_size);
-  }
   acting_->sync_from(*learner_);
 }
 
-void Agent::remember(const AgentObservation& obs, bool first) {
-  if (frames_) {
-    first ? frames_->reset(obs.image) : frames_->push(obs.image);
+Agent::StreamObservation& Agent::stream_state(int stream) {
+  if (stream < 0 || stream >= ReplayBuffer::kMaxStreams) {
+    throw std::invalid_argument("Agent: stream " + std::to_string(stream) + " is outside [0, " +
+                                std::to_string(ReplayBuffer::kMaxStreams) + ")");
+  }
+  if (static_cast<size_t>(stream) >= streams_.size()) streams_.resize(stream + 1);
+  auto& s = streams_[stream];
+  if (config_.pixels() && !s.frames) {
+    s.frames = std::make_unique<FrameStack>(config_.env.frame_stack, config_.env.render_size,
+                                            config_.env.render_size);
+  }
+  return s;
+}
+
+void Agent::remember(const AgentObservation& obs, bool first, int stream) {
+  auto& s = stream_state(stream);
+  if (s.frames) {
+    first ? s.frames->reset(obs.image) : s.frames->push(obs.image);
   } else {
     if (obs.state.size() != static_cast<size_t>(spec_.state_dim)) {
       throw std::invalid_argument("Agent: state has " + std::to_string(obs.state.size()) +
                                   " values, expected " + std::to_string(spec_.state_dim));
     }
-    state_ = torch::tensor(obs.state, torch::kFloat32);
+    s.state = torch::tensor(obs.state, torch::kFloat32);
   }
 }
 
-void Agent::begin_episode(const AgentObservation& obs) {
+void Agent::begin_episode(const AgentObservation& obs, int stream) {
   std::lock_guard<std::mutex> lock(acting_mutex_);
-  learner_->replay().add_first(obs);  // validates first
-  remember(obs, true);
+  stream_state(stream);                       // validates the stream first
+  learner_->replay().add_first(obs, stream);  // validates the observation first
+  remember(obs, true, stream);
 }
 
-void Agent::begin_evaluation_episode(const AgentObservation& obs) {
+void Agent::begin_evaluation_episode(const AgentObservation& obs, int stream) {
   std::lock_guard<std::mutex> lock(acting_mutex_);
-  remember(obs, true);
+  remember(obs, true, stream);
 }
 
-void Agent::observe_evaluation(const AgentObservation& next) {
+void Agent::observe_evaluation(const AgentObservation& next, int stream) {
   std::lock_guard<std::mutex> lock(acting_mutex_);
-  remember(next, false);
+  remember(next, false, stream);
 }
 
-torch::Tensor Agent::current_observation() const {
-  if (frames_) {
-    if (frames_->empty()) throw std::logic_error("Agent::act before begin_episode()");
-    return frames_->stacked();
+torch::Tensor Agent::current_observation(int stream) {
+  auto& s = stream_state(stream);
+  if (s.frames) {
+    if (s.frames->empty()) throw std::logic_error("Agent::act before begin_episode()");
+    return s.frames->stacked();
   }
-  if (!state_.defined()) throw std::logic_error("Agent::act before begin_episode()");
-  return state_;
+  if (!s.state.defined()) throw std::logic_error("Agent::act before begin_episode()");
+  return s.state;
 }
 
-ActResult Agent::act(bool deterministic, bool with_planner) {
+ActResult Agent::act(bool deterministic, bool with_planner, int stream) {
+  return std::move(act({ActRequest{stream, deterministic, with_planner}}).front());
+}
+
+std::vector<ActResult> Agent::act(const std::vector<ActRequest>& requests) {
   std::lock_guard<std::mutex> lock(acting_mutex_);
-  auto obs = current_observation();
-  if (!deterministic && progress_.agent_steps < config_.initial_random_agent_steps()) {
-    ActResult random;
-    random.action = acting_->random_action();
-    return random;
+  std::vector<torch::Tensor> observations;
+  for (size_t i = 0; i < requests.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (requests[j].stream == requests[i].stream) {
+        throw std::invalid_argument("Agent::act: stream " + std::to_string(requests[i].stream) +
+                                    " asked twice");
+      }
+    }
+    observations.push_back(current_observation(requests[i].stream));  // validates first
   }
-  return acting_->act(obs, deterministic, with_planner);
+  std::vector<ActResult> results(requests.size());
+  const bool exploring = progress_.agent_steps < config_.initial_random_agent_steps();
+  std::vector<bool> done(requests.size(), false);
+  for (size_t i = 0; i < requests.size(); ++i) {
+    if (requests[i].deterministic || !exploring) continue;
+    results[i].action = acting_->random_action();
+    done[i] = true;
+  }
+  // One batch per mode, in the order the modes first appear.
+  for (size_t i = 0; i < requests.size(); ++i) {
+    if (done[i]) continue;
+    std::vector<size_t> group;
+    for (size_t j = i; j < requests.size(); ++j) {
+      if (!done[j] && requests[j].deterministic == requests[i].deterministic &&
+          requests[j].with_planner == requests[i].with_planner) {
+        group.push_back(j);
+      }
+    }
+    std::vector<torch::Tensor> batch;
+    for (size_t j : group) batch.push_back(observations[j]);
+    auto acted = acting_->act_batch(torch::stack(batch), requests[i].deterministic,
+                                    requests[i].with_planner);
+    for (size_t g = 0; g < group.size(); ++g) {
+      results[group[g]] = std::move(acted[g]);
+      done[group[g]] = true;
+    }
+  }
+  return results;
 }
 
 void Agent::observe(const std::vector<double>& action, double reward, double discount,
-                    const AgentObservation& next, bool last) {
+                    const AgentObservation& next, bool last, int stream) {
   std::lock_guard<std::mutex> lock(acting_mutex_);
+  stream_state(stream);  // validates the stream first
   std::vector<float> a(action.begin(), action.end());
-  learner_->replay().add(a, reward, discount, next, last);  // validates first
-  remember(next, false);
+  learner_->replay().add(a, reward, discount, next, last, stream);  // validates first
+  remember(next, false, stream);
   ++progress_.agent_steps;
   progress_.env_steps += config_.env.action_repeat;
   if (last) ++progress_.episodes;
@@ -146,9 +195,9 @@ std::map<std::string, double> Agent::update() {
   return stats;
 }
 
-torch::Tensor Agent::latent_now() {
+torch::Tensor Agent::latent_now(int stream) {
   std::lock_guard<std::mutex> lock(acting_mutex_);
-  return acting_->encode(current_observation()).squeeze(0);
+  return acting_->encode(current_observation(stream)).squeeze(0);
 }
 
 torch::Tensor Agent::imagine(const torch::Tensor& z0, const torch::Tensor& actions) {
@@ -228,12 +277,9 @@ void Agent::load_checkpoint(const std::string& dir) {
   learner_.swap(learner);
   acting_.swap(acting);
   progress_ = progress;
-  // The frame stack belongs to the episode in progress, not to the checkpoint: a new episode
-  // starts with begin_episode().
-  if (frames_)
-    frames_ = std::make_unique<FrameStack>(config_.env.frame_stack, config_.env.render_size,
-                                           config_.env.render_size);
-  state_ = torch::Tensor();
+  // The frame stacks belong to the episodes in progress, not to the checkpoint: each stream
+  // starts a new episode with begin_episode().
+  streams_.clear();
 }
 
 Config read_checkpoint_config(const std::string& dir) {

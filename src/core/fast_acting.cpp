@@ -62,73 +62,83 @@ void FastActing::load(const ActorImpl& actor, const CriticImpl& critic, FlowDyna
   }
 }
 
-const float* FastActing::latent(const torch::Tensor& z, const char* who) {
-  if (!z.defined() || z.dim() != 2 || z.size(0) != 1 || z.size(1) != latent_dim_) {
-    throw std::invalid_argument(std::string(who) + ": z must be [1, " +
+const float* FastActing::latents(const torch::Tensor& z, bool single, const char* who) {
+  if (!z.defined() || z.dim() != 2 || z.size(0) < 1 || (single && z.size(0) != 1) ||
+      z.size(1) != latent_dim_) {
+    throw std::invalid_argument(std::string(who) + ": z must be [" + (single ? "1" : "N") + ", " +
                                 std::to_string(latent_dim_) + "]");
   }
   z_ = z.detach().to(torch::kCPU, torch::kFloat32).contiguous();
   return z_.data_ptr<float>();
 }
 
-torch::Tensor FastActing::policy_action(const torch::Tensor& z, bool deterministic,
-                                        at::Generator& gen) {
-  const float* z0 = latent(z, "FastActing::policy_action");
-  auto action = torch::empty({action_dim_}, torch::kFloat32);
+torch::Tensor FastActing::policy_actions(const torch::Tensor& z, bool deterministic,
+                                         at::Generator& gen) {
+  const float* z0 = latents(z, false, "FastActing::policy_actions");
+  const int64_t n = z.size(0);
+  auto action = torch::empty({n, action_dim_}, torch::kFloat32);
   if (deterministic) {
-    actor_.mean_action(z0, 1, action.data_ptr<float>());
+    actor_.mean_action(z0, n, action.data_ptr<float>());
   } else {
-    const auto noise = randn(1, action_dim_, gen);
-    actor_.sample(z0, 1, noise.data_ptr<float>(), action.data_ptr<float>());
+    const auto noise = randn(n, action_dim_, gen);
+    actor_.sample(z0, n, noise.data_ptr<float>(), action.data_ptr<float>());
   }
   return action;
 }
 
 PlanResult FastActing::plan(const ProspectivePlanner& planner, const torch::Tensor& z,
                             bool deterministic, at::Generator& gen) {
+  latents(z, true, "FastActing::plan");  // the shape check
+  return std::move(plan_batch(planner, z, deterministic, gen).front());
+}
+
+std::vector<PlanResult> FastActing::plan_batch(const ProspectivePlanner& planner,
+                                               const torch::Tensor& z, bool deterministic,
+                                               at::Generator& gen) {
   if (!has_flow_) throw std::logic_error("FastActing::plan: no flow dynamics loaded");
-  const float* z0 = latent(z, "FastActing::plan");
-  const int64_t k = planner.candidates(), t = planner.horizon(), steps = t + 1;
+  const float* z0 = latents(z, false, "FastActing::plan_batch");
+  const int64_t n = z.size(0), k = planner.candidates(), t = planner.horizon(), steps = t + 1;
+  const int64_t rows = n * k;  // stream-major: stream s's candidates are rows s k .. s k + k - 1
   const int64_t dim = latent_dim_, a = action_dim_;
-  latents_.resize(static_cast<size_t>(steps * k * dim));
-  actions_.resize(static_cast<size_t>(steps * k * a));
-  for (int64_t i = 0; i < k; ++i) std::copy(z0, z0 + dim, latents_.begin() + i * dim);
+  latents_.resize(static_cast<size_t>(steps * rows * dim));
+  actions_.resize(static_cast<size_t>(steps * rows * a));
+  for (int64_t r = 0; r < rows; ++r) {
+    std::copy(z0 + (r / k) * dim, z0 + (r / k + 1) * dim, latents_.begin() + r * dim);
+  }
 
   // First actions, as ProspectivePlanner draws them: in evaluation candidate 0 is the mean and
-  // only the other k - 1 get noise; the trunk runs once for the k copies of z.
-  if (deterministic) {
-    const auto noise = k > 1 ? randn(k - 1, a, gen) : torch::Tensor();
-    actor_.sample_repeated(z0, k, k > 1 ? noise.data_ptr<float>() : nullptr, actions_.data(),
-                           /*mean_first=*/true);
-  } else {
-    const auto noise = randn(k, a, gen);
-    actor_.sample_repeated(z0, k, noise.data_ptr<float>(), actions_.data());
+  // only the other k - 1 get noise; the trunk runs once per stream for its k copies of z.
+  const int64_t noisy = deterministic ? k - 1 : k;
+  const auto noise = noisy > 0 ? randn(n * noisy, a, gen) : torch::Tensor();
+  for (int64_t s = 0; s < n; ++s) {
+    actor_.sample_repeated(z0 + s * dim, k,
+                           noisy > 0 ? noise.data_ptr<float>() + s * noisy * a : nullptr,
+                           actions_.data() + s * k * a, /*mean_first=*/deterministic);
   }
   // Imagined steps j = 1..t: the dynamics, then the policy at each imagined latent.
   for (int64_t j = 1; j <= t; ++j) {
-    const float* z_prev = latents_.data() + (j - 1) * k * dim;
-    const float* a_prev = actions_.data() + (j - 1) * k * a;
-    float* z_j = latents_.data() + j * k * dim;
-    float* a_j = actions_.data() + j * k * a;
-    flow_.forward(z_prev, a_prev, k, z_j);
+    const float* z_prev = latents_.data() + (j - 1) * rows * dim;
+    const float* a_prev = actions_.data() + (j - 1) * rows * a;
+    float* z_j = latents_.data() + j * rows * dim;
+    float* a_j = actions_.data() + j * rows * a;
+    flow_.forward(z_prev, a_prev, rows, z_j);
     if (planner.rollout() == RolloutPolicy::kMean) {
-      actor_.mean_action(z_j, k, a_j);
+      actor_.mean_action(z_j, rows, a_j);
     } else {
-      const auto noise = randn(k, a, gen);
-      actor_.sample(z_j, k, noise.data_ptr<float>(), a_j);
+      const auto step_noise = randn(rows, a, gen);
+      actor_.sample(z_j, rows, step_noise.data_ptr<float>(), a_j);
     }
   }
 
-  PlanResult result;
-  result.latents = torch::empty({k, steps, dim}, torch::kFloat32);
-  result.actions = torch::empty({k, steps, a}, torch::kFloat32);
-  float* latents_out = result.latents.data_ptr<float>();
-  float* actions_out = result.actions.data_ptr<float>();
-  critic_input_.resize(static_cast<size_t>(k * steps * (dim + a)));
-  for (int64_t i = 0; i < k; ++i) {
+  auto all_latents = torch::empty({rows, steps, dim}, torch::kFloat32);
+  auto all_actions = torch::empty({rows, steps, a}, torch::kFloat32);
+  float* latents_out = all_latents.data_ptr<float>();
+  float* actions_out = all_actions.data_ptr<float>();
+  critic_input_.resize(static_cast<size_t>(rows * steps * (dim + a)));
+  for (int64_t i = 0; i < rows; ++i) {
     for (int64_t j = 0; j < steps; ++j) {
-      const float* z_ij = latents_.data() + (j * k + i) * dim;
-      const float* a_ij = actions_.data() + (j * k + i) * a;
+      const float* z_ij = latents_.data() + (j * rows + i) * dim;
+      const float* a_ij = actions_.data() + (j * rows + i) * a;
       const int64_t row = i * steps + j;
       std::copy(z_ij, z_ij + dim, latents_out + row * dim);
       std::copy(a_ij, a_ij + a, actions_out + row * a);
@@ -137,29 +147,35 @@ PlanResult FastActing::plan(const ProspectivePlanner& planner, const torch::Tens
       std::copy(a_ij, a_ij + a, za + dim);
     }
   }
-  // CQ_i = sum_j gamma^j min(Q1, Q2)(z_j, a_j), over all k (t+1) pairs in one critic pass; the
-  // discounts in float as ProspectivePlanner's pow(gamma, arange) makes them.
-  q_.resize(static_cast<size_t>(k * steps));
-  critic_.min_q(critic_input_.data(), k * steps, q_.data());
-  result.cq = torch::empty({k}, torch::kFloat32);
-  float* cq = result.cq.data_ptr<float>();
+  // CQ_i = sum_j gamma^j min(Q1, Q2)(z_j, a_j), over all N k (t+1) pairs in one critic pass;
+  // the discounts in float as ProspectivePlanner's pow(gamma, arange) makes them.
+  q_.resize(static_cast<size_t>(rows * steps));
+  critic_.min_q(critic_input_.data(), rows * steps, q_.data());
   const float gamma = static_cast<float>(planner.discount());
-  for (int64_t i = 0; i < k; ++i) {
-    float sum = 0;
-    for (int64_t j = 0; j < steps; ++j) {
-      sum += q_[i * steps + j] * std::pow(gamma, static_cast<float>(j));
+  std::vector<PlanResult> results(n);
+  for (int64_t s = 0; s < n; ++s) {
+    auto& result = results[s];
+    result.latents = all_latents.narrow(0, s * k, k);
+    result.actions = all_actions.narrow(0, s * k, k);
+    result.cq = torch::empty({k}, torch::kFloat32);
+    float* cq = result.cq.data_ptr<float>();
+    for (int64_t i = 0; i < k; ++i) {
+      float sum = 0;
+      for (int64_t j = 0; j < steps; ++j) {
+        sum += q_[(s * k + i) * steps + j] * std::pow(gamma, static_cast<float>(j));
+      }
+      cq[i] = sum;
     }
-    cq[i] = sum;
+    // torch's argmax: the first maximum, a NaN counting as the maximum.
+    int64_t best = 0;
+    for (int64_t i = 1; i < k; ++i) {
+      if (std::isnan(cq[best])) break;
+      if (std::isnan(cq[i]) || cq[i] > cq[best]) best = i;
+    }
+    result.best = best;
+    result.action = result.actions.select(0, best).select(0, 0).clone();
   }
-  // torch's argmax: the first maximum, a NaN counting as the maximum.
-  int64_t best = 0;
-  for (int64_t i = 1; i < k; ++i) {
-    if (std::isnan(cq[best])) break;
-    if (std::isnan(cq[i]) || cq[i] > cq[best]) best = i;
-  }
-  result.best = best;
-  result.action = result.actions.select(0, best).select(0, 0).clone();
-  return result;
+  return results;
 }
 
 }  // namespace prospec::core

@@ -203,7 +203,7 @@ void soft_update(const torch::nn::Module& online, torch::nn::Module& target, dou
 }
 
 torch::Tensor encode_in_chunks(EncoderImpl& encoder, const torch::Tensor& obs, int64_t chunk) {
-  if (chunk <= 0 || obs.size(0) <= chunk) return encoder.forward(obs);
+  if (chunk <= 0 || obs.size(0) <= chunk || obs.is_cuda()) return encoder.forward(obs);
   std::vector<torch::Tensor> parts;
   for (const auto& part : obs.split(chunk, 0)) parts.push_back(encoder.forward(part));
   return torch::cat(parts, 0);

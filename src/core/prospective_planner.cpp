@@ -62,40 +62,64 @@ PlanResult ProspectivePlanner::plan(const torch::Tensor& z, ActorImpl& actor, Cr
     throw std::invalid_argument("ProspectivePlanner::plan: z must be [1, " +
                                 std::to_string(dynamics.latent_dim()) + "]");
   }
-  torch::NoGradGuard no_grad;  // planning trains nothing
-  const int64_t k = k_;
+  return std::move(plan_batch(z, actor, critic, dynamics, deterministic, gen).front());
+}
 
-  // First actions (eq. 32): k draws from pi(z_t), all candidates in one batch. In evaluation
-  // candidate 0 is the policy mean, so k = 1 is exactly the deterministic policy.
+std::vector<PlanResult> ProspectivePlanner::plan_batch(const torch::Tensor& z, ActorImpl& actor,
+                                                       CriticImpl& critic, LatentDynamics& dynamics,
+                                                       bool deterministic,
+                                                       OptionalGenerator gen) const {
+  if (!z.defined() || z.dim() != 2 || z.size(0) < 1 || z.size(1) != dynamics.latent_dim()) {
+    throw std::invalid_argument("ProspectivePlanner::plan_batch: z must be [N, " +
+                                std::to_string(dynamics.latent_dim()) + "]");
+  }
+  torch::NoGradGuard no_grad;  // planning trains nothing
+  const int64_t n = z.size(0), k = k_, dim = z.size(1);
+  const auto candidates = z.repeat_interleave(k, 0);  // [N k, D], stream-major
+
+  // First actions (eq. 32): k draws from pi(z_t) per stream. In evaluation candidate 0 is the
+  // policy mean, so k = 1 is exactly the deterministic policy.
   torch::Tensor first;
   if (deterministic) {
-    first = actor.mean_action(z);
-    if (k > 1) first = torch::cat({first, actor.sample(z.expand({k - 1, z.size(1)}), gen).action});
+    first = actor.mean_action(z).unsqueeze(1);  // [N, 1, A]
+    if (k > 1) {
+      auto drawn = actor.sample(z.repeat_interleave(k - 1, 0), gen).action;
+      first = torch::cat({first, drawn.reshape({n, k - 1, -1})}, 1);
+    }
+    first = first.reshape({n * k, -1});
   } else {
-    first = actor.sample(z.expand({k, z.size(1)}), gen).action;
+    first = actor.sample(candidates, gen).action;
   }
 
   // Imagined steps j = 1..t through the dynamics; the policy picks a_j at each imagined z_j.
-  std::vector<torch::Tensor> latents{z.expand({k, z.size(1)})};
+  std::vector<torch::Tensor> latents{candidates};
   std::vector<torch::Tensor> actions{first};
   for (int j = 1; j <= horizon_; ++j) {
     latents.push_back(dynamics.forward(latents.back(), actions.back()));
     actions.push_back(rollout_ == RolloutPolicy::kMean ? actor.mean_action(latents.back())
                                                        : actor.sample(latents.back(), gen).action);
   }
-  PlanResult result;
-  result.latents = torch::stack(latents, 1);  // [k, t+1, D]
-  result.actions = torch::stack(actions, 1);  // [k, t+1, A]
+  const auto all_latents = torch::stack(latents, 1);  // [N k, t+1, D]
+  const auto all_actions = torch::stack(actions, 1);  // [N k, t+1, A]
 
-  // CQ_i = sum_j gamma^j min(Q1, Q2)(z_j, a_j): one critic call over all k (t+1) pairs.
+  // CQ_i = sum_j gamma^j min(Q1, Q2)(z_j, a_j): one critic call over all N k (t+1) pairs.
   const int64_t steps = horizon_ + 1;
-  const auto q =
-      critic.min_q(result.latents.reshape({k * steps, -1}), result.actions.reshape({k * steps, -1}))
-          .reshape({k, steps});
-  result.cq = (q * discounts(discount_, horizon_, q).unsqueeze(0)).sum(1);
-  result.best = result.cq.argmax().item<int64_t>();
-  result.action = result.actions.select(0, result.best).select(0, 0).clone();
-  return result;
+  const auto q = critic
+                     .min_q(all_latents.reshape({n * k * steps, dim}),
+                            all_actions.reshape({n * k * steps, -1}))
+                     .reshape({n, k, steps});
+  const auto cq = (q * discounts(discount_, horizon_, q).view({1, 1, steps})).sum(2);  // [N, k]
+  const auto best = cq.argmax(1);
+  std::vector<PlanResult> results(n);
+  for (int64_t i = 0; i < n; ++i) {
+    auto& r = results[i];
+    r.latents = all_latents.narrow(0, i * k, k);
+    r.actions = all_actions.narrow(0, i * k, k);
+    r.cq = cq[i];
+    r.best = best[i].item<int64_t>();
+    r.action = r.actions.select(0, r.best).select(0, 0).clone();
+  }
+  return results;
 }
 
 }  // namespace prospec::core

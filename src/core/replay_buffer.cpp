@@ -16,6 +16,63 @@ int64_t read_scalar(torch::serialize::InputArchive& archive, const char* key) {
   return t.item<int64_t>();
 }
 
+std::vector<int64_t> int64_values(const torch::Tensor& t) {
+  auto c = t.to(torch::kInt64).contiguous();
+  return std::vector<int64_t>(c.data_ptr<int64_t>(), c.data_ptr<int64_t>() + c.numel());
+}
+
+struct EpisodeLinks {
+  std::vector<int64_t> previous, next;  // per stored slot
+  std::vector<int64_t> open_tails;      // per stream
+};
+
+// The episode links of a saved replay, checked to point where a link can point. A replay saved
+// before streams existed (one episode at a time: has_next, episode_open) gets the neighbour
+// links it implies.
+EpisodeLinks read_links(torch::serialize::InputArchive& archive, const torch::Tensor& steps,
+                        int64_t total, int64_t capacity) {
+  const int64_t stored = std::min(total, capacity);
+  const auto* step = steps.data_ptr<int64_t>();
+  EpisodeLinks links;
+  torch::Tensor previous, next, tails;
+  if (archive.try_read("next", next)) {
+    archive.read("previous", previous);
+    archive.read("open_tails", tails);
+    links.previous = int64_values(previous);
+    links.next = int64_values(next);
+    links.open_tails = int64_values(tails);
+  } else {
+    torch::Tensor has_next;
+    archive.read("has_next", has_next);
+    if (has_next.numel() != stored) {
+      throw std::runtime_error("ReplayBuffer::load: bad episode bookkeeping");
+    }
+    const auto has = int64_values(has_next);
+    links.previous.assign(stored, -1);
+    links.next.assign(stored, -1);
+    for (int64_t g = total - stored; g < total; ++g) {
+      const int64_t s = g % capacity;
+      if (step[s] > 0) links.previous[s] = g - 1;
+      if (has[s]) links.next[s] = g + 1;
+    }
+    links.open_tails.assign(ReplayBuffer::kMaxStreams, -1);
+    if (read_scalar(archive, "episode_open") != 0 && total > 0) links.open_tails[0] = total - 1;
+  }
+  bool ok = static_cast<int64_t>(links.previous.size()) == stored &&
+            static_cast<int64_t>(links.next.size()) == stored &&
+            static_cast<int64_t>(links.open_tails.size()) == ReplayBuffer::kMaxStreams;
+  for (int64_t g = total - stored; ok && g < total; ++g) {
+    const int64_t s = g % capacity;
+    // A step after the first links back (stack_indices follows the link `step` times).
+    ok = links.previous[s] < g && links.previous[s] >= -1 &&
+         (step[s] > 0) == (links.previous[s] >= 0) &&
+         (links.next[s] == -1 || (links.next[s] > g && links.next[s] < total));
+  }
+  for (int64_t tail : links.open_tails) ok = ok && tail >= -1 && tail < total;
+  if (!ok) throw std::runtime_error("ReplayBuffer::load: bad episode links");
+  return links;
+}
+
 }  // namespace
 
 ReplayBuffer::ReplayBuffer(const ReplayLayout& layout) : layout_(layout) {
@@ -35,7 +92,16 @@ ReplayBuffer::ReplayBuffer(const ReplayLayout& layout) : layout_(layout) {
   discounts_ = torch::zeros({n}, torch::kFloat32);
   if (layout.extras_dim > 0) extras_ = torch::zeros({n, layout.extras_dim}, torch::kFloat32);
   step_in_episode_.assign(n, 0);
-  has_next_.assign(n, 0);
+  previous_.assign(n, -1);
+  next_.assign(n, -1);
+  open_tail_.assign(kMaxStreams, -1);
+}
+
+void ReplayBuffer::check_stream(int stream) {
+  if (stream < 0 || stream >= kMaxStreams) {
+    throw std::invalid_argument("ReplayBuffer: stream " + std::to_string(stream) +
+                                " is outside [0, " + std::to_string(kMaxStreams) + ")");
+  }
 }
 
 void ReplayBuffer::check_observation(const ReplayObservation& obs) const {
@@ -57,7 +123,7 @@ void ReplayBuffer::check_observation(const ReplayObservation& obs) const {
 }
 
 void ReplayBuffer::write_observation(int64_t global, const ReplayObservation& obs,
-                                     int64_t step_in_episode) {
+                                     int64_t step_in_episode, int64_t previous) {
   const int64_t s = slot(global);
   if (layout_.pixels) {
     // HWC (as rendered) -> CHW (as the encoder takes it).
@@ -71,54 +137,72 @@ void ReplayBuffer::write_observation(int64_t global, const ReplayObservation& ob
     std::memcpy(extras_[s].data_ptr<float>(), obs.extras.data(), obs.extras.size() * sizeof(float));
   }
   step_in_episode_[s] = step_in_episode;
-  has_next_[s] = 0;
+  previous_[s] = previous;
+  next_[s] = -1;
   actions_[s].zero_();
   rewards_[s] = 0;
   discounts_[s] = 0;
 }
 
-void ReplayBuffer::add_first(const ReplayObservation& obs) {
+void ReplayBuffer::add_first(const ReplayObservation& obs, int stream) {
   check_observation(obs);
+  check_stream(stream);
   std::lock_guard<std::mutex> lock(mutex_);
-  write_observation(total_, obs, 0);
+  write_observation(total_, obs, 0, -1);
+  open_tail_[stream] = total_;
   ++total_;
-  episode_open_ = true;
 }
 
 void ReplayBuffer::add(const std::vector<float>& action, double reward, double discount,
-                       const ReplayObservation& next, bool last) {
+                       const ReplayObservation& next, bool last, int stream) {
   check_observation(next);
+  check_stream(stream);
   if (action.size() != static_cast<size_t>(layout_.action_dim)) {
     throw std::invalid_argument("ReplayBuffer: action has " + std::to_string(action.size()) +
                                 " values, expected " + std::to_string(layout_.action_dim));
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!episode_open_) throw std::logic_error("ReplayBuffer::add: no open episode (add_first)");
-  const int64_t prev = slot(total_ - 1);
-  std::memcpy(actions_[prev].data_ptr<float>(), action.data(), action.size() * sizeof(float));
-  rewards_[prev] = static_cast<float>(reward);
-  discounts_[prev] = static_cast<float>(discount);
-  const int64_t step = step_in_episode_[prev] + 1;
-  write_observation(total_, next, step);
-  has_next_[prev] = 1;  // after the write: the new slot can never be `prev` (capacity >= 2)
+  const int64_t tail = open_tail_[stream];
+  if (tail < 0) throw std::logic_error("ReplayBuffer::add: no open episode (add_first)");
+  if (tail <= total_ - layout_.capacity) {
+    // The episode's newest step is gone, or this write takes its slot: nothing to link to.
+    write_observation(total_, next, 0, -1);
+  } else {
+    const int64_t prev = slot(tail);
+    std::memcpy(actions_[prev].data_ptr<float>(), action.data(), action.size() * sizeof(float));
+    rewards_[prev] = static_cast<float>(reward);
+    discounts_[prev] = static_cast<float>(discount);
+    write_observation(total_, next, step_in_episode_[prev] + 1, tail);
+    next_[prev] = total_;  // after the write: the new slot is not `prev` (checked above)
+  }
+  open_tail_[stream] = last ? -1 : total_;
   ++total_;
-  episode_open_ = !last;
 }
 
 int64_t ReplayBuffer::oldest() const { return std::max<int64_t>(0, total_ - layout_.capacity); }
 
 bool ReplayBuffer::sampleable(int64_t global) const {
-  if (global < oldest() || global + 1 >= total_) return false;
-  const int64_t s = slot(global);
-  if (!has_next_[s]) return false;
-  // The stack reaches back min(step, stack-1) frames: they must still be stored.
-  return global - std::min(step_in_episode_[s], layout_.frame_stack - 1) >= oldest();
+  const int64_t lo = oldest();
+  if (global < lo || global + 1 >= total_ || next_of(global) < 0) return false;
+  // The stack reaches back min(step, stack-1) steps of the episode: they must still be stored.
+  const int64_t depth = std::min(step_in_episode_[slot(global)], layout_.frame_stack - 1);
+  for (int64_t j = 0, g = global; j < depth; ++j) {
+    g = previous_of(g);
+    if (g < lo) return false;
+  }
+  return true;
 }
 
 void ReplayBuffer::stack_indices(int64_t global, int64_t* out) const {
-  const int64_t step = step_in_episode_[slot(global)];
   const int64_t k = layout_.frame_stack;
-  for (int64_t j = 0; j < k; ++j) out[j] = global - std::min(k - 1 - j, step);
+  const int64_t depth = std::min(step_in_episode_[slot(global)], k - 1);
+  // Back along the episode from `global`; before its first step the first frame repeats.
+  int64_t g = global;
+  out[k - 1] = g;
+  for (int64_t back = 1; back < k; ++back) {
+    if (back <= depth) g = previous_of(g);
+    out[k - 1 - back] = g;
+  }
 }
 
 torch::Tensor ReplayBuffer::gather_observations(const std::vector<int64_t>& globals) const {
@@ -162,7 +246,7 @@ ReplayBatch ReplayBuffer::sample(int64_t batch_size, int64_t sequence_length,
   std::vector<int64_t> slots(batch_size), next(batch_size);
   for (int64_t i = 0; i < batch_size; ++i) {
     slots[i] = slot(starts[i]);
-    next[i] = starts[i] + 1;
+    next[i] = next_of(starts[i]);
   }
   auto slot_index = torch::tensor(slots, torch::kInt64);
   batch.indices = torch::tensor(starts, torch::kInt64);
@@ -179,14 +263,15 @@ ReplayBatch ReplayBuffer::sample(int64_t batch_size, int64_t sequence_length,
   std::vector<int64_t> future(batch_size * u_len), acting(batch_size * u_len);
   std::vector<float> valid(batch_size * u_len, 0.f);
   for (int64_t i = 0; i < batch_size; ++i) {
-    int64_t last_valid = starts[i];
+    int64_t current = starts[i];  // the last valid step, o_{u-1} while the episode goes on
+    bool going_on = true;
     for (int64_t u = 1; u <= u_len; ++u) {
-      const bool ok =
-          last_valid == starts[i] + u - 1 && last_valid + 1 < total_ && has_next_[slot(last_valid)];
-      if (ok) last_valid = starts[i] + u;
-      future[i * u_len + u - 1] = last_valid;
-      acting[i * u_len + u - 1] = starts[i] + u - 1;
-      valid[i * u_len + u - 1] = ok ? 1.f : 0.f;
+      const int64_t following = going_on ? next_of(current) : -1;
+      going_on = following >= 0;
+      acting[i * u_len + u - 1] = current;  // a_{u-1} (zeroed below where not valid)
+      if (going_on) current = following;
+      future[i * u_len + u - 1] = current;
+      valid[i * u_len + u - 1] = going_on ? 1.f : 0.f;
     }
   }
   auto valid_t = torch::tensor(valid).view({batch_size, u_len});
@@ -228,7 +313,7 @@ int64_t ReplayBuffer::bytes_per_step() const {
   int64_t bytes =
       layout_.pixels ? 3 * layout_.frame_height * layout_.frame_width : 4 * layout_.state_dim;
   bytes += 4 * (layout_.action_dim + 2 + layout_.extras_dim);  // action, reward, discount, extras
-  bytes += sizeof(int64_t) + sizeof(uint8_t);                  // step_in_episode, has_next
+  bytes += 3 * sizeof(int64_t);                                // step_in_episode, previous, next
   return bytes;
 }
 
@@ -240,7 +325,7 @@ void ReplayBuffer::save(torch::serialize::OutputArchive& archive) const {
                                          layout_.extras_dim, layout_.frame_stack, n},
                                         torch::kInt64));
   archive.write("total", scalar_tensor(total_));
-  archive.write("episode_open", scalar_tensor(episode_open_ ? 1 : 0));
+  archive.write("open_tails", torch::tensor(open_tail_, torch::kInt64));
   // Only written slots are saved (slots 0..stored-1).
   const int64_t stored = std::min(total_, n);
   if (layout_.pixels) archive.write("frames", frames_.narrow(0, 0, stored));
@@ -253,9 +338,11 @@ void ReplayBuffer::save(torch::serialize::OutputArchive& archive) const {
                 torch::tensor(std::vector<int64_t>(step_in_episode_.begin(),
                                                    step_in_episode_.begin() + stored),
                               torch::kInt64));
-  archive.write(
-      "has_next",
-      torch::from_blob(const_cast<uint8_t*>(has_next_.data()), {stored}, torch::kUInt8).clone());
+  auto links = [&](const std::vector<int64_t>& v) {
+    return torch::tensor(std::vector<int64_t>(v.begin(), v.begin() + stored), torch::kInt64);
+  };
+  archive.write("previous", links(previous_));
+  archive.write("next", links(next_));
 }
 
 void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
@@ -269,7 +356,6 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
     throw std::runtime_error("ReplayBuffer::load: the stored replay has another layout");
   }
   const int64_t total = read_scalar(archive, "total");
-  const bool open = read_scalar(archive, "episode_open") != 0;
   const int64_t stored = std::min(total, layout_.capacity);
   auto read = [&](const char* key, const torch::Tensor& like) {
     torch::Tensor t;
@@ -288,12 +374,11 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
   auto actions = read("actions", actions_);
   auto rewards = read("rewards", rewards_);
   auto discounts = read("discounts", discounts_);
-  torch::Tensor steps, has_next;
+  torch::Tensor steps;
   archive.read("step_in_episode", steps);
-  archive.read("has_next", has_next);
-  if (steps.numel() != stored || has_next.numel() != stored) {
+  if (steps.numel() != stored)
     throw std::runtime_error("ReplayBuffer::load: bad episode bookkeeping");
-  }
+  auto links = read_links(archive, steps.contiguous(), total, layout_.capacity);
   std::lock_guard<std::mutex> lock(mutex_);
   if (frames.defined()) frames_.narrow(0, 0, stored).copy_(frames);
   if (states.defined()) states_.narrow(0, 0, stored).copy_(states);
@@ -302,11 +387,11 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
   rewards_.narrow(0, 0, stored).copy_(rewards);
   discounts_.narrow(0, 0, stored).copy_(discounts);
   auto steps_c = steps.contiguous();
-  auto has_next_c = has_next.contiguous();
   std::copy_n(steps_c.data_ptr<int64_t>(), stored, step_in_episode_.begin());
-  std::copy_n(has_next_c.data_ptr<uint8_t>(), stored, has_next_.begin());
+  std::copy(links.previous.begin(), links.previous.end(), previous_.begin());
+  std::copy(links.next.begin(), links.next.end(), next_.begin());
+  open_tail_ = links.open_tails;
   total_ = total;
-  episode_open_ = open;
 }
 
 }  // namespace prospec::core

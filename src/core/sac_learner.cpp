@@ -168,21 +168,28 @@ Learner::Batch Learner::sample_batch() {
   const int64_t u = auxiliary_ ? config_.sequence_length() : 0;
   auto raw = replay_->sample(config_.sac.batch_size, u, sample_generator_);
   Batch batch;
+  // The replay stays on the host; on CUDA a batch goes over from page-locked memory without
+  // blocking this thread (the copies and the augmentation after them are ordered on the
+  // current stream, and the pinned blocks are not reused before their copy has finished).
+  const bool cuda = device_.is_cuda();
+  auto to_device = [&](const torch::Tensor& t) {
+    return cuda ? t.pin_memory().to(device_, /*non_blocking=*/true) : t.to(device_);
+  };
   auto view = [&](const torch::Tensor& t) {
-    auto on_device = t.to(device_);
+    auto on_device = to_device(t);
     return augmenter_ ? augmenter_->augment(on_device, augment_generator_) : on_device;
   };
   batch.obs = view(raw.obs);
   batch.next_obs = view(raw.next_obs);
-  batch.action = raw.action.to(device_);
-  batch.reward = raw.reward.to(device_);
-  batch.discount = raw.discount.to(device_);
+  batch.action = to_device(raw.action);
+  batch.reward = to_device(raw.reward);
+  batch.discount = to_device(raw.discount);
   if (u > 0) {
     batch.sequence.first_obs = batch.obs;
     batch.sequence.future_obs = view(raw.future_obs);
-    batch.sequence.actions = raw.future_actions.to(device_);
-    batch.sequence.rewards = raw.future_rewards.to(device_);
-    batch.sequence.valid = raw.future_valid.to(device_);
+    batch.sequence.actions = to_device(raw.future_actions);
+    batch.sequence.rewards = to_device(raw.future_rewards);
+    batch.sequence.valid = to_device(raw.future_valid);
   }
   return batch;
 }

@@ -1,5 +1,6 @@
 #include "prospec/ros/agent_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
@@ -99,6 +100,19 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
   o.allowed_observation_publishers =
       read_name_list_param(nh, "allowed_observation_publishers", ros::NodeHandle())
           .value_or(std::vector<std::string>{});
+  // ~simulators names them; else ~sims N > 1 means sim0/mujoco_sim .. sim<N-1>/mujoco_sim (the
+  // namespaces train.launch gives them).
+  o.simulators = read_name_list_param(nh, "simulators", ros::NodeHandle())
+                     .value_or(std::vector<std::string>{});
+  const int sims = checked_param(nh, "sims", 1, 1);
+  if (o.simulators.empty() && sims > 1) {
+    for (int i = 0; i < sims; ++i) {
+      o.simulators.push_back(
+          ros::NodeHandle().resolveName("sim" + std::to_string(i) + "/mujoco_sim"));
+    }
+  }
+  o.stream_timeout = checked_param(nh, "stream_timeout", o.stream_timeout, 0.01);
+  o.runtime.streams = std::max<int>(1, static_cast<int>(o.simulators.size()));
   return o;
 }
 
@@ -139,6 +153,22 @@ std::vector<std::string> observation_publishers(const std::string& simulator,
   return extra;
 }
 
+// Two simulators feed one agent only if they run the same task the same way.
+void check_same_task(const agent::TaskDescription& first, const agent::TaskDescription& other,
+                     const std::string& name) {
+  if (other.task != first.task || other.action_dim != first.action_dim ||
+      other.state_dim != first.state_dim || other.action_repeat != first.action_repeat ||
+      other.image_width != first.image_width || other.image_height != first.image_height ||
+      other.body_names != first.body_names) {
+    throw std::runtime_error(
+        "simulator " + name + " runs " + other.task + " (action repeat " +
+        std::to_string(other.action_repeat) + ", " + std::to_string(other.image_width) + "x" +
+        std::to_string(other.image_height) + "), unlike the first simulator's " + first.task +
+        " (action repeat " + std::to_string(first.action_repeat) + ", " +
+        std::to_string(first.image_width) + "x" + std::to_string(first.image_height) + ")");
+  }
+}
+
 std::string resolve_resume(const std::string& resume, const std::string& run_dir) {
   if (resume != "latest") return resume;
   const auto autosave = std::filesystem::path(run_dir) / "autosave";
@@ -153,20 +183,35 @@ std::string resolve_resume(const std::string& resume, const std::string& run_dir
 AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOptions options)
     : options_(std::move(options)), nh_(nh), private_nh_(private_nh), service_nh_(private_nh) {
   service_nh_.setCallbackQueue(&service_queue_);
-  task_ = describe_task(nh_, options_.describe_service, options_.describe_timeout);
-  const std::string simulator = service_provider(nh_.resolveName(options_.describe_service));
-  if (simulator.empty()) {
-    ROS_WARN("prospec_agent: cannot tell which node provides %s: observations only from %s",
-             nh_.resolveName(options_.describe_service).c_str(),
-             PublisherFilter(options_.allowed_observation_publishers).allowed_list().c_str());
+  if (options_.simulators.empty()) {
+    streams_.push_back(std::make_unique<Stream>());
+  } else {
+    for (const auto& name : options_.simulators) {
+      streams_.push_back(std::make_unique<Stream>());
+      streams_.back()->name = name;
+    }
   }
-  observation_filter_ =
-      PublisherFilter(observation_publishers(simulator, options_.allowed_observation_publishers));
-  ROS_INFO("prospec_agent: observations taken from %s (the simulator%s)",
-           observation_filter_.allowed_list().c_str(),
-           options_.allowed_observation_publishers.empty()
-               ? "; more: ~allowed_observation_publishers"
-               : " and ~allowed_observation_publishers");
+  for (size_t i = 0; i < streams_.size(); ++i) {
+    const auto& name = streams_[i]->name;
+    const std::string service = name.empty() ? options_.describe_service : name + "/describe";
+    auto task = describe_task(nh_, service, options_.describe_timeout);
+    if (i == 0) task_ = task;
+    check_same_task(task_, task, name);
+    const std::string simulator = service_provider(nh_.resolveName(service));
+    if (simulator.empty()) {
+      ROS_WARN("prospec_agent: cannot tell which node provides %s: observations only from %s",
+               nh_.resolveName(service).c_str(),
+               PublisherFilter(options_.allowed_observation_publishers).allowed_list().c_str());
+    }
+    streams_[i]->filter =
+        PublisherFilter(observation_publishers(simulator, options_.allowed_observation_publishers));
+    ROS_INFO("prospec_agent: %sobservations taken from %s (the simulator%s)",
+             streams_.size() > 1 ? ("stream " + std::to_string(i) + ": ").c_str() : "",
+             streams_[i]->filter.allowed_list().c_str(),
+             options_.allowed_observation_publishers.empty()
+                 ? "; more: ~allowed_observation_publishers"
+                 : " and ~allowed_observation_publishers");
+  }
   const auto resume = resolve_resume(options_.resume, options_.runtime.run_dir);
   runtime_ =
       std::make_unique<agent::AgentRuntime>(options_.config, task_, options_.runtime, resume);
@@ -176,11 +221,17 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
              static_cast<unsigned long>(runtime_->updates()));
   }
   const auto p = runtime_->planner_params();
-  ROS_INFO("prospec_agent: %s from %s, %s learner, planner %s (k=%d, t=%d), run dir %s",
-           task_.task.c_str(), options_.config.env.observation.c_str(),
-           options_.runtime.mode == agent::LearnerMode::kReproducible ? "reproducible" : "async",
-           p.enabled ? "on" : "off", p.k, p.t, runtime_->run_dir().c_str());
-  action_pub_ = nh_.advertise<prospec::Action>("action", 10);
+  ROS_INFO(
+      "prospec_agent: %s from %s, %s learner, planner %s (k=%d, t=%d), %zu simulator%s, "
+      "run dir %s",
+      task_.task.c_str(), options_.config.env.observation.c_str(),
+      options_.runtime.mode == agent::LearnerMode::kReproducible ? "reproducible" : "async",
+      p.enabled ? "on" : "off", p.k, p.t, streams_.size(), streams_.size() > 1 ? "s" : "",
+      runtime_->run_dir().c_str());
+  for (auto& stream : streams_) {
+    stream->action_pub = nh_.advertise<prospec::Action>(
+        stream->name.empty() ? "action" : stream->name + "/action", 10);
+  }
   marker_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("imagined_trajectories", 2);
   realised_pub_ =
       private_nh_.advertise<visualization_msgs::MarkerArray>("realised_trajectories", 2);
@@ -205,23 +256,35 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
       agent::ProgressSample{ros::WallTime::now().toSec(),
                             runtime_->agent_steps() * task_.action_repeat, runtime_->updates()});
   // A message published before the simulator's subscription is connected is lost, and a
-  // lock-step simulator would then wait for it forever: wait for the connection first.
+  // lock-step simulator would then wait for it forever: wait for the connections first.
   const auto deadline = ros::WallTime::now() + ros::WallDuration(options_.describe_timeout);
-  while (ros::ok() && action_pub_.getNumSubscribers() == 0 && ros::WallTime::now() < deadline) {
-    ros::WallDuration(0.01).sleep();
-  }
-  if (action_pub_.getNumSubscribers() == 0) {
-    ROS_WARN("prospec_agent: nobody subscribes to %s yet", action_pub_.getTopic().c_str());
+  for (auto& stream : streams_) {
+    while (ros::ok() && stream->action_pub.getNumSubscribers() == 0 &&
+           ros::WallTime::now() < deadline) {
+      ros::WallDuration(0.01).sleep();
+    }
+    if (stream->action_pub.getNumSubscribers() == 0) {
+      ROS_WARN("prospec_agent: nobody subscribes to %s yet", stream->action_pub.getTopic().c_str());
+    }
   }
   resend_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.resend_after),
                                               &AgentNode::on_resend_timer, this);
-  // Subscribed last: the simulator's latched observation may arrive at once.
-  observation_sub_ = nh_.subscribe("observation", 100, &AgentNode::on_observation, this,
-                                   ros::TransportHints().tcpNoDelay());
+  // Subscribed last: the simulators' latched observations may arrive at once.
+  for (size_t i = 0; i < streams_.size(); ++i) connect_stream(*streams_[i], static_cast<int>(i));
+}
+
+void AgentNode::connect_stream(Stream& stream, int index) {
+  const std::string topic = stream.name.empty() ? "observation" : stream.name + "/observation";
+  using Event = const ros::MessageEvent<prospec::Observation const>&;
+  const boost::function<void(Event)> callback = [this, index](Event event) {
+    on_observation(event, index);
+  };
+  stream.sub = nh_.subscribe<Event>(topic, 100, callback, ros::VoidConstPtr(),
+                                    ros::TransportHints().tcpNoDelay());
 }
 
 AgentNode::~AgentNode() {
-  observation_sub_.shutdown();
+  for (auto& stream : streams_) stream->sub.shutdown();
   if (runtime_) runtime_->shutdown();
 }
 
@@ -232,12 +295,15 @@ void AgentNode::spin(const std::function<bool()>& stop_requested) {
   // ros::spin()'s loop (observations: this is the acting thread), which also ends on a stop
   // request or when training is done. Not ros::requestShutdown(): roscpp's shutdown also shuts
   // rosconsole down, and every line after it (these below, an autosave's error) went nowhere.
+  // Between callbacks it checks whether a round waiting for a silent stream has waited long
+  // enough.
   ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
   while (ros::ok() && !finished_ && !(stop_requested && stop_requested())) {
     queue->callAvailable(ros::WallDuration(0.1));
+    if (!finished_) act_when_ready();
   }
   service_spinner.stop();
-  observation_sub_.shutdown();
+  for (auto& stream : streams_) stream->sub.shutdown();
   const bool autosave =
       options_.runtime.save_on_shutdown && options_.runtime.autosave_every_env_steps > 0;
   ROS_INFO("prospec_agent: shutting down%s", autosave ? " (autosaving)" : "");
@@ -262,96 +328,195 @@ void AgentNode::report_note(const std::string& note) {
   }
 }
 
-void AgentNode::answer(const prospec::Observation& msg, const std::vector<double>& action) {
+void AgentNode::answer(int stream, const prospec::Observation& msg,
+                       const std::vector<double>& action) {
+  auto& s = *streams_[stream];
   prospec::Action out;
   out.header.stamp = msg.header.stamp;
   out.seq = msg.seq;
   out.values.assign(action.begin(), action.end());
-  action_pub_.publish(out);
-  std::lock_guard<std::mutex> lock(last_answer_mutex_);
-  last_answer_ = out;
-  last_answer_time_ = ros::WallTime::now();
-  resent_ = false;
+  s.action_pub.publish(out);
+  std::lock_guard<std::mutex> lock(answer_mutex_);
+  s.last_answer = out;
+  s.last_answer_time = ros::WallTime::now();
+  s.resent = false;
 }
 
-// Lock-step safety net: if no observation at all came for resend_after seconds after an answer
-// (the answer was lost, e.g. the simulator restarted its subscription), send it once more.
+// Lock-step safety net: if no observation at all came from a simulator for resend_after seconds
+// after its answer (the answer was lost, e.g. the simulator restarted its subscription), send
+// it once more.
 void AgentNode::on_resend_timer(const ros::WallTimerEvent&) {
-  std::lock_guard<std::mutex> lock(last_answer_mutex_);
-  if (!last_answer_ || resent_ ||
-      (ros::WallTime::now() - last_answer_time_).toSec() < options_.resend_after) {
-    return;
+  std::lock_guard<std::mutex> lock(answer_mutex_);
+  for (auto& stream : streams_) {
+    auto& s = *stream;
+    if (!s.last_answer || s.resent ||
+        (ros::WallTime::now() - s.last_answer_time).toSec() < options_.resend_after) {
+      continue;
+    }
+    ROS_WARN("prospec_agent: no observation for %.1f s after answering seq %lu%s: sending it again",
+             options_.resend_after, static_cast<unsigned long>(s.last_answer->seq),
+             s.name.empty() ? "" : (" of " + s.name).c_str());
+    s.action_pub.publish(*s.last_answer);
+    s.resent = true;
   }
-  ROS_WARN("prospec_agent: no observation for %.1f s after answering seq %lu: sending it again",
-           options_.resend_after, static_cast<unsigned long>(last_answer_->seq));
-  action_pub_.publish(*last_answer_);
-  resent_ = true;
 }
 
-void AgentNode::neutral_answer(const prospec::Observation& msg) {
-  answer(msg, core::neutral_action(task_));
+void AgentNode::neutral_answer(int stream, const prospec::Observation& msg) {
+  answer(stream, msg, core::neutral_action(task_));
 }
 
-void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation const>& event) {
+void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation const>& event,
+                               int stream) {
   const prospec::Observation::ConstPtr msg = event.getConstMessage();
   const std::string& publisher = event.getPublisherName();
-  if (!observation_filter_.allows(publisher)) {  // before anything: it changes nothing
-    const std::string line =                     // counted whether or not the throttle prints it
-        observation_filter_.refuse("observation " + std::to_string(msg->seq), publisher,
-                                   private_nh_.resolveName("allowed_observation_publishers"));
+  auto& s = *streams_[stream];
+  if (!s.filter.allows(publisher)) {  // before anything: it changes nothing
+    const std::string line =          // counted whether or not the throttle prints it
+        s.filter.refuse("observation " + std::to_string(msg->seq), publisher,
+                        private_nh_.resolveName("allowed_observation_publishers"));
     ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", line.c_str());
     return;
   }
   {
     // Something came after the last answer: it was not lost (answering may take long while
     // the learner catches up, which is no reason to resend).
-    std::lock_guard<std::mutex> lock(last_answer_mutex_);
-    resent_ = true;
-  }
-  agent::AgentInput input;
-  if (auto problem = to_agent_input(*msg, input)) {
-    if (options_.config.pixels()) {
-      // Unusable as data, but a lock-step simulator waits for an answer: the runtime breaks
-      // the episode segment and answers with a neutral action.
-      auto d = runtime_->refuse(msg->seq, *problem);
-      if (!d.note.empty()) report_note(d.note);
-      if (d.answer) answer(*msg, d.action);
+    std::lock_guard<std::mutex> lock(answer_mutex_);
+    s.resent = true;
+    if (s.last_answer && s.last_answer->seq == msg->seq) {
+      // The simulator published the observation answered last again (our answer was late or
+      // lost): the same answer again, at once and outside any round, so that a re-send never
+      // takes the place of the stream's next observation in a round. The runtime would give
+      // the same answer (it remembers what was answered last) and change nothing.
+      ROS_DEBUG("prospec_agent: observation %lu came again: the same answer again",
+                static_cast<unsigned long>(msg->seq));
+      s.action_pub.publish(*s.last_answer);
       return;
     }
-    input.image.clear();  // state mode: the image is not used
   }
-  agent::Decision d;
+  if (!s.present) {
+    ROS_INFO("prospec_agent: simulator %s is back (observation %lu): it rejoins the rounds",
+             s.name.c_str(), static_cast<unsigned long>(msg->seq));
+    s.present = true;
+  }
+  if (!s.pending.empty() && s.pending.back()->seq == msg->seq) {
+    s.pending.back() = msg;  // a re-send of one still waiting: the same observation
+  } else {
+    if (s.pending.empty()) s.pending_since = ros::WallTime::now();
+    if (s.pending.size() >= kMaxPending) {
+      ROS_WARN_THROTTLE(2.0,
+                        "prospec_agent: %zu observations of %s wait for their round: "
+                        "dropping the oldest",
+                        s.pending.size(), s.name.c_str());
+      s.pending.pop_front();
+    }
+    s.pending.push_back(msg);
+  }
+  act_when_ready();
+}
+
+void AgentNode::act_when_ready() {
+  while (!finished_ && act_on_round()) {
+  }
+}
+
+bool AgentNode::act_on_round() {
+  std::vector<int> ready;
+  bool complete = true;
+  ros::WallTime oldest = ros::WallTime::now();
+  for (size_t i = 0; i < streams_.size(); ++i) {
+    const auto& s = *streams_[i];
+    if (!s.pending.empty()) {
+      ready.push_back(static_cast<int>(i));
+      oldest = std::min(oldest, s.pending_since);
+    } else if (s.present) {
+      complete = false;
+    }
+  }
+  if (ready.empty()) return false;
+  if (streams_.size() > 1 && options_.runtime.mode == agent::LearnerMode::kReproducible &&
+      !complete) {
+    // A round takes one observation of every stream, so that the order of replay additions
+    // and updates is fixed by the streams' seqs, not by arrival. One that stays silent is left
+    // out (its simulator died or hangs) and the others go on.
+    if ((ros::WallTime::now() - oldest).toSec() < options_.stream_timeout) return false;
+    for (size_t i = 0; i < streams_.size(); ++i) {
+      auto& s = *streams_[i];
+      if (!s.pending.empty() || !s.present) continue;
+      s.present = false;
+      runtime_->stream_left(static_cast<int>(i));
+      ROS_WARN(
+          "prospec_agent: no observation from simulator %s for %.1f s: the other "
+          "simulators go on without it until it publishes again",
+          s.name.c_str(), options_.stream_timeout);
+    }
+  }
+  act_on(ready);
+  return true;
+}
+
+void AgentNode::act_on(const std::vector<int>& streams) {
+  std::vector<agent::AgentInput> inputs;
+  std::vector<prospec::Observation::ConstPtr> messages;
+  for (int i : streams) {
+    auto& s = *streams_[i];
+    auto msg = std::move(s.pending.front());
+    s.pending.pop_front();
+    s.pending_since = ros::WallTime::now();  // the next one, if any, waits from now
+    agent::AgentInput input;
+    if (auto problem = to_agent_input(*msg, input)) {
+      if (options_.config.pixels()) {
+        // Unusable as data, but a lock-step simulator waits for an answer: the runtime breaks
+        // the episode segment and answers with a neutral action.
+        auto d = runtime_->refuse(msg->seq, *problem, i);
+        if (!d.note.empty()) report_note(d.note);
+        if (d.answer) answer(i, *msg, d.action);
+        continue;
+      }
+      input.image.clear();  // state mode: the image is not used
+    }
+    input.stream = i;
+    inputs.push_back(std::move(input));
+    messages.push_back(msg);
+  }
+  if (inputs.empty()) return;
+  std::vector<agent::Decision> decisions;
   try {
-    d = runtime_->on_observation(input);
+    decisions = runtime_->on_observations(inputs);
   } catch (const std::exception& e) {
-    ROS_DEBUG("prospec_agent: observation %lu failed: %s", static_cast<unsigned long>(msg->seq),
-              core::error_detail(e).c_str());
+    ROS_DEBUG("prospec_agent: observation %lu failed: %s",
+              static_cast<unsigned long>(messages.front()->seq), core::error_detail(e).c_str());
     ROS_ERROR_THROTTLE(2.0, "prospec_agent: observation %lu failed: %s",
-                       static_cast<unsigned long>(msg->seq), core::error_text(e).c_str());
-    neutral_answer(*msg);
+                       static_cast<unsigned long>(messages.front()->seq),
+                       core::error_text(e).c_str());
+    for (size_t j = 0; j < inputs.size(); ++j) neutral_answer(inputs[j].stream, *messages[j]);
     return;
   }
-  if (d.repeated) {
-    // The simulator had no answer in time and published it again: answered again, the same.
-    ROS_DEBUG("prospec_agent: observation %lu came again: the same answer again",
-              static_cast<unsigned long>(msg->seq));
-    if (d.answer) answer(*msg, d.action);
-    return;
-  }
-  if (!d.note.empty()) report_note(d.note);
-  if (d.answer) answer(*msg, d.action);
-  // The observation's camera image on its own topic, for rviz's Image display.
-  if (!msg->image.data.empty() && camera_pub_.getNumSubscribers() > 0) {
-    camera_pub_.publish(msg->image);
-  }
-  if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
-      marker_pub_.getNumSubscribers() > 0) {
-    marker_pub_.publish(to_marker_array(d.candidates, msg->header.stamp, options_.markers));
-  }
-  if (!d.realised.empty() && ++realised_tracks_ % options_.markers_every == 0 &&
-      realised_pub_.getNumSubscribers() > 0) {
-    realised_pub_.publish(
-        to_realised_marker_array(d.realised, msg->header.stamp, options_.markers));
+  for (size_t j = 0; j < decisions.size(); ++j) {
+    const auto& d = decisions[j];
+    const auto& msg = *messages[j];
+    if (d.repeated) {
+      // The simulator had no answer in time and published it again: answered again, the same.
+      ROS_DEBUG("prospec_agent: observation %lu came again: the same answer again",
+                static_cast<unsigned long>(msg.seq));
+      if (d.answer) answer(d.stream, msg, d.action);
+      continue;
+    }
+    if (!d.note.empty()) report_note(d.note);
+    if (d.answer) answer(d.stream, msg, d.action);
+    if (d.stream != 0) continue;
+    // Stream 0's camera image on its own topic, for rviz's Image display.
+    if (!msg.image.data.empty() && camera_pub_.getNumSubscribers() > 0) {
+      camera_pub_.publish(msg.image);
+    }
+    if (!d.candidates.empty() && ++planner_actions_ % options_.markers_every == 0 &&
+        marker_pub_.getNumSubscribers() > 0) {
+      marker_pub_.publish(to_marker_array(d.candidates, msg.header.stamp, options_.markers));
+    }
+    if (!d.realised.empty() && ++realised_tracks_ % options_.markers_every == 0 &&
+        realised_pub_.getNumSubscribers() > 0) {
+      realised_pub_.publish(
+          to_realised_marker_array(d.realised, msg.header.stamp, options_.markers));
+    }
   }
   finish_if_done(runtime_->agent_steps() * task_.action_repeat);
 }

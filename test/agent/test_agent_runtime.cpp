@@ -1,8 +1,9 @@
 // The agent runtime driven in lock-step by sim::Environment (walker_walk, state observations,
 // the tiny test/agent/small_state.yaml config): reproducibility, checkpoints, planner
-// parameters, bad and out-of-order observations, simulator restarts, evaluation episodes and
-// the asynchronous mode. Episodes are cut to `episode_steps` agent steps by the driver (a time
-// limit, as the simulator would report it) so that several fit in a short test.
+// parameters, bad and out-of-order observations, simulator restarts, evaluation episodes, the
+// asynchronous mode, and several simulators (streams) feeding one agent. Episodes are cut to
+// `episode_steps` agent steps by the driver (a time limit, as the simulator would report it) so
+// that several fit in a short test.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,15 +48,17 @@ RuntimeOptions options_in(const std::string& dir) {
 // Plays the environment against the runtime like the lock-step simulator node does.
 class LockStepDriver {
  public:
-  LockStepDriver(sim::Environment& env, int episode_steps)
-      : env_(env), episode_steps_(episode_steps) {}
+  // `stream`: which of the agent's streams it plays; `seed`: the environment's first reset.
+  LockStepDriver(sim::Environment& env, int episode_steps, int stream = 0, uint64_t seed = 11)
+      : env_(env), episode_steps_(episode_steps), stream_(stream), seed_(seed) {}
 
   AgentInput next_input() {
     if (!started_ || pending_.last) {
-      pending_ = env_.reset(started_ ? std::nullopt : std::optional<uint64_t>(11));
+      pending_ = env_.reset(started_ ? std::nullopt : std::optional<uint64_t>(seed_));
       started_ = true;
     }
     AgentInput in;
+    in.stream = stream_;
     in.seq = seq_++;
     in.episode = pending_.episode;
     in.step = pending_.step;
@@ -91,6 +94,8 @@ class LockStepDriver {
  private:
   sim::Environment& env_;
   int episode_steps_;
+  int stream_;
+  uint64_t seed_;
   sim::TimeStep pending_;
   bool started_ = false;
   uint64_t seq_ = 0;
@@ -547,6 +552,138 @@ TEST(AgentRuntime, TheProbeLossFalls) {
   const float late = agent.report(false).probe_loss;
   ASSERT_TRUE(std::isfinite(early));
   EXPECT_LT(late, 0.5f * early) << early << " -> " << late;
+}
+
+// Two simulators feeding one agent, one round of observations at a time (as the node takes
+// them in reproducible mode): each stream keeps its own episodes, the updates due count both
+// streams' transitions, and the same seeds give the same run.
+struct StreamsRecord {
+  std::vector<double> actions[2];
+  std::vector<double> returns;
+  uint64_t agent_steps = 0, updates = 0;
+  int planned = 0;
+};
+
+StreamsRecord two_stream_run(uint64_t seed, const std::string& dir, int rounds) {
+  sim::Environment env0(state_env()), env1(state_env());
+  RuntimeOptions o = options_in(dir);
+  o.streams = 2;
+  AgentRuntime agent(small_config(seed), describe(env0), o);
+  LockStepDriver d0(env0, 30, 0, 11), d1(env1, 30, 1, 12);
+  StreamsRecord r;
+  for (int i = 0; i < rounds; ++i) {
+    auto decisions = agent.on_observations({d0.next_input(), d1.next_input()});
+    EXPECT_EQ(decisions.size(), 2u);
+    for (int s = 0; s < 2; ++s) {
+      const auto& d = decisions[s];
+      EXPECT_TRUE(d.answer) << d.note;
+      EXPECT_EQ(d.stream, s);
+      r.actions[s].insert(r.actions[s].end(), d.action.begin(), d.action.end());
+      r.planned += d.cq.empty() ? 0 : 1;
+      // Only stream 0's plans are decoded into tracks (the node draws stream 0).
+      if (s == 1) {
+        EXPECT_TRUE(d.candidates.empty());
+      }
+    }
+    d0.answer(decisions[0]);
+    d1.answer(decisions[1]);
+  }
+  agent.settle();
+  r.returns = agent.episode_returns();
+  r.agent_steps = agent.agent_steps();
+  r.updates = agent.updates();
+  return r;
+}
+
+TEST(AgentRuntime, TwoStreamsKeepTheirEpisodesAndAreReproducible) {
+  const int rounds = 100;  // 31 observations an episode per stream
+  auto a = two_stream_run(7, fresh_dir("streams_a"), rounds);
+  auto b = two_stream_run(7, fresh_dir("streams_b"), rounds);
+  EXPECT_EQ(a.actions[0], b.actions[0]);
+  EXPECT_EQ(a.actions[1], b.actions[1]);
+  EXPECT_EQ(a.returns, b.returns);
+  EXPECT_EQ(a.updates, b.updates);
+  EXPECT_NE(a.actions[0], a.actions[1]);  // two simulators, two different streams of states
+  // Each stream stores a transition per observation but its episodes' first: 100 rounds of 31
+  // observations per episode leave 3 whole episodes and 7 observations each.
+  EXPECT_EQ(a.agent_steps, 2u * (100 - 4));
+  EXPECT_EQ(a.returns.size(), 6u);  // three episodes of each stream
+  // One update per agent step of either stream from the 20th agent step on.
+  EXPECT_EQ(a.updates, a.agent_steps - 20 + 1);
+  EXPECT_GT(a.planned, 100);
+}
+
+TEST(AgentRuntime, AStreamThatLeavesHoldsNothingAndRejoins) {
+  auto config = small_config(5);
+  RuntimeOptions o = options_in(fresh_dir("streams_leave"));
+  o.streams = 2;
+  o.eval_every_env_steps = 120;  // 60 agent steps of both streams: after 30 rounds
+  o.eval_episodes = 1;
+  sim::Environment env0(state_env()), env1(state_env());
+  AgentRuntime agent(config, describe(env0), o);
+  LockStepDriver d0(env0, 20, 0, 11), d1(env1, 20, 1, 12);
+  int rounds = 0, evaluating1 = 0;
+  // Both streams until stream 1 is inside an evaluation episode.
+  while (rounds < 200 && evaluating1 < 5) {
+    auto decisions = agent.on_observations({d0.next_input(), d1.next_input()});
+    evaluating1 += decisions[1].evaluation ? 1 : 0;
+    d0.answer(decisions[0]);
+    d1.answer(decisions[1]);
+    ++rounds;
+  }
+  ASSERT_EQ(evaluating1, 5) << "no evaluation episode on stream 1";
+  // Stream 1's simulator dies: its evaluation episode is abandoned and stream 0 goes on alone;
+  // the evaluation completes from stream 0's episodes.
+  agent.stream_left(1);
+  const auto steps_before = agent.agent_steps();
+  for (int i = 0; i < 100; ++i) {
+    auto d = agent.on_observation(d0.next_input());
+    EXPECT_TRUE(d.answer) << d.note;
+    d0.answer(d);
+  }
+  EXPECT_GT(agent.agent_steps(), steps_before);
+  auto report = agent.report(false);
+  EXPECT_TRUE(std::isfinite(report.eval_return_policy));
+  EXPECT_TRUE(std::isfinite(report.eval_return_planner));
+  // Stream 1 restarts (a new simulator: seq from 0, a new episode) and rejoins.
+  sim::Environment env1b(state_env());
+  LockStepDriver d1b(env1b, 20, 1, 13);
+  const auto steps_rejoin = agent.agent_steps();
+  for (int i = 0; i < 10; ++i) {
+    auto decisions = agent.on_observations({d0.next_input(), d1b.next_input()});
+    EXPECT_TRUE(decisions[0].answer && decisions[1].answer) << decisions[1].note;
+    d0.answer(decisions[0]);
+    d1b.answer(decisions[1]);
+  }
+  // Stream 1 stores again (its 9 transitions after the first observation), whatever stream 0
+  // does meanwhile (it may be in an evaluation episode, which stores nothing).
+  EXPECT_GE(agent.agent_steps(), steps_rejoin + 9);
+}
+
+TEST(AgentRuntime, ObservationsNamingAStreamBadlyAreRefused) {
+  sim::Environment env(state_env());
+  RuntimeOptions o = options_in(fresh_dir("streams_bad"));
+  o.streams = 2;
+  AgentRuntime agent(small_config(6), describe(env), o);
+  LockStepDriver d0(env, 20, 0, 11);
+  auto in = d0.next_input();
+  auto outside = in;
+  outside.stream = 2;
+  auto decisions = agent.on_observations({outside});
+  ASSERT_EQ(decisions.size(), 1u);
+  EXPECT_FALSE(decisions[0].answer);
+  EXPECT_NE(decisions[0].note.find("names stream 2, but the agent has 2"), std::string::npos)
+      << decisions[0].note;
+  decisions = agent.on_observations({in, in});
+  EXPECT_FALSE(decisions[0].answer || decisions[1].answer);
+  EXPECT_NE(decisions[0].note.find("stream 0 given twice"), std::string::npos);
+  EXPECT_EQ(agent.agent_steps(), 0u);
+  // Nothing was taken: the same observation is still new.
+  auto d = agent.on_observation(in);
+  EXPECT_TRUE(d.answer);
+  EXPECT_FALSE(d.repeated);
+  o.streams = 0;
+  EXPECT_THROW(AgentRuntime(small_config(6), describe(env), o), std::invalid_argument);
 }
 
 }  // namespace

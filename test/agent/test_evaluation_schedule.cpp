@@ -77,5 +77,19 @@ TEST(EvaluationSchedule, RestartDropsARunningEvaluationAndCountsFromTheLoadedSte
   EXPECT_TRUE(s.evaluation_pending());
 }
 
+TEST(EvaluationSchedule, AnAbandonedEvaluationEpisodeRunsAgain) {
+  EvaluationSchedule s(1000, 1, false, true, 0);
+  s.on_training_step(1000);
+  const auto policy = s.next_episode(), planner = s.next_episode();
+  ASSERT_TRUE(policy.evaluation && planner.evaluation && planner.with_planner);
+  EXPECT_FALSE(s.evaluation_pending());
+  s.retry(planner);  // its simulator left mid-episode
+  EXPECT_TRUE(s.evaluation_pending());
+  const auto again = s.next_episode();
+  EXPECT_TRUE(again.evaluation && again.with_planner);
+  s.retry(EpisodeMode{});  // a training episode is not run again
+  EXPECT_FALSE(s.evaluation_pending());
+}
+
 }  // namespace
 }  // namespace prospec::agent

@@ -204,7 +204,8 @@ TEST(ConfigTest, BadProSpecValuesNameTheKey) {
       {"prediction_loss: false", "prospec.planner_enabled"},
       {"projection_target_tau: 1.5", "prospec.projection_target_tau"},
       {"cycle_distance: cosine", "prospec.cycle_distance"},
-      {"{prediction_loss: false, planner_enabled: false}", "prospec.cycle_distance"},
+      {"{prediction_loss: false, planner_enabled: false, cycle_distance: projected}",
+       "prospec.cycle_distance"},
       {"prediction_batch: -1", "prospec.prediction_batch"},
       {"cycle_rampup_end: 50000", "prospec.cycle_rampup_end_env_steps"},  // the old name
   };

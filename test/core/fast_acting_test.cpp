@@ -117,6 +117,52 @@ TEST(FastActingTest, PlansAsTheLibtorchPlannerDoesAtTable14Sizes) {
   }
 }
 
+// Several streams planned at once (N simulators feeding one agent): the fast batch equals the
+// libtorch batch stream by stream, and without any draw (deterministic, mean rollout) each
+// stream's plan is the plan of that stream alone.
+TEST(FastActingTest, PlanBatchIsEachStreamsPlan) {
+  torch::manual_seed(25);
+  Networks n(128);
+  const int64_t streams = 3;
+  for (auto rollout : {RolloutPolicy::kSample, RolloutPolicy::kMean}) {
+    const ProspectivePlanner planner(3, 4, 0.99, rollout);
+    for (bool deterministic : {false, true}) {
+      const auto z = torch::tanh(2 * torch::randn({streams, kLatent}));
+      auto gen_torch = generator(7), gen_fast = generator(7);
+      const auto expected =
+          planner.plan_batch(z, *n.actor, *n.critic, n.dynamics, deterministic, gen_torch);
+      const auto got = n.fast.plan_batch(planner, z, deterministic, gen_fast);
+      ASSERT_EQ(expected.size(), static_cast<size_t>(streams));
+      ASSERT_EQ(got.size(), static_cast<size_t>(streams));
+      for (int64_t s = 0; s < streams; ++s) {
+        EXPECT_LT(max_difference(got[s].actions, expected[s].actions), 2e-5) << "stream " << s;
+        EXPECT_LT(max_difference(got[s].cq, expected[s].cq),
+                  1e-5 * (1 + expected[s].cq.abs().max().item<double>()));
+        EXPECT_EQ(got[s].best, expected[s].best);
+        // Each stream's candidates start from its own latent.
+        EXPECT_TRUE(expected[s].latents.select(1, 0).equal(z[s].expand({3, kLatent})));
+        EXPECT_LT(max_difference(got[s].latents.select(1, 0), z[s].expand({3, kLatent})), 1e-7);
+      }
+      expect_same_stream(gen_torch, gen_fast);
+      if (!deterministic || rollout != RolloutPolicy::kMean) continue;
+      const ProspectivePlanner one(1, 4, 0.99, RolloutPolicy::kMean);  // draws nothing
+      auto gen = generator(8);
+      const auto batch = n.fast.plan_batch(one, z, true, gen);
+      for (int64_t s = 0; s < streams; ++s) {
+        const auto alone = n.fast.plan(one, z.narrow(0, s, 1), true, gen);
+        EXPECT_LT(max_difference(batch[s].latents, alone.latents), 1e-6) << "stream " << s;
+        EXPECT_LT(max_difference(batch[s].cq, alone.cq), 1e-5);
+      }
+    }
+  }
+  const auto z = torch::tanh(torch::randn({streams, kLatent}));
+  auto gen = generator(9);
+  const auto means = n.fast.policy_actions(z, true, gen);
+  for (int64_t s = 0; s < streams; ++s) {
+    EXPECT_LT(max_difference(means[s], n.actor->mean_action(z.narrow(0, s, 1))[0]), 2e-5);
+  }
+}
+
 TEST(FastActingTest, PolicyActionIsTheActorsSampleOrMean) {
   torch::manual_seed(23);
   Networks n(128);
@@ -125,10 +171,10 @@ TEST(FastActingTest, PolicyActionIsTheActorsSampleOrMean) {
     const auto z = torch::tanh(2 * torch::randn({1, kLatent}));
     auto gen_torch = generator(trial), gen_fast = generator(trial);
     const auto sampled = n.actor->sample(z, gen_torch).action[0];
-    EXPECT_LT(max_difference(n.fast.policy_action(z, false, gen_fast), sampled), 2e-5);
+    EXPECT_LT(max_difference(n.fast.policy_actions(z, false, gen_fast)[0], sampled), 2e-5);
     expect_same_stream(gen_torch, gen_fast);
     const auto mean = n.actor->mean_action(z)[0];
-    EXPECT_LT(max_difference(n.fast.policy_action(z, true, gen_fast), mean), 2e-5);
+    EXPECT_LT(max_difference(n.fast.policy_actions(z, true, gen_fast)[0], mean), 2e-5);
     expect_same_stream(gen_torch, gen_fast);  // the mean draws nothing
   }
 }
@@ -139,7 +185,7 @@ TEST(FastActingTest, BadInputsAreRefused) {
   auto gen = generator(1);
   const ProspectivePlanner planner(3, 2, 0.99);
   EXPECT_THROW(n.fast.plan(planner, torch::zeros({2, kLatent}), false, gen), std::invalid_argument);
-  EXPECT_THROW(n.fast.policy_action(torch::zeros({1, kLatent + 1}), false, gen),
+  EXPECT_THROW(n.fast.policy_actions(torch::zeros({1, kLatent + 1}), false, gen),
                std::invalid_argument);
   FastActing without_dynamics;
   without_dynamics.load(*n.actor, *n.critic, nullptr);

@@ -107,6 +107,39 @@ TEST(ProSpecIntegrationTest, EvaluationActsWithThePolicyOrThePlanner) {
   EXPECT_TRUE(torch::allclose(planned.plan->latents[0][0], z[0]));
 }
 
+// Several streams (simulators) acted on at once: each keeps its own frame stack, and the batched
+// pass gives each stream what acting on it alone gives (compared where nothing is drawn: the
+// policy mean, and the planner's candidate 0, the mean, from the stream's own latent).
+TEST(ProSpecIntegrationTest, SeveralStreamsActInOneBatch) {
+  Agent agent(prospec_config(), toy_agent_spec(0));
+  ToyPixels env;
+  train(agent, env, 24);
+  ToyPixels other;
+  other.x = -0.6;
+  other.t = 3;
+  agent.begin_evaluation_episode(env.observation(), 0);
+  agent.begin_evaluation_episode(other.observation(), 2);
+  const auto alone0 = agent.act(true, false, 0), alone2 = agent.act(true, false, 2);
+  EXPECT_NE(alone0.action, alone2.action);  // two observations, two actions
+  // Policy requests of both streams and a planner request, in one call: two batches.
+  const auto batch = agent.act({{2, true, false}, {0, true, false}});
+  ASSERT_EQ(batch.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(batch[0].action[i], alone2.action[i], 1e-6);
+    EXPECT_NEAR(batch[1].action[i], alone0.action[i], 1e-6);
+  }
+  const auto planned = agent.act({{0, true, true}, {2, true, true}});
+  ASSERT_TRUE(planned[0].plan && planned[1].plan);
+  EXPECT_TRUE(torch::allclose(planned[0].plan->latents[0][0], alone0.latent));
+  EXPECT_TRUE(torch::allclose(planned[1].plan->latents[0][0], alone2.latent));
+  for (int i = 0; i < 2; ++i) {  // candidate 0's first action: the stream's policy mean
+    EXPECT_NEAR(planned[1].plan->actions[0][0][i].item<double>(), alone2.action[i], 1e-5);
+  }
+  EXPECT_THROW(agent.act({{0, true, false}, {0, true, true}}), std::invalid_argument);  // twice
+  EXPECT_THROW(agent.act(true, false, 1), std::logic_error);  // stream 1 never began
+  EXPECT_THROW(agent.act(true, false, ReplayBuffer::kMaxStreams), std::invalid_argument);
+}
+
 TEST(ProSpecIntegrationTest, ResumeIsExactWithTheAuxiliaryObjective) {
   const auto dir =
       (fs::temp_directory_path() / ("prospec_aux_ckpt_" + std::to_string(::getpid()))).string();

@@ -1,5 +1,6 @@
 // Replay: frames stored once, stacks and sequences assembled at sample time and never across an
-// episode boundary, ring overwrite, bad input.
+// episode boundary, episodes of several streams interleaved, ring overwrite, bad input, a replay
+// saved before streams existed.
 #include <gtest/gtest.h>
 
 #include "prospec/core/generators.h"
@@ -100,7 +101,7 @@ TEST(ReplayBufferTest, TerminalDiscountAndStateObservations) {
   auto batch = replay.sample(4, 0, gen);
   EXPECT_EQ(batch.discount[0][0].item<float>(), 0.f);
   EXPECT_TRUE(torch::equal(batch.next_obs[0], torch::tensor({4.f, 5.f, 6.f})));
-  EXPECT_EQ(replay.bytes_per_step(), 4 * 3 + 4 * (1 + 2) + 9);
+  EXPECT_EQ(replay.bytes_per_step(), 4 * 3 + 4 * (1 + 2) + 3 * 8);
 }
 
 TEST(ReplayBufferTest, RingOverwriteDropsStacksWhoseFramesAreGone) {
@@ -117,6 +118,134 @@ TEST(ReplayBufferTest, RingOverwriteDropsStacksWhoseFramesAreGone) {
     const int64_t g = batch.indices[i].item<int64_t>();
     EXPECT_EQ(batch.obs[i][0][0][0].item<int64_t>(), g - 2);
   }
+}
+
+// Frame value of stream s's step t: 100 s + t (both streams' episodes stay below 256).
+ReplayObservation stream_frame(int stream, int step) { return frame(100 * stream + step); }
+
+// Two streams add their episodes interleaved step by step (as two simulators feeding one agent
+// do): every stack, next observation, sequence and action belongs to the sampled step's own
+// stream and episode, as if each stream had been stored alone.
+TEST(ReplayBufferTest, InterleavedStreamsKeepTheirOwnEpisodes) {
+  ReplayBuffer replay(pixel_layout());
+  const int length = 7;  // transitions per episode
+  for (int s = 0; s < 2; ++s) replay.add_first(stream_frame(s, 0), s);
+  for (int t = 1; t <= length; ++t) {
+    for (int s = 0; s < 2; ++s) {
+      const float tag = 100.f * s + t;
+      replay.add({tag, -tag}, tag, 1.0, stream_frame(s, t), t == length, s);
+    }
+  }
+  EXPECT_EQ(replay.num_transitions(), 2 * length);
+  auto gen = make_generator(11, GeneratorRole::kReplay);
+  const int64_t u_len = 4;
+  auto batch = replay.sample(512, u_len, gen);
+  bool saw[2] = {false, false};
+  for (int64_t i = 0; i < 512; ++i) {
+    const int64_t value = batch.obs[i][6][0][0].item<int64_t>();  // the newest frame
+    const int64_t stream = value / 100, step = value % 100;
+    ASSERT_LT(step, length) << "sampled an episode's last observation";
+    saw[stream] = true;
+    for (int64_t j = 0; j < 3; ++j) {  // oldest first, the first frame repeated
+      EXPECT_EQ(batch.obs[i][3 * j][0][0].item<int64_t>(),
+                100 * stream + std::max<int64_t>(0, step - (2 - j)));
+      EXPECT_EQ(batch.next_obs[i][3 * j][0][0].item<int64_t>(),
+                100 * stream + std::max<int64_t>(0, step + 1 - (2 - j)));
+    }
+    EXPECT_EQ(batch.action[i][0].item<float>(), float(100 * stream + step + 1));
+    for (int64_t u = 1; u <= u_len; ++u) {
+      const bool inside = step + u <= length;
+      EXPECT_EQ(batch.future_valid[i][u - 1].item<float>(), inside ? 1.f : 0.f);
+      EXPECT_EQ(batch.future_obs[i][u - 1][6][0][0].item<int64_t>(),
+                100 * stream + std::min<int64_t>(step + u, length));
+      EXPECT_EQ(batch.future_actions[i][u - 1][0].item<float>(),
+                inside ? float(100 * stream + step + u) : 0.f);
+    }
+  }
+  EXPECT_TRUE(saw[0] && saw[1]);
+}
+
+// A stream whose open episode's newest step is overwritten by the other streams' data (it was
+// silent for a whole capacity) goes on with a new episode: no transition links to lost data.
+TEST(ReplayBufferTest, AStreamWhoseTailWasOverwrittenStartsAnew) {
+  ReplayBuffer replay(pixel_layout(/*capacity=*/8));
+  replay.add_first(stream_frame(1, 0), 1);
+  replay.add({101.f, 0.f}, 0, 1, stream_frame(1, 1), false, 1);  // globals 0, 1
+  replay.add_first(stream_frame(0, 0), 0);
+  for (int t = 1; t <= 8; ++t) replay.add({float(t), 0.f}, 0, 1, stream_frame(0, t), false, 0);
+  // Globals 3..10 remain: stream 1's step 1 (global 1) is gone.
+  replay.add({102.f, 0.f}, 0, 1, stream_frame(1, 2), false, 1);  // global 11, a new episode
+  replay.add({103.f, 0.f}, 0, 1, stream_frame(1, 3), false, 1);  // global 12
+  auto gen = make_generator(12, GeneratorRole::kReplay);
+  auto batch = replay.sample(256, 0, gen);
+  for (int64_t i = 0; i < 256; ++i) {
+    const int64_t value = batch.obs[i][6][0][0].item<int64_t>();
+    if (value / 100 != 1) continue;
+    EXPECT_EQ(value, 102);  // the new episode's first step; its stack is itself three times
+    EXPECT_EQ(batch.obs[i][0][0][0].item<int64_t>(), 102);
+    EXPECT_EQ(batch.next_obs[i][6][0][0].item<int64_t>(), 103);
+  }
+  EXPECT_THROW(replay.add_first(frame(0), ReplayBuffer::kMaxStreams), std::invalid_argument);
+  EXPECT_THROW(replay.add({0.f, 0.f}, 0, 1, frame(0), false, -1), std::invalid_argument);
+  EXPECT_THROW(replay.add({0.f, 0.f}, 0, 1, frame(0), false, 5), std::logic_error);  // none open
+}
+
+// A replay saved before streams existed (one episode at a time, has_next and episode_open)
+// loads with the links it implies and samples exactly what a fresh buffer with that data does.
+TEST(ReplayBufferTest, AReplaySavedBeforeStreamsLoads) {
+  ReplayBuffer fresh(pixel_layout(16));
+  const int64_t total = fill(fresh, 2, 5);  // 12 observations, the last episode closed
+  fresh.add_first(frame(total));            // and an open one
+  fresh.add({1.f, 1.f}, 1, 1, frame(total + 1), false);
+  const int64_t n = total + 2;
+  torch::serialize::OutputArchive legacy;
+  legacy.write("layout", torch::tensor({int64_t{1}, kSide, kSide, int64_t{0}, int64_t{2},
+                                        int64_t{0}, int64_t{3}, int64_t{16}},
+                                       torch::kInt64));
+  legacy.write("total", torch::tensor({n}, torch::kInt64));
+  legacy.write("episode_open", torch::tensor({int64_t{1}}, torch::kInt64));
+  std::vector<int64_t> steps;
+  std::vector<uint8_t> has_next;
+  auto frames = torch::empty({n, 3, kSide, kSide}, torch::kUInt8);
+  auto actions = torch::zeros({n, 2}), rewards = torch::zeros({n}), discounts = torch::zeros({n});
+  for (int64_t g = 0; g < n; ++g) {
+    frames[g].fill_(g % 256);
+    const int64_t step = g < total ? g % 6 : g - total;
+    steps.push_back(step);
+    const bool next = g < total ? step < 5 : g == total;
+    has_next.push_back(next ? 1 : 0);
+    if (next) {
+      actions[g] = g < total ? torch::tensor({float(g + 1), -float(g + 1)}) : torch::ones({2});
+      rewards[g] = g < total ? float(g + 1) : 1.f;
+      discounts[g] = 1.f;
+    }
+  }
+  legacy.write("frames", frames);
+  legacy.write("actions", actions);
+  legacy.write("rewards", rewards);
+  legacy.write("discounts", discounts);
+  legacy.write("step_in_episode", torch::tensor(steps, torch::kInt64));
+  legacy.write(
+      "has_next",
+      torch::tensor(std::vector<int64_t>(has_next.begin(), has_next.end())).to(torch::kUInt8));
+  std::stringstream bytes;
+  legacy.save_to(bytes);
+  ReplayBuffer loaded(pixel_layout(16));
+  torch::serialize::InputArchive in;
+  in.load_from(bytes);
+  loaded.load(in);
+  EXPECT_EQ(loaded.num_transitions(), fresh.num_transitions());
+  auto g1 = make_generator(13, GeneratorRole::kReplay);
+  auto g2 = make_generator(13, GeneratorRole::kReplay);
+  auto a = fresh.sample(64, 3, g1), b = loaded.sample(64, 3, g2);
+  EXPECT_TRUE(torch::equal(a.obs, b.obs));
+  EXPECT_TRUE(torch::equal(a.next_obs, b.next_obs));
+  EXPECT_TRUE(torch::equal(a.future_obs, b.future_obs));
+  EXPECT_TRUE(torch::equal(a.future_actions, b.future_actions));
+  // The open episode goes on in both.
+  fresh.add({2.f, 2.f}, 2, 1, frame(n), true);
+  loaded.add({2.f, 2.f}, 2, 1, frame(n), true);
+  EXPECT_EQ(loaded.num_transitions(), fresh.num_transitions());
 }
 
 TEST(ReplayBufferTest, BadInputIsRefusedAndChangesNothing) {

@@ -26,8 +26,11 @@
 #include "prospec/Observation.h"
 #include "prospec/TrainingStats.h"
 #include "prospec/sim/environment.h"
+#include "ros_test_helpers.h"
 
 namespace {
+
+using prospec::test::wait_for;
 
 constexpr const char* kSim = "/mujoco_sim";
 constexpr const char* kAgent = "/prospec";
@@ -90,15 +93,6 @@ struct Recorder {
 };
 
 Recorder* recorder = nullptr;
-
-bool wait_for(const std::function<bool()>& done, double seconds) {
-  const auto end = ros::WallTime::now() + ros::WallDuration(seconds);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    if (done()) return true;
-    ros::WallDuration(0.02).sleep();
-  }
-  return done();
-}
 
 class Fuzzer {
  public:

@@ -12,10 +12,8 @@
 // Each incarnation of the simulator is told from the other by its seq starting again at 0, and
 // each statistics message by its stamp (the observation's sim time) going back.
 #include <gtest/gtest.h>
-#include <ros/network.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
-#include <xmlrpcpp/XmlRpc.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +26,7 @@
 
 #include "prospec/Observation.h"
 #include "prospec/TrainingStats.h"
+#include "ros_test_helpers.h"
 
 namespace {
 
@@ -128,38 +127,13 @@ struct Recorder {
 
 Recorder* recorder = nullptr;
 
-bool wait_for(const std::function<bool()>& done, double seconds) {
-  const auto end = ros::WallTime::now() + ros::WallDuration(seconds);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    if (done()) return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return done();
-}
-
 uint64_t agent_steps() {
   auto s = recorder->last_stats();
   return s ? s->agent_steps : 0;
 }
 
-// The process id of a node, from its own XML-RPC API (getPid); 0 if it cannot be asked.
-int node_pid(const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, false)) return 0;
-  std::string host;
-  uint32_t port = 0;
-  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return 0;
-  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-  XmlRpc::XmlRpcValue pid_args, pid_result;
-  pid_args[0] = ros::this_node::getName();
-  if (!client.execute("getPid", pid_args, pid_result) || pid_result.size() < 3 ||
-      static_cast<int>(pid_result[0]) != 1) {
-    return 0;
-  }
-  return static_cast<int>(pid_result[2]);
-}
+using prospec::test::node_pid;
+using prospec::test::wait_for;
 
 TEST(SimRestart, AgentGoesOnWithoutABogusTransitionWhenTheSimulatorIsKilled) {
   ros::NodeHandle pnh("~");

@@ -18,6 +18,7 @@ using TaskDescription = core::TaskDescription;
 
 // One observation (one agent step) of the environment.
 struct AgentInput {
+  int stream = 0;    // which simulator (0 .. RuntimeOptions::streams - 1)
   uint64_t seq = 0;  // strictly increasing over a simulator's life
   // The observation's time stamp (s, the simulator's clock): the statistics report the stamp
   // of the latest observation taken together with the counters it brought.

@@ -1,8 +1,9 @@
-// The ROS-free agent runtime behind the prospec_agent node: takes one observation at a time
-// (in seq order, possibly with gaps, repeats, restarts and bad data), keeps the episode's frame
-// stack and the replay through core::Agent, and acts with the acting copy (the prospective
-// planner when enabled). It composes the parts that do the rest:
-//   ObservationSequencer  where an observation stands in the stream (repeat, segment, resync)
+// The ROS-free agent runtime behind the prospec_agent node: takes observations from one or
+// several streams (simulators), each in seq order, possibly with gaps, repeats, restarts and bad
+// data, keeps each stream's frame stack and replay episodes through core::Agent, and acts with
+// the acting copy (the prospective planner when enabled), one batched pass for the streams'
+// observations that arrived together. It composes the parts that do the rest:
+//   ObservationSequencer  where an observation stands in its stream (repeat, segment, resync)
 //   LearnerSchedule       when the background learner updates and the acting copy syncs
 //   EvaluationSchedule    when evaluations and autosaves run, in which mode
 //   ProbeVisualiser       the probe head that decodes imagined latents into tracks
@@ -40,6 +41,10 @@ struct RuntimeOptions {
   bool overlap_updates = true;
   // Asynchronous mode: at most this many updates per agent step taken so far (0 = no limit).
   double async_max_update_ratio = 0;
+  // Simulators feeding the agent (streams 0 .. streams - 1). The updates due count every
+  // stream's transitions: sac.updates_per_step per agent step of any stream. The probe's
+  // imagination check (and the node's rviz tracks) follow stream 0.
+  int streams = 1;
   std::string run_dir = "runs/agent";          // statistics CSV, checkpoints
   std::string checkpoint_name = "checkpoint";  // save_checkpoint("") writes run_dir/<this>
   int64_t autosave_every_env_steps = 0;        // 0 = off; writes run_dir/autosave
@@ -61,20 +66,22 @@ struct RuntimeOptions {
 };
 
 struct Decision {
-  bool answer = false;  // publish `action` as the answer to `seq`
+  bool answer = false;  // publish `action` as the answer to `seq` of `stream`
+  int stream = 0;
   uint64_t seq = 0;
   std::vector<double> action;
   std::string note;       // non-empty: why the observation was refused or handled specially
   bool repeated = false;  // the observation answered last, again: the same answer, nothing else
   bool evaluation = false;
   bool random = false;                          // an initial uniform random step
-  std::vector<CandidateTrajectory> candidates;  // the planner's tracks (empty without probe)
+  std::vector<CandidateTrajectory> candidates;  // the planner's tracks (stream 0, with probe)
   // Imagined tracks whose t steps have now all been observed, each beside the true track.
   std::vector<RealisedTrack> realised;
   std::vector<double> cq;
   double latency_ms = 0;  // observation in -> action out, inside the runtime (with any wait
                           // for the learner in reproducible mode)
-  double act_ms = 0;      // the acting copy alone: encoder + planner (or policy)
+  double act_ms = 0;      // the acting copy alone: encoder + planner (or policy), the whole
+                          // batched pass this action came from
 };
 
 struct ServiceResult {
@@ -113,9 +120,20 @@ class AgentRuntime {
   // restarted, or an earlier seq was bogus), so no seq ever seen can stall the pair. Bad data
   // is refused but answered (neutral action) so that a lock-step simulator goes on.
   Decision on_observation(const AgentInput& input);
+  // Observations of several streams that arrived together, at most one per stream: each is
+  // taken as on_observation() takes it, in the given order (reproducible mode: a fixed order,
+  // e.g. by stream), and those that need an action are acted on in one batched pass. The
+  // decisions come in the same order. An input naming no stream of this runtime, or a stream
+  // twice, is refused unanswered.
+  std::vector<Decision> on_observations(const std::vector<AgentInput>& inputs);
   // An observation that could not even be converted (e.g. a wrong image encoding): refused
   // like a bad one (answered with a neutral action, the episode segment broken).
-  Decision refuse(uint64_t seq, const std::string& problem);
+  Decision refuse(uint64_t seq, const std::string& problem, int stream = 0);
+  // A stream stopped (its simulator is gone): its segment ends, and an evaluation episode it
+  // was running is run again by the next stream to start an episode, so that no evaluation
+  // waits for it or goes without one of its episodes (a stream that restarts mid-episode does
+  // the same). Its next observation rejoins it as a new segment.
+  void stream_left(int stream);
 
   ServiceResult save_checkpoint(const std::string& path, bool include_replay);
   ServiceResult load_checkpoint(const std::string& path);

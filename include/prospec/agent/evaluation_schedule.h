@@ -46,6 +46,9 @@ class EvaluationSchedule {
   EpisodeMode next_episode();
   // Episodes of the current evaluation are still to start.
   bool evaluation_pending() const { return !queue_.empty(); }
+  // An evaluation episode that started but will not finish (its simulator left or restarted)
+  // runs again: the next episode to start takes its mode.
+  void retry(const EpisodeMode& abandoned);
   // After a checkpoint load: no evaluation in progress, the next one after `now`.
   void restart(int64_t now);
 

@@ -43,7 +43,8 @@ class ProbeVisualiser {
   // The probe body's world position in an observation.
   Point3 body_position(const AgentInput& input) const;
   // The targets stored with the replay step of `input` ({vx, y, z}; vx 0 at a segment's start,
-  // where no previous position exists). Call once per step, in order (the acting thread).
+  // where no previous position exists). Call once per step of each stream, in order (the
+  // acting thread).
   std::vector<float> targets(const AgentInput& input, bool segment_start);
   // One training step of the training head (the learner thread); NaN before data exists.
   double train(core::Learner& learner);
@@ -71,7 +72,8 @@ class ProbeVisualiser {
   std::unique_ptr<ProbeHead> training_;  // the learner thread (and save/load, learner paused)
   std::mutex acting_mutex_;              // acting_: decoded by the acting thread, set at syncs
   std::unique_ptr<ProbeHead> acting_;
-  double previous_x_ = 0;  // the probe body's x at the previous step (the velocity target)
+  // Per stream, the probe body's x at the previous step (the velocity target).
+  std::vector<double> previous_x_;
 };
 
 }  // namespace prospec::agent

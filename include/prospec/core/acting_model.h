@@ -60,12 +60,17 @@ class ActingModel {
   // with_planner = false acts with the policy alone even when the planner is enabled (the
   // paper's evaluation protocol). Throws std::invalid_argument on a wrong shape.
   ActResult act(const torch::Tensor& obs, bool deterministic, bool with_planner = true);
+  // One action per row of obs [N, ...] (N streams, each row as act() takes it), in one batched
+  // pass of the encoder, the policy or the planner (k candidates per stream); N = 1 is act().
+  std::vector<ActResult> act_batch(const torch::Tensor& obs, bool deterministic,
+                                   bool with_planner = true);
   // Uniform in the action bounds (the initial exploration steps), from its own generator.
   std::vector<double> random_action();
 
   bool planner_enabled() const { return planner_.has_value(); }
   ProspectivePlanner* planner() { return planner_ ? &*planner_ : nullptr; }
-  torch::Tensor encode(const torch::Tensor& obs);  // [1, D] latent of one observation
+  torch::Tensor encode(const torch::Tensor& obs);        // [1, D] latent of one observation
+  torch::Tensor encode_batch(const torch::Tensor& obs);  // [N, D] latents of obs [N, ...]
   // The dynamics model's open-loop prediction from z0 [D] under `actions` [T, A]: [T+1, D]
   // (z0 first). Throws std::logic_error when the agent has no dynamics model.
   torch::Tensor imagine(const torch::Tensor& z0, const torch::Tensor& actions);

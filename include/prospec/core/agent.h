@@ -10,6 +10,8 @@
 //  - save_checkpoint(): any time (it locks both sides). load_checkpoint(): only while no thread
 //    runs update() (the node pauses its learner first); it locks out act()/observe().
 // Reproducible mode: call sync() at fixed update counts (the trainer syncs after every update).
+// Streams: several simulators may feed one agent; each has its own episode (frame stack, replay
+// episode), numbered 0 .. ReplayBuffer::kMaxStreams - 1. The trainer uses stream 0 alone.
 #pragma once
 
 #include <torch/torch.h>
@@ -39,29 +41,40 @@ struct TrainingProgress {
 // One observation from the environment: the rendered frame (pixels), the state, extras.
 using AgentObservation = ReplayObservation;
 
+// What one stream wants acted on (Agent::act for several streams at once).
+struct ActRequest {
+  int stream = 0;
+  bool deterministic = false;  // evaluation: the policy mean / planner candidate 0 the mean
+  bool with_planner = true;
+};
+
 class Agent {
  public:
   Agent(const Config& config, const AgentSpec& spec);
 
   // Starts an episode: resets the frame stack and records the first observation in the replay.
-  void begin_episode(const AgentObservation& obs);
+  void begin_episode(const AgentObservation& obs, int stream = 0);
   // Training action: uniform random for the first config.initial_random_agent_steps() agent
   // steps, then the stochastic policy (or the planner when prospec.planner_enabled).
   // Evaluation (deterministic): the policy mean, or the planner with candidate 0 the mean when
   // with_planner and the planner is enabled.
-  ActResult act(bool deterministic, bool with_planner = true);
+  ActResult act(bool deterministic, bool with_planner = true, int stream = 0);
+  // Actions for several streams, in request order: the initial random ones drawn in that
+  // order, the others in one batched pass per mode (deterministic, with_planner), the modes in
+  // the order they first appear. Throws std::invalid_argument for a stream asked twice.
+  std::vector<ActResult> act(const std::vector<ActRequest>& requests);
   // Records (a_t, r_{t+1}, discount, o_{t+1}, last) in the replay and advances the counters.
   void observe(const std::vector<double>& action, double reward, double discount,
-               const AgentObservation& next, bool last);
+               const AgentObservation& next, bool last, int stream = 0);
 
   // Evaluation episodes (never recorded): reset / push the frame stack only.
-  void begin_evaluation_episode(const AgentObservation& obs);
-  void observe_evaluation(const AgentObservation& next);
+  void begin_evaluation_episode(const AgentObservation& obs, int stream = 0);
+  void observe_evaluation(const AgentObservation& next, int stream = 0);
 
   // The acting copy's latent of the current observation [D], as the planner sees it, and its
   // dynamics model's open-loop prediction from z0 [D] under actions [T, A] ([T+1, D]): what
   // imagination is checked against (agent/imagination_check.h).
-  torch::Tensor latent_now();
+  torch::Tensor latent_now(int stream = 0);
   torch::Tensor imagine(const torch::Tensor& z0, const torch::Tensor& actions);
   // True once initial_random_agent_steps() agent steps are in the replay.
   bool ready_to_update() const;
@@ -88,15 +101,20 @@ class Agent {
   ActingModel& acting() { return *acting_; }
 
  private:
-  torch::Tensor current_observation() const;
-  void remember(const AgentObservation& obs, bool first);
+  // A stream's current observation, as the acting copy takes it.
+  struct StreamObservation {
+    std::unique_ptr<FrameStack> frames;  // pixels
+    torch::Tensor state;                 // state observations: the latest one
+  };
+  StreamObservation& stream_state(int stream);  // made on first use
+  torch::Tensor current_observation(int stream);
+  void remember(const AgentObservation& obs, bool first, int stream);
 
   Config config_;
   AgentSpec spec_;
   std::unique_ptr<Learner> learner_;
   std::unique_ptr<ActingModel> acting_;
-  std::unique_ptr<FrameStack> frames_;  // pixels
-  torch::Tensor state_;                 // state observations: the latest one
+  std::vector<StreamObservation> streams_;
   TrainingProgress progress_;
   mutable std::mutex acting_mutex_;
 };

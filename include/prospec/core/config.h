@@ -79,7 +79,8 @@ struct SacConfig {
   // Rows per encoder forward/backward chunk in every encoder pass of an update (0 = the whole
   // batch at once). Each chunk is its own conv node in the autograd graph, so the result is the
   // full-batch gradient up to float summation order. 64 because CPU conv backward here is
-  // super-linear above batch 128 (5.4x faster at 512, docs/BENCHMARKS.md); use 0 on CUDA.
+  // super-linear above batch 128 (5.4x faster at 512, docs/BENCHMARKS.md). CPU only: on CUDA
+  // every pass is one (encode_in_chunks).
   int encoder_micro_batch = 64;
 };
 

@@ -32,19 +32,23 @@ class FastActing {
 
   bool can_plan() const { return has_flow_; }
 
-  // ActorImpl::mean_action(z)[0] (deterministic) or ActorImpl::sample(z, gen).action[0]:
-  // z [1, D] -> action [A].
-  torch::Tensor policy_action(const torch::Tensor& z, bool deterministic, at::Generator& gen);
+  // ActorImpl::mean_action(z) (deterministic) or ActorImpl::sample(z, gen).action, one row per
+  // stream: z [N, D] -> actions [N, A].
+  torch::Tensor policy_actions(const torch::Tensor& z, bool deterministic, at::Generator& gen);
 
   // ProspectivePlanner::plan(z, actor, critic, dynamics, deterministic, gen) with `planner`'s
   // k, t, discount and rollout policy. Throws std::logic_error unless can_plan(), and
   // std::invalid_argument unless z is [1, D].
   PlanResult plan(const ProspectivePlanner& planner, const torch::Tensor& z, bool deterministic,
                   at::Generator& gen);
+  // ProspectivePlanner::plan_batch: one plan per row of z [N, D], the same draws in the same
+  // order, every imagined step and the critic over all N k candidates at once.
+  std::vector<PlanResult> plan_batch(const ProspectivePlanner& planner, const torch::Tensor& z,
+                                     bool deterministic, at::Generator& gen);
 
  private:
-  // z as a contiguous CPU float [1, D] (kept alive in z_).
-  const float* latent(const torch::Tensor& z, const char* who);
+  // z as a contiguous CPU float [N, D] (kept alive in z_); `single`: N must be 1.
+  const float* latents(const torch::Tensor& z, bool single, const char* who);
 
   FastActor actor_;
   FastCritic critic_;
@@ -52,8 +56,8 @@ class FastActing {
   bool has_flow_ = false;
   int64_t latent_dim_ = 0, action_dim_ = 0;
   torch::Tensor z_;
-  // Per imagined step j, the k latents [k, D] and actions [k, A]; then the critic's rows
-  // [k (t+1), D + A] in candidate-major order and their min-Q.
+  // Per imagined step j, the N k latents [N k, D] and actions [N k, A]; then the critic's rows
+  // [N k (t+1), D + A] in candidate-major order and their min-Q.
   std::vector<float> latents_, actions_, critic_input_, q_;
 };
 

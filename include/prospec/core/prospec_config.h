@@ -52,8 +52,9 @@ struct ProSpecConfig {
   // d of eq. 10 (docs/algorithm.md sec. 3): "latent_mse" = MSE of the backward latents against
   // the forward ones; "projected" = 1 - cos between q(g(z_check_0)) of the recovered start
   // latent and g_m(f_m(o_0)) of the real first observation (PlayVirtual's, target side without
-  // gradient). Both add cycle_action_weight x the MSE of the recovered actions.
-  std::string cycle_distance = "projected";
+  // gradient). Both add cycle_action_weight x the MSE of the recovered actions. Default: the one
+  // that learned best in the comparison of docs/BENCHMARKS.md (issue 9; walker_walk 3 seeds).
+  std::string cycle_distance = "latent_mse";
   double cycle_action_weight = 1.0;  // weight of the recovered-action term of d in eq. 10
 };
 

@@ -28,7 +28,8 @@
 namespace prospec::core {
 
 // Rows per no-grad target-encoder pass over the U future observations (pixels): CPU conv is
-// super-linear in batch size, the encoder is per-sample, so chunks give the same result faster.
+// super-linear in batch size, the encoder is per-sample, so chunks give the same result faster
+// (CPU only: one pass on CUDA, encode_in_chunks).
 inline constexpr int64_t kTargetEncoderChunk = 64;
 
 // Online projection g, prediction head q and the EMA target projection g_m (C.1: two FC layers

@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <vector>
 
 #include "prospec/core/latent_dynamics.h"
 #include "prospec/core/networks.h"
@@ -49,6 +50,12 @@ class ProspectivePlanner {
   // without it the global generator is used.
   PlanResult plan(const torch::Tensor& z, ActorImpl& actor, CriticImpl& critic,
                   LatentDynamics& dynamics, bool deterministic, OptionalGenerator gen) const;
+  // One plan per row of z [N, D] (N streams), all N k candidates through the networks as one
+  // batch; stream n's candidates are rows n k .. n k + k - 1 and its noise is drawn in that
+  // order, so N = 1 is plan() exactly.
+  std::vector<PlanResult> plan_batch(const torch::Tensor& z, ActorImpl& actor, CriticImpl& critic,
+                                     LatentDynamics& dynamics, bool deterministic,
+                                     OptionalGenerator gen) const;
 
  private:
   int k_;

@@ -1,8 +1,11 @@
 // Experience replay that stores each agent-step frame once (uint8, CHW), never obs and next_obs
 // twice and never stacked: frame stacks and the sequences of the auxiliary losses are assembled
 // at sample time and never cross an episode boundary (at an episode start the first frame is
-// repeated, as DMC frame stacking does). Thread-safe: add*() and sample() may run on different
-// threads (one internal mutex).
+// repeated, as DMC frame stacking does). Several streams (simulators) may add episodes at once,
+// interleaved: each stored step links to the previous and next step of its own episode, so a
+// stack or sequence follows its stream, not the storage order. With one stream the links are
+// the neighbouring slots and everything is as for a single episode at a time.
+// Thread-safe: add*() and sample() may run on different threads (one internal mutex).
 #pragma once
 
 #include <torch/torch.h>
@@ -44,16 +47,22 @@ struct ReplayBatch {
 
 class ReplayBuffer {
  public:
+  // Streams are numbered 0 .. kMaxStreams - 1.
+  static constexpr int kMaxStreams = 64;
+
   explicit ReplayBuffer(const ReplayLayout& layout);
 
-  // Starts an episode with its first observation (an open episode is simply left unfinished).
-  void add_first(const ReplayObservation& obs);
-  // Records action a_t, reward r_{t+1}, discount (0 on a terminal state) and o_{t+1}. `last`
-  // closes the episode (a time-limit end keeps discount 1 and is bootstrapped).
-  // Throws std::logic_error without an open episode, std::invalid_argument on wrong sizes;
-  // nothing is changed then.
+  // Starts an episode of `stream` with its first observation (an open episode of that stream
+  // is simply left unfinished).
+  void add_first(const ReplayObservation& obs, int stream = 0);
+  // Records action a_t, reward r_{t+1}, discount (0 on a terminal state) and o_{t+1} in the
+  // open episode of `stream`. `last` closes the episode (a time-limit end keeps discount 1 and
+  // is bootstrapped). If the episode's previous step has meanwhile been overwritten (other
+  // streams filled the whole capacity), o_{t+1} starts a new episode instead: the transition
+  // has nothing left to start from. Throws std::logic_error without an open episode,
+  // std::invalid_argument on wrong sizes or stream; nothing is changed then.
   void add(const std::vector<float>& action, double reward, double discount,
-           const ReplayObservation& next, bool last);
+           const ReplayObservation& next, bool last, int stream = 0);
 
   // Uniform over stored transitions whose frame stack is still in the buffer. Throws
   // std::logic_error when none is stored yet.
@@ -74,10 +83,15 @@ class ReplayBuffer {
   int64_t slot(int64_t global) const { return global % layout_.capacity; }
   int64_t oldest() const;
   bool sampleable(int64_t global) const;
-  void write_observation(int64_t global, const ReplayObservation& obs, int64_t step_in_episode);
+  void write_observation(int64_t global, const ReplayObservation& obs, int64_t step_in_episode,
+                         int64_t previous);
   void check_observation(const ReplayObservation& obs) const;
+  static void check_stream(int stream);
   // Global indices of the frame stack of `global`, oldest first, never before its episode start.
   void stack_indices(int64_t global, int64_t* out) const;
+  // The global index of the step after / before `global` in its episode (-1: none).
+  int64_t next_of(int64_t global) const { return next_[slot(global)]; }
+  int64_t previous_of(int64_t global) const { return previous_[slot(global)]; }
   torch::Tensor gather_observations(const std::vector<int64_t>& globals) const;
 
   ReplayLayout layout_;
@@ -88,9 +102,9 @@ class ReplayBuffer {
   torch::Tensor discounts_;  // float [capacity]
   torch::Tensor extras_;     // float [capacity, E]
   std::vector<int64_t> step_in_episode_;
-  std::vector<uint8_t> has_next_;
-  int64_t total_ = 0;  // steps ever written; the newest is total_ - 1
-  bool episode_open_ = false;
+  std::vector<int64_t> previous_, next_;  // global indices within the episode, -1: none
+  int64_t total_ = 0;                     // steps ever written; the newest is total_ - 1
+  std::vector<int64_t> open_tail_;        // per stream: its open episode's newest step, or -1
   mutable std::mutex mutex_;
 };
 

@@ -3,6 +3,12 @@
 // Topics (relative names, remap them in the launch file):
 //   observation  prospec/Observation (subscribed; queue 100 so lock-step never loses one)
 //   action       prospec/Action, seq = the observation answered
+// Several simulators (~sims > 1, or a ~simulators list): simulator S's /S/observation and
+// /S/action instead, found through its /S/describe service, each its own stream with its own
+// episodes. Reproducible mode takes one observation of every stream per round, in stream order,
+// and acts on the round in one batched pass; a stream silent for ~stream_timeout s is left out
+// of the rounds (the others go on) until it publishes again. Async mode acts on whatever has
+// arrived, batched. rviz topics show stream 0.
 //   ~imagined_trajectories  visualization_msgs/MarkerArray (DELETEALL, one LINE_STRIP per
 //                candidate, t+1 points, coloured by CQ rank, the chosen one thicker in ns "chosen")
 //   ~realised_trajectories  visualization_msgs/MarkerArray: once the t steps after a chosen
@@ -12,7 +18,7 @@
 //   ~camera      sensor_msgs/Image: the observation's image (only while someone listens)
 // Services (private, node name prospec: /prospec/...): save_checkpoint, load_checkpoint,
 //   set_planner_params, get_planner_params.
-// Who may publish observations: the node that answered the simulator's describe service (found
+// Who may publish observations: the node that answered the stream's describe service (found
 // from the master's system state), plus the nodes in ~allowed_observation_publishers (node
 // names, resolved in the node's namespace; "*" = anyone, e.g. a real robot driver). Others are
 // refused by the caller id of the message's connection header with a throttled line naming
@@ -25,6 +31,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -58,6 +65,10 @@ struct AgentNodeOptions {
   bool exit_when_done = true;  // shut down after train.total_env_steps (final checkpoint)
   double resend_after = 5.0;   // s (wall) without a new observation: resend the last answer
   std::vector<std::string> allowed_observation_publishers;  // besides the simulator; resolved
+  // Simulator node names (e.g. "sim0/mujoco_sim"), one stream each; empty: one stream on the
+  // node's own (remapped) observation/action topics and describe_service.
+  std::vector<std::string> simulators;
+  double stream_timeout = 5.0;  // s (wall): reproducible rounds wait this long for a stream
 };
 
 // Reads the private parameters (documented in config/agent.yaml and launch/agent.launch):
@@ -79,9 +90,34 @@ class AgentNode {
   void spin(const std::function<bool()>& stop_requested = {});
 
  private:
-  void on_observation(const ros::MessageEvent<prospec::Observation const>& event);
-  void answer(const prospec::Observation& msg, const std::vector<double>& action);
-  void neutral_answer(const prospec::Observation& msg);
+  // One simulator feeding the agent: its topics, who may publish on them, its last answer (the
+  // lock-step safety net) and the observation waiting for the next round.
+  static constexpr size_t kMaxPending = 100;  // per stream (lock-step sends one or two)
+  struct Stream {
+    std::string name;  // the simulator ("" : the node's own topics)
+    PublisherFilter filter;
+    ros::Subscriber sub;
+    ros::Publisher action_pub;
+    std::optional<prospec::Action> last_answer;  // under answer_mutex_
+    ros::WallTime last_answer_time;
+    bool resent = false;
+    // Taken, not yet acted on, in arrival order (the acting thread): a simulator may publish
+    // more than one before it is answered (an episode's last observation, then the next one's
+    // first), and each must enter its round.
+    std::deque<prospec::Observation::ConstPtr> pending;
+    ros::WallTime pending_since;  // when the front began to wait
+    bool present = true;          // in the rounds (reproducible mode)
+  };
+
+  void connect_stream(Stream& stream, int index);
+  void on_observation(const ros::MessageEvent<prospec::Observation const>& event, int stream);
+  // Acts on the observations waiting when the round is complete (reproducible mode: every
+  // present stream's, or the ones there after ~stream_timeout), else on whatever waits.
+  void act_when_ready();
+  bool act_on_round();  // one round if one is ready (false: none)
+  void act_on(const std::vector<int>& streams);
+  void answer(int stream, const prospec::Observation& msg, const std::vector<double>& action);
+  void neutral_answer(int stream, const prospec::Observation& msg);
   void report_note(const std::string& note);
   bool on_save(prospec::SaveCheckpoint::Request& req, prospec::SaveCheckpoint::Response& res);
   bool on_load(prospec::LoadCheckpoint::Request& req, prospec::LoadCheckpoint::Response& res);
@@ -99,15 +135,11 @@ class AgentNode {
   ros::CallbackQueue service_queue_;
   agent::TaskDescription task_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
-  PublisherFilter observation_filter_;
-  ros::Subscriber observation_sub_;
-  ros::Publisher action_pub_, marker_pub_, realised_pub_, stats_pub_, camera_pub_;
+  std::vector<std::unique_ptr<Stream>> streams_;
+  ros::Publisher marker_pub_, realised_pub_, stats_pub_, camera_pub_;
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
   ros::WallTimer stats_timer_, progress_timer_, resend_timer_;
-  std::mutex last_answer_mutex_;
-  std::optional<prospec::Action> last_answer_;
-  ros::WallTime last_answer_time_;
-  bool resent_ = false;
+  std::mutex answer_mutex_;  // every stream's last_answer / resent (acting and timer threads)
   int planner_actions_ = 0;
   int realised_tracks_ = 0;
   bool finished_ = false;
