@@ -61,8 +61,8 @@ else:
 PY
 }
 
-collect="[sac.updates_per_step=0, train.eval_every_env_steps=0, train.total_env_steps=1000000000]"
-learn="[train.eval_every_env_steps=0, train.total_env_steps=1000000000]"
+collect="[sac.updates_per_step=0, train.eval_every_env_steps=1000000000, train.total_env_steps=1000000000]"
+learn="[train.eval_every_env_steps=1000000000, train.total_env_steps=1000000000]"
 printf "%-28s %3s %14s %14s %11s %16s %7s\n" run N agent_steps/s env_steps/s updates/s \
   "N x raw (ceiling)" fraction
 for obs in "${observations[@]}"; do
