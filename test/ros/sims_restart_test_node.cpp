@@ -40,11 +40,11 @@ struct Recorder {
     action1 = nh.subscribe<prospec::Action>(
         "/sim1/mujoco_sim/action", 1000,
         [this](const prospec::Action::ConstPtr& a) { on_action(1, *a); });
-    stats = nh.subscribe<prospec::TrainingStats>(
-        "/prospec/training_stats", 100, [this](const prospec::TrainingStats::ConstPtr& s) {
-          std::lock_guard<std::mutex> lock(mutex);
-          updates = s->updates;
-        });
+    stats = nh.subscribe<prospec::TrainingStats>("/prospec/training_stats", 100,
+                                                 [this](const prospec::TrainingStats::ConstPtr& s) {
+                                                   std::lock_guard<std::mutex> lock(mutex);
+                                                   updates = s->updates;
+                                                 });
     log = nh.subscribe<rosgraph_msgs::Log>(
         "/rosout", 10000, [this](const rosgraph_msgs::Log::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex);
@@ -72,8 +72,7 @@ TEST(SimsRestart, TheOtherSimulatorGoesOnAndTheKilledOneRejoins) {
   auto answers = [&](int sim) { return r.read<uint64_t>([&] { return r.answers[sim]; }); };
   auto updates = [&] { return r.read<uint64_t>([&] { return r.updates; }); };
   // Both streams stepping and the learner updating.
-  ASSERT_TRUE(wait_for([&] { return answered(0) > 60 && answered(1) > 60 && updates() > 20; },
-                       90))
+  ASSERT_TRUE(wait_for([&] { return answered(0) > 60 && answered(1) > 60 && updates() > 20; }, 90))
       << "sim0 at " << answered(0) << ", sim1 at " << answered(1) << ", updates " << updates();
   const int agent_pid = node_pid("/prospec");
   const int sim1_pid = node_pid("/sim1/mujoco_sim");
