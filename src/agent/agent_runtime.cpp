@@ -350,14 +350,12 @@ struct AgentRuntime::Impl {
   void act(const std::vector<AgentInput>& inputs, const std::vector<bool>& acting,
            std::vector<Decision>& out, Clock::time_point start) {
     std::vector<core::ActRequest> requests;
-    std::vector<size_t> requested;  // which input each request is for
     bool evaluating = false;
     for (size_t i = 0; i < inputs.size(); ++i) {
       if (!acting[i] || inputs[i].last) continue;  // an episode's end: no action is executed
       const auto& episode = streams[inputs[i].stream].episode;
       requests.push_back(
           {inputs[i].stream, episode.evaluation, !episode.evaluation || episode.with_planner});
-      requested.push_back(i);
       evaluating = evaluating || episode.evaluation;
     }
     std::vector<core::ActResult> results;
@@ -568,15 +566,7 @@ AgentRuntime::~AgentRuntime() {
 }
 
 Decision AgentRuntime::on_observation(const AgentInput& input) {
-  std::lock_guard<std::mutex> lock(impl_->acting_mutex);
-  use_torch_threads(impl_->config.system.acting_threads);
-  if (impl_->shut_down) {
-    Decision d;
-    d.seq = input.seq;
-    d.note = "the agent is shutting down";
-    return d;
-  }
-  return std::move(impl_->observe({input}).front());
+  return std::move(on_observations({input}).front());
 }
 
 std::vector<Decision> AgentRuntime::on_observations(const std::vector<AgentInput>& inputs) {

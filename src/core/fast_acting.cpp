@@ -62,19 +62,23 @@ void FastActing::load(const ActorImpl& actor, const CriticImpl& critic, FlowDyna
   }
 }
 
-const float* FastActing::latents(const torch::Tensor& z, bool single, const char* who) {
+void FastActing::check_latents(const torch::Tensor& z, bool single, const char* who) const {
   if (!z.defined() || z.dim() != 2 || z.size(0) < 1 || (single && z.size(0) != 1) ||
       z.size(1) != latent_dim_) {
     throw std::invalid_argument(std::string(who) + ": z must be [" + (single ? "1" : "N") + ", " +
                                 std::to_string(latent_dim_) + "]");
   }
+}
+
+const float* FastActing::latents(const torch::Tensor& z, const char* who) {
+  check_latents(z, false, who);
   z_ = z.detach().to(torch::kCPU, torch::kFloat32).contiguous();
   return z_.data_ptr<float>();
 }
 
 torch::Tensor FastActing::policy_actions(const torch::Tensor& z, bool deterministic,
                                          at::Generator& gen) {
-  const float* z0 = latents(z, false, "FastActing::policy_actions");
+  const float* z0 = latents(z, "FastActing::policy_actions");
   const int64_t n = z.size(0);
   auto action = torch::empty({n, action_dim_}, torch::kFloat32);
   if (deterministic) {
@@ -88,7 +92,7 @@ torch::Tensor FastActing::policy_actions(const torch::Tensor& z, bool determinis
 
 PlanResult FastActing::plan(const ProspectivePlanner& planner, const torch::Tensor& z,
                             bool deterministic, at::Generator& gen) {
-  latents(z, true, "FastActing::plan");  // the shape check
+  check_latents(z, true, "FastActing::plan");
   return std::move(plan_batch(planner, z, deterministic, gen).front());
 }
 
@@ -96,7 +100,7 @@ std::vector<PlanResult> FastActing::plan_batch(const ProspectivePlanner& planner
                                                const torch::Tensor& z, bool deterministic,
                                                at::Generator& gen) {
   if (!has_flow_) throw std::logic_error("FastActing::plan: no flow dynamics loaded");
-  const float* z0 = latents(z, false, "FastActing::plan_batch");
+  const float* z0 = latents(z, "FastActing::plan_batch");
   const int64_t n = z.size(0), k = planner.candidates(), t = planner.horizon(), steps = t + 1;
   const int64_t rows = n * k;  // stream-major: stream s's candidates are rows s k .. s k + k - 1
   const int64_t dim = latent_dim_, a = action_dim_;

@@ -47,8 +47,10 @@ class FastActing {
                                      bool deterministic, at::Generator& gen);
 
  private:
-  // z as a contiguous CPU float [N, D] (kept alive in z_); `single`: N must be 1.
-  const float* latents(const torch::Tensor& z, bool single, const char* who);
+  // Throws std::invalid_argument unless z is [N, D] (`single`: [1, D]).
+  void check_latents(const torch::Tensor& z, bool single, const char* who) const;
+  // z [N, D] as a contiguous CPU float (kept alive in z_), checked first.
+  const float* latents(const torch::Tensor& z, const char* who);
 
   FastActor actor_;
   FastCritic critic_;
