@@ -6,7 +6,9 @@ obs: state
 profile: config/profiles/cpu_state.yaml
 tasks: [walker_walk]
 seeds: [1, 2, 3]
-set: [train.total_env_steps=100000]
+# The cycle distance named so that every run of the grid has the same one (the default since
+# issue 9; a run keeps what it started with when resumed).
+set: [train.total_env_steps=100000, prospec.cycle_distance=latent_mse]
 variants:
   prospec: []
   prospec_np: [prospec.planner_enabled=false]

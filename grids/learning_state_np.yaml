@@ -5,7 +5,9 @@ obs: state
 profile: config/profiles/cpu_state.yaml
 tasks: [cartpole_swingup, walker_stand]
 seeds: [1, 2, 3]
-set: [train.total_env_steps=100000]
+# This grid began before issue 9 made latent_mse the default: its runs keep the distance they
+# started with, so the ones still to start take the same.
+set: [train.total_env_steps=100000, prospec.cycle_distance=projected]
 variants:
   prospec: []
   prospec_np: [prospec.planner_enabled=false]
