@@ -14,6 +14,9 @@ set(PROSPEC_CORE_SOURCES
   src/core/checkpoint.cpp
   src/core/agent.cpp
   src/core/error_text.cpp
+  src/core/csv_rows.cpp         # a resumed run's CSV rows (torch-free)
+  src/core/evaluation_log.cpp   # eval.csv, shared by prospec_train and the ROS agent (torch-free)
+  src/core/curve_plot.cpp       # eval.png through gnuplot (torch-free)
   src/core/dense_layer.cpp      # packed small-batch layers (torch-free)
   src/core/fast_actor.cpp       # the actor on DenseLayers (torch-free)
   src/core/fast_critic.cpp      # the twin-Q critic on DenseLayers (torch-free)
@@ -58,6 +61,7 @@ prospec_add_gtest(prospec_core_test
           test/core/config_test.cpp
           test/core/checkpoint_test.cpp test/core/prospec_integration_test.cpp
           test/core/sac_learner_test.cpp
+          test/core/evaluation_log_test.cpp test/core/curve_plot_test.cpp
   LIBS prospec_core)
 prospec_add_gtest(prospec_core_learning_test
   SOURCES test/core/learning_test.cpp

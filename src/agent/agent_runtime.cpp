@@ -105,6 +105,7 @@ struct AgentRuntime::Impl {
   std::unique_ptr<ProbeVisualiser> probe;         // null without the probe
   std::unique_ptr<ImaginationCheck> imagination;  // null without the probe
   std::unique_ptr<RunStatistics> stats;           // made once the config is known to fit
+  std::unique_ptr<core::EvaluationLog> eval_log;  // run_dir/eval.csv (acting thread)
 
   // One simulator's place in its stream and episode (the acting thread's).
   struct Stream {
@@ -241,8 +242,13 @@ struct AgentRuntime::Impl {
     s.running = false;
     if (s.episode.evaluation) {
       // An evaluation is complete once no episode of it is still to start or still running.
-      stats->evaluation_episode(s.episode.with_planner, s.episode_return,
-                                !evaluations->evaluation_pending() && no_other_evaluation(stream));
+      auto row = stats->evaluation_episode(
+          s.episode.with_planner, s.episode_return,
+          !evaluations->evaluation_pending() && no_other_evaluation(stream));
+      if (row) {
+        row->env_steps = agent->progress().env_steps;
+        eval_log->append(*row);
+      }
     } else {
       stats->training_episode(s.episode_return);
     }
@@ -552,6 +558,9 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
   m.stats = std::make_unique<RunStatistics>(
       (std::filesystem::path(options.run_dir) / "training_stats.csv").string(),
       m.config.evaluation_protocol_plans());
+  m.eval_log = std::make_unique<core::EvaluationLog>(options.run_dir, m.config);
+  // A resumed run goes on from its checkpoint: later evaluations are no longer its past.
+  if (!resume.empty()) m.eval_log->rewind(m.agent->progress().env_steps);
   m.reschedule(m.agent->progress().env_steps);
   m.publish_counters();
   m.make_learner();
@@ -660,6 +669,8 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
     stream.episode = EpisodeMode{};
     stream.running = false;
   }
+  m.stats->abandon_evaluation();
+  m.eval_log->rewind(progress.env_steps);
   m.reschedule(progress.env_steps);
   m.publish_counters();
   m.learner->resume();

@@ -2,16 +2,11 @@
 
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 namespace prospec::agent {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double mean(const std::vector<double>& v) {
-  return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-}
 
 }  // namespace
 
@@ -44,15 +39,28 @@ void RunStatistics::training_episode(double episode_return) {
   ++episodes_;
 }
 
-void RunStatistics::evaluation_episode(bool with_planner, double episode_return,
-                                       bool evaluation_done) {
+std::optional<core::EvaluationRow> RunStatistics::evaluation_episode(bool with_planner,
+                                                                     double episode_return,
+                                                                     bool evaluation_done) {
   std::lock_guard<std::mutex> lock(mutex_);
   eval_batch_[with_planner ? 1 : 0].push_back(episode_return);
   eval_returns_.push_back(episode_return);
-  if (!evaluation_done) return;
-  last_eval_policy_ = mean(eval_batch_[0]);
-  last_eval_planner_ = mean(eval_batch_[1]);
-  last_eval_ = protocol_plans_ ? last_eval_planner_ : last_eval_policy_;
+  if (!evaluation_done) return std::nullopt;
+  core::EvaluationRow row;
+  row.policy = core::ReturnSummary::of(eval_batch_[0]);
+  row.planner = core::ReturnSummary::of(eval_batch_[1]);
+  row.protocol = protocol_plans_ ? row.planner : row.policy;
+  row.episodes = static_cast<int>(eval_batch_[protocol_plans_ ? 1 : 0].size());
+  last_eval_policy_ = row.policy.mean;
+  last_eval_planner_ = row.planner.mean;
+  last_eval_ = row.protocol.mean;
+  eval_batch_[0].clear();
+  eval_batch_[1].clear();
+  return row;
+}
+
+void RunStatistics::abandon_evaluation() {
+  std::lock_guard<std::mutex> lock(mutex_);
   eval_batch_[0].clear();
   eval_batch_[1].clear();
 }

@@ -7,15 +7,20 @@ namespace {
 
 constexpr auto kMustMatch = CheckpointRule::kMustMatch;
 
-// Adds the fields of one section (`Section Config::*member`) to `fields`.
+// Adds the fields of one section of Config to `fields`.
 template <typename Section>
 class SectionFields {
  public:
-  SectionFields(std::vector<ConfigField>& fields, const char* name, Section Config::*section)
+  // Pointers to members through aliases: clang-format 14 and 19 space `T C::*name` differently.
+  using SectionMember = Section Config::*;  // the section within Config
+  template <typename T>
+  using Member = T Section::*;  // a field within the section
+
+  SectionFields(std::vector<ConfigField>& fields, const char* name, SectionMember section)
       : fields_(fields), name_(name), section_(section) {}
 
   template <typename T>
-  void add(const char* key, T Section::*member, ConfigRange range,
+  void add(const char* key, Member<T> member, ConfigRange range,
            CheckpointRule checkpoint = CheckpointRule::kMayDiffer) {
     const auto section = section_;
     fields_.push_back(ConfigField{
@@ -30,7 +35,7 @@ class SectionFields {
  private:
   std::vector<ConfigField>& fields_;
   const char* name_;
-  Section Config::*section_;
+  SectionMember section_;
 };
 
 std::vector<ConfigField> make_fields() {
@@ -113,6 +118,7 @@ std::vector<ConfigField> make_fields() {
   train.add("checkpoint_replay", &TrainConfig::checkpoint_replay, any_value());
   train.add("log_every_episodes", &TrainConfig::log_every_episodes, at_least(1));
   train.add("eval_with_planner", &TrainConfig::eval_with_planner, any_value());
+  train.add("plot_eval_curve", &TrainConfig::plot_eval_curve, any_value());
 
   SectionFields<SystemConfig> system(fields, "system", &Config::system);
   system.add("device", &SystemConfig::device, one_of({"cpu", "cuda"}));

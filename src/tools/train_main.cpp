@@ -26,7 +26,9 @@
 #include "prospec/core/agent.h"
 #include "prospec/core/checkpoint.h"
 #include "prospec/core/config.h"
+#include "prospec/core/csv_rows.h"
 #include "prospec/core/error_text.h"
+#include "prospec/core/evaluation_log.h"
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/core/next_multiple.h"
 #include "prospec/sim/environment.h"
@@ -38,6 +40,7 @@ using prospec::core::AgentObservation;
 using prospec::core::AgentSpec;
 using prospec::core::Config;
 using prospec::core::next_multiple;
+using prospec::core::ReturnSummary;
 namespace fs = std::filesystem;
 
 // SIGINT / SIGTERM: stop after the agent step (or evaluation step) under way, save the
@@ -184,38 +187,18 @@ class Trainer {
     return o;
   }
 
-  // Keeps the header and the rows whose `column` (env steps) passes `keep`.
-  // Returns the number of data rows kept.
-  static int64_t keep_rows(const fs::path& path, int column,
-                           const std::function<bool(int64_t)>& keep) {
-    std::ifstream in(path);
-    if (!in) return 0;
-    int64_t count = 0;
-    std::string line, kept;
-    for (bool header = true; std::getline(in, line); header = false) {
-      std::stringstream fields(line);
-      std::string field;
-      for (int i = 0; i <= column && std::getline(fields, field, ','); ++i) {
-      }
-      if (header || keep(std::strtoll(field.c_str(), nullptr, 10))) {
-        kept += line + '\n';
-        count += header ? 0 : 1;
-      }
-    }
-    in.close();
-    std::ofstream(path, std::ios::trunc) << kept;
-    return count;
-  }
-
   // Opens the CSVs for appending; on a resume first drops the rows written after the
   // checkpoint. Returns the number of evaluations kept.
   int64_t open_csv(int64_t resumed_at) {
     int64_t evaluations = 0;
     if (resumed_at > 0) {
-      keep_rows(out_ / "train.csv", 1, [&](int64_t steps) { return steps <= resumed_at; });
-      evaluations =
-          keep_rows(out_ / "eval.csv", 0, [&](int64_t steps) { return steps < resumed_at; });
+      prospec::core::keep_csv_rows(out_ / "train.csv", 1,
+                                   [&](int64_t steps) { return steps <= resumed_at; });
     }
+    eval_log_ = std::make_unique<prospec::core::EvaluationLog>(out_, config_);
+    // The evaluation due at the checkpoint's step came after it (evaluations run before the
+    // next episode): it runs again.
+    if (resumed_at > 0) evaluations = eval_log_->rewind(resumed_at - 1);
     const bool train_exists = fs::exists(out_ / "train.csv");
     train_csv_.open(out_ / "train.csv", std::ios::app);
     if (!train_exists) {
@@ -224,12 +207,6 @@ class Trainer {
       for (const char* key : kPlannerColumns) train_csv_ << ',' << key;
       train_csv_ << '\n';
     }
-    const bool eval_exists = fs::exists(out_ / "eval.csv");
-    eval_csv_.open(out_ / "eval.csv", std::ios::app);
-    if (!eval_exists)
-      eval_csv_ << "env_steps,mean_return,std_return,min_return,max_return,episodes,"
-                   "policy_mean_return,policy_std_return,planner_mean_return,"
-                   "planner_std_return\n";
     return evaluations;
   }
 
@@ -303,12 +280,8 @@ class Trainer {
     std::fflush(stdout);
   }
 
-  struct EvalSummary {
-    double mean = std::nan(""), sd = std::nan(""), lo = std::nan(""), hi = std::nan("");
-  };
-
   // eval_episodes deterministic episodes, never recorded, with the policy mean or the planner.
-  EvalSummary run_evaluation(bool with_planner) {
+  ReturnSummary run_evaluation(bool with_planner) {
     const int n = config_.train.eval_episodes;
     const bool extras = config_.replay.store_body_positions;
     std::vector<double> returns;
@@ -322,18 +295,10 @@ class Trainer {
         total += ts.reward;
         agent_.observe_evaluation(observation(ts, extras));
       }
-      if (g_stop) return {};  // cut by a signal: evaluate() writes no row
+      if (g_stop) return ReturnSummary::of({});  // cut by a signal: evaluate() writes no row
       returns.push_back(total);
     }
-    EvalSummary r;
-    r.mean = std::accumulate(returns.begin(), returns.end(), 0.0) / n;
-    double var = 0;
-    for (double x : returns) var += (x - r.mean) * (x - r.mean);
-    r.sd = std::sqrt(var / n);
-    const auto [lo, hi] = std::minmax_element(returns.begin(), returns.end());
-    r.lo = *lo;
-    r.hi = *hi;
-    return r;
+    return ReturnSummary::of(returns);
   }
 
   // The protocol's mode (train.eval_with_planner; default the policy mean, as the paper's
@@ -343,16 +308,17 @@ class Trainer {
     if (n == 0) return;
     const bool planner = config_.prospec.planner_enabled;
     const bool protocol_planner = config_.evaluation_protocol_plans();
-    const EvalSummary main = run_evaluation(protocol_planner);
-    const EvalSummary other = planner ? run_evaluation(!protocol_planner) : EvalSummary{};
+    const ReturnSummary main = run_evaluation(protocol_planner);
+    const ReturnSummary other = planner ? run_evaluation(!protocol_planner) : ReturnSummary::of({});
     if (g_stop) return;  // cut by a signal: no row, the resumed run evaluates this step again
-    const EvalSummary& policy = protocol_planner ? other : main;
-    const EvalSummary& with_planner = protocol_planner ? main : other;
     ++eval_round_;
-    eval_csv_ << agent_.progress().env_steps << ',' << main.mean << ',' << main.sd << ',' << main.lo
-              << ',' << main.hi << ',' << n << ',' << policy.mean << ',' << policy.sd << ','
-              << with_planner.mean << ',' << with_planner.sd << '\n';
-    eval_csv_.flush();
+    prospec::core::EvaluationRow row;
+    row.env_steps = agent_.progress().env_steps;
+    row.episodes = n;
+    row.protocol = main;
+    row.policy = protocol_planner ? other : main;
+    row.planner = protocol_planner ? main : other;
+    eval_log_->append(row);
     last_eval_ = main.mean;
     std::printf("[%s] eval at %lld env steps: %.1f +- %.1f over %d episodes (%s)",
                 config_.env.task.c_str(), static_cast<long long>(agent_.progress().env_steps),
@@ -373,7 +339,8 @@ class Trainer {
   fs::path out_;
   prospec::sim::Environment env_;
   Agent agent_;
-  std::ofstream train_csv_, eval_csv_;
+  std::ofstream train_csv_;
+  std::unique_ptr<prospec::core::EvaluationLog> eval_log_;
   prospec::tools::PlannerDiagnostics planner_stats_;
   int64_t next_eval_ = 0, next_checkpoint_ = 0, eval_round_ = 0, start_steps_ = 0;
   double last_eval_ = std::nan("");

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -163,7 +165,7 @@ TEST(AgentRuntime, CheckpointRoundTripAndBadFiles) {
   EXPECT_FALSE(bad.message.empty());
   const auto before_bad = agent.agent_steps();
   fs::create_directories(dir + "/corrupt");
-  { std::ofstream(dir + "/corrupt/state.pt") << "not a checkpoint"; }
+  std::ofstream(dir + "/corrupt/state.pt") << "not a checkpoint";  // closed at the ';'
   bad = agent.load_checkpoint(dir + "/corrupt");
   EXPECT_FALSE(bad.success);
   EXPECT_NE(bad.message.find("nothing changed"), std::string::npos) << bad.message;
@@ -408,6 +410,55 @@ TEST(AgentRuntime, EvaluationEpisodesNeitherLearnNorStore) {
   EXPECT_FLOAT_EQ(r.eval_return_policy, static_cast<float>(agent.evaluation_returns()[0]));
   EXPECT_FLOAT_EQ(r.eval_return_planner, static_cast<float>(agent.evaluation_returns()[1]));
   EXPECT_TRUE(fs::exists(fs::path(agent.run_dir()) / "training_stats.csv"));
+}
+
+// eval.csv's data rows, each split at its commas.
+std::vector<std::vector<std::string>> eval_rows(const std::string& run_dir) {
+  std::ifstream in(fs::path(run_dir) / "eval.csv");
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+TEST(AgentRuntime, EvalCsvHasEachEvaluationAndFollowsALoad) {
+  const auto dir = fresh_dir("eval_csv");
+  RuntimeOptions o = options_in(dir);
+  o.eval_every_env_steps = 80;
+  o.eval_episodes = 1;
+  sim::Environment env(state_env());
+  AgentRuntime agent(small_config(6), describe(env), o);
+  LockStepDriver driver(env, 20);
+  auto run_until_rows = [&](size_t n) {
+    for (int i = 0; i < 600 && eval_rows(dir).size() < n; ++i) driver.run(agent, 1);
+    return eval_rows(dir).size();
+  };
+  ASSERT_EQ(run_until_rows(1), 1u);
+  auto row = eval_rows(dir)[0];
+  ASSERT_EQ(row.size(), 10u);
+  // The means of the evaluation's two episodes (policy mean, then planner): the protocol's
+  // figure is the policy mean's, one episode per mode.
+  const auto returns = agent.evaluation_returns();
+  ASSERT_EQ(returns.size(), 2u);
+  EXPECT_GE(std::stoll(row[0]), 80);
+  EXPECT_NEAR(std::stod(row[1]), returns[0], 1e-3);
+  EXPECT_EQ(row[5], "1");
+  EXPECT_NEAR(std::stod(row[6]), returns[0], 1e-3);
+  EXPECT_NEAR(std::stod(row[8]), returns[1], 1e-3);
+  auto saved = agent.save_checkpoint("", true);
+  ASSERT_TRUE(saved.success) << saved.message;
+  ASSERT_EQ(run_until_rows(2), 2u);
+  EXPECT_GT(std::stoll(eval_rows(dir)[1][0]), std::stoll(row[0]));
+  // Back to the checkpoint: the second evaluation is no longer this run's past.
+  ASSERT_TRUE(agent.load_checkpoint(saved.path).success);
+  ASSERT_EQ(eval_rows(dir).size(), 1u);
+  EXPECT_EQ(eval_rows(dir)[0], row);
 }
 
 TEST(AgentRuntime, AsynchronousModeLearnsAndLoadsWhileRunning) {

@@ -38,6 +38,38 @@ TEST(RunStatistics, AnEvaluationsMeansPerModeAppearWhenItsLastEpisodeEnds) {
   EXPECT_FLOAT_EQ(planning.report(0, none, false).eval_return, 7);
 }
 
+TEST(RunStatistics, TheLastEpisodeReturnsTheEvaluationsRow) {
+  RunStatistics s(fresh_csv("row_eval.csv"), /*protocol_plans=*/false);
+  EXPECT_FALSE(s.evaluation_episode(false, 10, false));
+  EXPECT_FALSE(s.evaluation_episode(false, 30, false));
+  EXPECT_FALSE(s.evaluation_episode(true, 40, false));
+  auto row = s.evaluation_episode(true, 60, true);
+  ASSERT_TRUE(row);
+  EXPECT_EQ(row->episodes, 2);
+  EXPECT_DOUBLE_EQ(row->policy.mean, 20);
+  EXPECT_DOUBLE_EQ(row->policy.sd, 10);  // over the 2 episodes: |10 - 20| = |30 - 20| = 10
+  EXPECT_DOUBLE_EQ(row->policy.lo, 10);
+  EXPECT_DOUBLE_EQ(row->policy.hi, 30);
+  EXPECT_DOUBLE_EQ(row->planner.mean, 50);
+  EXPECT_DOUBLE_EQ(row->protocol.mean, 20);  // the protocol's mode: the policy mean
+  // The next evaluation starts empty.
+  row = s.evaluation_episode(false, 5, true);
+  ASSERT_TRUE(row);
+  EXPECT_EQ(row->episodes, 1);
+  EXPECT_DOUBLE_EQ(row->policy.mean, 5);
+  EXPECT_TRUE(std::isnan(row->planner.mean));
+}
+
+TEST(RunStatistics, AnAbandonedEvaluationsReturnsDoNotCountInTheNext) {
+  RunStatistics s(fresh_csv("abandoned.csv"), false);
+  s.evaluation_episode(false, 1000, false);  // then a checkpoint is loaded
+  s.abandon_evaluation();
+  auto row = s.evaluation_episode(false, 10, true);
+  ASSERT_TRUE(row);
+  EXPECT_EQ(row->episodes, 1);
+  EXPECT_DOUBLE_EQ(row->policy.mean, 10);
+}
+
 TEST(RunStatistics, TheCsvRowCarriesTheImaginationErrors) {
   const auto path = fresh_csv("row.csv");
   {

@@ -9,11 +9,13 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "prospec/agent/imagination_check.h"
 #include "prospec/agent/training_stats.h"
+#include "prospec/core/evaluation_log.h"
 
 namespace prospec::agent {
 
@@ -31,8 +33,13 @@ class RunStatistics {
   void learner_update(const std::map<std::string, double>& losses, double probe_loss);
   void training_episode(double episode_return);
   // One evaluation episode's return; `evaluation_done`: it was the evaluation's last episode,
-  // whose means (per mode, and the protocol's) are then the latest evaluation's figures.
-  void evaluation_episode(bool with_planner, double episode_return, bool evaluation_done);
+  // whose means (per mode, and the protocol's) are then the latest evaluation's figures, and
+  // which returns the evaluation's row (env_steps left 0 for the caller).
+  std::optional<core::EvaluationRow> evaluation_episode(bool with_planner, double episode_return,
+                                                        bool evaluation_done);
+  // The evaluation in progress will not finish (a checkpoint was loaded): its returns so far
+  // are dropped, not mixed into the next one's.
+  void abandon_evaluation();
   // The acting copy planned (`cq` of its candidates, may be empty) and took `act_ms`.
   void acted(const std::vector<double>& cq, double act_ms);
 

@@ -110,6 +110,9 @@ struct TrainConfig {
   // planning branch is disabled during evaluation and inference"); true = the planner acts.
   // When the planner is enabled every evaluation also runs the other mode and records both.
   bool eval_with_planner = false;
+  // After each evaluation, <run dir>/eval.png from eval.csv (gnuplot, when installed; a
+  // separate process, so nothing waits for it).
+  bool plot_eval_curve = true;
 };
 
 struct SystemConfig {
