@@ -23,6 +23,13 @@ torch::nn::Sequential two_layer_head(int64_t in, int64_t hidden, int64_t out) {
                                torch::nn::Linear(hidden, out));
 }
 
+// Each row scaled to unit L2 norm (BYOL's cosine). One named options object: GCC 14 warns
+// (-Wmaybe-uninitialized, inside libtorch 2.6's header) about a temporary's unset `out` member.
+torch::Tensor unit_rows(const torch::Tensor& x) {
+  static const auto kRows = F::NormalizeFuncOptions().dim(1);
+  return F::normalize(x, kRows);
+}
+
 void require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument("ProSpecObjective: " + message);
 }
@@ -114,9 +121,8 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
   // Imagined z_1..z_U from the online latent and the replayed actions (eq. 2).
   const auto imagined =
       dynamics_->rollout(z_start, batch.actions.narrow(0, 0, b).narrow(1, 0, u)).narrow(1, 1, u);
-  const auto predicted = F::normalize(heads_->online(imagined.reshape({b * u, latent_dim_})),
-                                      F::NormalizeFuncOptions().dim(1))
-                             .reshape({b, u, -1});
+  const auto predicted =
+      unit_rows(heads_->online(imagined.reshape({b * u, latent_dim_}))).reshape({b, u, -1});
   // Targets: EMA encoder + EMA projection of the real o_1..o_U, one SAC-sized batch per step so
   // the memory stays that of one encoder pass.
   std::vector<torch::Tensor> targets;
@@ -142,7 +148,7 @@ torch::Tensor ProSpecObjective::projected_target(EncoderImpl& target_encoder,
   torch::NoGradGuard no_grad;
   // In chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of 64).
   const auto z_target = encode_in_chunks(target_encoder, obs, kTargetEncoderChunk);
-  return F::normalize(heads_->target(z_target), F::NormalizeFuncOptions().dim(1));
+  return unit_rows(heads_->target(z_target));
 }
 
 torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
@@ -174,8 +180,7 @@ torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
             "the projected cycle distance needs batch.first_obs (o_0) for its start rows");
     const auto target = projected_target(target_encoder, batch.first_obs.narrow(0, 0, starts))
                             .repeat({m, 1});  // the same row order as z0
-    const auto predicted =
-        F::normalize(heads_->online(backward.select(1, 0)), F::NormalizeFuncOptions().dim(1));
+    const auto predicted = unit_rows(heads_->online(backward.select(1, 0)));
     distance = (1 - (predicted * target).sum(1)).mean();
     stats["prospec/cycle_projected_distance"] = distance.item<double>();
   }
