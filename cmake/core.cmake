@@ -79,6 +79,11 @@ add_test(NAME prospec_train_resume_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_resume_test.sh
           $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(prospec_train_resume_test PROPERTIES TIMEOUT 300)
+# From pixels past the random steps: planning, its diagnostics, eval.csv and eval.png.
+add_test(NAME prospec_train_pixels_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_pixels_test.sh
+          $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(prospec_train_pixels_test PROPERTIES TIMEOUT 300)
 
 
 install(TARGETS prospec_core prospec_train

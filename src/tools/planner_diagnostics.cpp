@@ -24,11 +24,10 @@ void PlannerDiagnostics::record_plan(const core::PlanResult& plan) {
   }
 }
 
-void PlannerDiagnostics::record_outcome(core::Agent& agent, const std::vector<float>& next_state) {
-  if (!pending_ || next_state.empty()) return;
+void PlannerDiagnostics::record_outcome(core::Agent& agent) {
+  if (!pending_) return;
   torch::NoGradGuard no_grad;
-  auto& acting = agent.acting();
-  const auto real = acting.encode(torch::tensor(next_state, torch::kFloat32));  // [1, D]
+  const auto real = agent.encode_current();  // [1, D]
   const auto imagined = pending_->imagined_next.to(real.device());
   add("latent_mse", (imagined - real).pow(2).mean().item<double>());
   // The learner's critic: prospec_train syncs the acting copy after every update, so it is the

@@ -6,7 +6,7 @@
 //   cq_spread           max - min of the k candidates' CQ (how much the critic tells them apart);
 //   action_change       L2 distance of the executed first action from candidate 0's;
 //   latent_mse          MSE between the best candidate's imagined z_1 and the encoder's latent of
-//                       the observation that action really led to (state observations);
+//                       the observation that action really led to (state or pixels);
 //   q_error             |minQ(z_hat_1, a_1) - minQ(z_1, a_1)|: the critic's error caused by
 //                       scoring an imagined latent instead of the real one, with the same
 //                       imagined action a_1; compare it with cq_spread.
@@ -26,8 +26,9 @@ class PlannerDiagnostics {
  public:
   // A planned action (training, after the random steps).
   void record_plan(const core::PlanResult& plan);
-  // The state observation that followed the last recorded plan's action (same episode).
-  void record_outcome(core::Agent& agent, const std::vector<float>& next_state);
+  // The agent has observed what followed the last recorded plan's action (same episode) and
+  // not yet updated: its current observation is compared with the plan's imagined one.
+  void record_outcome(core::Agent& agent);
   void end_episode() { pending_.reset(); }
   // Means over the episode (NaN where nothing was measured), then reset.
   std::map<std::string, double> take();

@@ -234,10 +234,10 @@ class Trainer {
       const auto& action = result.action;
       if (result.plan) planner_stats_.record_plan(*result.plan);
       ts = env_.step(action);
-      // Before the update: the same weights the plan imagined with.
-      if (result.plan) planner_stats_.record_outcome(agent_, ts.state);
       episode_return += ts.reward;
       agent_.observe(action, ts.reward, ts.discount, observation(ts, extras), ts.last);
+      // Before the update: the same weights the plan imagined with.
+      if (result.plan) planner_stats_.record_outcome(agent_);
       auto s = agent_.update();
       if (!s.empty()) stats = s;
       agent_.sync();  // reproducible mode: the acting copy follows every update

@@ -99,6 +99,9 @@ class Agent {
   const AgentSpec& spec() const { return spec_; }
   Learner& learner() { return *learner_; }
   ActingModel& acting() { return *acting_; }
+  // The acting encoder's latent [1, D] of the stream's current observation (for pixels its
+  // frame stack), as the next action would see it: what an imagined latent is compared with.
+  torch::Tensor encode_current(int stream = 0);
 
  private:
   // A stream's current observation, as the acting copy takes it.
