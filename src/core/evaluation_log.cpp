@@ -25,9 +25,7 @@ EvaluationLog::EvaluationLog(const std::filesystem::path& dir, const Config& con
     : path_(dir / "eval.csv") {
   if (config.train.plot_eval_curve) {
     const std::string title = config.env.task + " (" + config.env.observation + "), seed " +
-                              std::to_string(config.system.seed) + ": " +
-                              std::to_string(config.train.eval_episodes) +
-                              " evaluation episodes per mode and point";
+                              std::to_string(config.system.seed) + ": evaluation return";
     plot_ =
         std::make_unique<CurvePlot>(path_, dir / "eval.png", title, config.prospec.planner_enabled,
                                     config.train.total_env_steps);
@@ -49,7 +47,11 @@ int64_t EvaluationLog::rewind(int64_t env_steps) {
   out_.close();
   const int64_t kept = keep_csv_rows(path_, 0, [&](int64_t steps) { return steps <= env_steps; });
   open();
-  if (plot_) kept > 0 ? static_cast<void>(plot_->draw()) : plot_->erase();
+  if (plot_ && kept > 0) {
+    plot_->draw();
+  } else if (plot_) {
+    plot_->erase();  // nothing left to draw: no stale picture
+  }
   return kept;
 }
 

@@ -15,10 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iostream>
-#include <numeric>
-#include <sstream>
 
 #include <unistd.h>
 
@@ -191,14 +188,14 @@ class Trainer {
   // checkpoint. Returns the number of evaluations kept.
   int64_t open_csv(int64_t resumed_at) {
     int64_t evaluations = 0;
+    eval_log_ = std::make_unique<prospec::core::EvaluationLog>(out_, config_);
     if (resumed_at > 0) {
       prospec::core::keep_csv_rows(out_ / "train.csv", 1,
                                    [&](int64_t steps) { return steps <= resumed_at; });
+      // The evaluation due at the checkpoint's step came after it (evaluations run before the
+      // next episode): it runs again.
+      evaluations = eval_log_->rewind(resumed_at - 1);
     }
-    eval_log_ = std::make_unique<prospec::core::EvaluationLog>(out_, config_);
-    // The evaluation due at the checkpoint's step came after it (evaluations run before the
-    // next episode): it runs again.
-    if (resumed_at > 0) evaluations = eval_log_->rewind(resumed_at - 1);
     const bool train_exists = fs::exists(out_ / "train.csv");
     train_csv_.open(out_ / "train.csv", std::ios::app);
     if (!train_exists) {

@@ -34,7 +34,8 @@ class EvaluationLog {
  public:
   // Appends to <dir>/eval.csv (the header first when the file is new). With
   // train.plot_eval_curve, <dir>/eval.png is redrawn after each row (the planner's curve too
-  // when prospec.planner_enabled), titled with the run's task, observations and seed.
+  // when prospec.planner_enabled), titled with the run's task, observations and seed (the
+  // episodes per point are eval.csv's `episodes`: the ROS agent's options may set them).
   EvaluationLog(const std::filesystem::path& dir, const Config& config);
   // Drops the rows after `env_steps` (a run resumed from, or loaded, a checkpoint of that many
   // env steps goes on from there: what was evaluated later is no longer this run's past).
@@ -42,7 +43,6 @@ class EvaluationLog {
   int64_t rewind(int64_t env_steps);
   // One evaluation: its row, flushed, then the curve.
   void append(const EvaluationRow& row);
-  const std::filesystem::path& path() const { return path_; }
 
  private:
   void open();
