@@ -2,6 +2,7 @@
 """prospec_grid: run a grid of prospec_train runs (tasks x variants x seeds) and summarise it.
 
   scripts/prospec_grid.py run GRID.yaml [--out DIR] [--jobs N] [--trainer PATH]
+                                       [--tasks T,..] [--variants V,..] [--seeds S,..]
   scripts/prospec_grid.py summarize DIR
   scripts/prospec_grid.py status DIR
 
@@ -22,7 +23,9 @@ Each run is one prospec_train process with one libtorch thread, in DIR/<task>/<v
 checkpoint every train.checkpoint_every_env_steps (10000 unless the grid sets it) with their
 replay buffer, so a grid stopped by anything, even SIGKILL, loses at most that interval of each
 running run: `run` again and finished runs are skipped, interrupted ones resume from their
-checkpoint (prospec_train drops CSV rows written after it).
+checkpoint (prospec_train drops CSV rows written after it). `--tasks`, `--variants` and
+`--seeds` run only the runs they name (the comparison that matters first, the rest later into
+the same DIR); the progress line and ETA count those, the summary the whole grid.
 
 `summarize` (also run at the end of `run`) writes DIR/summary.csv (every evaluation of every
 run), DIR/results.csv and DIR/results.md (per task and variant: final return mean, std and per
@@ -90,6 +93,24 @@ def runs_of(grid, out):
                 yield {"task": task, "variant": variant, "seed": int(seed),
                        "overrides": DEFAULT_SET + list(grid["set"]) + list(overrides),
                        "dir": os.path.join(out, task, variant, f"s{seed}")}
+
+
+def select(runs, grid, args):
+    """The runs that --tasks/--variants/--seeds name (all when none is given)."""
+    wanted = {}
+    for key, known in (("tasks", grid["tasks"]), ("variants", list(grid["variants"])),
+                       ("seeds", [str(s) for s in grid["seeds"]])):
+        given = getattr(args, key, None)
+        if not given:
+            continue
+        names = [n.strip() for n in given.split(",") if n.strip()]
+        unknown = [n for n in names if n not in known]
+        if unknown or not names:
+            raise GridError(f"--{key} {given}: not in the grid's {key} ({', '.join(known)})")
+        wanted[key] = set(names)
+    field = {"tasks": "task", "variants": "variant", "seeds": "seed"}
+    return [r for r in runs
+            if all(str(r[field[key]]) in names for key, names in wanted.items())]
 
 
 def read_status(run_dir):
@@ -163,9 +184,10 @@ def run_grid(args):
     grid = load_grid(args.grid)
     out = os.path.abspath(args.out or os.path.join(ROOT, "runs", "grid_" + grid["name"]))
     trainer = find_trainer(args.trainer)
+    # A subset (--variants prospec,prospec_np, say) runs first; the summary still covers the grid.
+    runs = select(list(runs_of(grid, out)), grid, args)
     os.makedirs(out, exist_ok=True)
     shutil.copyfile(args.grid, os.path.join(out, "grid.yaml"))
-    runs = list(runs_of(grid, out))
     pending = [r for r in runs if read_status(r["dir"]).get("state") != "done"]
     running = {}  # pid -> (run, Popen, start time, env steps at start)
     stop = {"now": False}
@@ -177,10 +199,11 @@ def run_grid(args):
 
     env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
     start = time.time()
-    done_steps_start = sum(last_env_steps(r["dir"]) for r in runs)
+    # Capped as report_progress caps them (a run may end a little past its budget, mid-episode).
+    done_steps_start = sum(min(last_env_steps(r["dir"]), total_env_steps(r)) for r in runs)
     last_report = 0.0
     failures = []
-    print(f"[grid {grid['name']}] {len(runs)} runs, {len(runs) - len(pending)} already done, "
+    print(f"[grid {grid['name']}] {len(runs)} runs selected, {len(runs) - len(pending)} already done, "
           f"{args.jobs} at once, output {out}", flush=True)
     while (pending or running) and not stop["now"]:
         while pending and len(running) < args.jobs and not stop["now"]:
@@ -476,6 +499,10 @@ def main():
     p.add_argument("--out", help="output directory (default runs/grid_<name>)")
     p.add_argument("--jobs", type=int, default=1, help="runs at once (one core each)")
     p.add_argument("--trainer", help="prospec_train binary (default: the build's)")
+    for key, example in (("tasks", "walker_walk"), ("variants", "prospec,prospec_np"),
+                         ("seeds", "2,3")):
+        p.add_argument("--" + key, metavar=key.upper(),
+                       help=f"run only these {key}, comma-separated (e.g. {example})")
     p.add_argument("--poll", type=float, default=2.0, help=argparse.SUPPRESS)
     p.add_argument("--report-every", type=float, default=60.0, help="seconds between progress lines")
     p = sub.add_parser("summarize", help="(re)write summary.csv, results.md and the plots")

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""The experiment runner (scripts/prospec_grid.py) on a tiny grid: killed with SIGKILL while a
-run is half done, it resumes where that run's last checkpoint was; the resumed run's
-evaluations equal an uninterrupted run's, no evaluation row is doubled, and the summary's rows
-are the per-run eval.csv rows.
+"""The experiment runner (scripts/prospec_grid.py) on a tiny grid: --variants runs only the runs
+it names (an unknown name is refused); killed with SIGKILL while a run is half done, it resumes
+where that run's last checkpoint was; the resumed run's evaluations equal an uninterrupted
+run's, no evaluation row is doubled, and the summary's rows are the per-run eval.csv rows.
 
   test_prospec_grid.py --trainer PATH/prospec_train
 """
@@ -35,9 +35,10 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
-def run(args, grid, out, **kw):
+def run(args, grid, out, *extra, **kw):
     return subprocess.Popen([sys.executable, GRID, "run", grid, "--out", out, "--trainer",
-                             args.trainer, "--poll", "0.2", "--report-every", "5"], **kw)
+                             args.trainer, "--poll", "0.2", "--report-every", "5"] + list(extra),
+                            **kw)
 
 
 def last_steps(run_dir):
@@ -60,17 +61,24 @@ def main():
         if not ok:
             failures.append(what)
 
-    # 1. An uninterrupted reference run.
-    ref_grid = os.path.join(tmp, "ref.yaml")
-    write_grid(ref_grid, "ref", {"prospec": "[]"})
-    ref_out = os.path.join(tmp, "ref")
-    check(run(args, ref_grid, ref_out).wait(timeout=600) == 0, "reference grid finishes")
-    ref_eval = rows(os.path.join(ref_out, "cartpole_swingup", "prospec", "s3", "eval.csv"))
-    check(len(ref_eval) == STEPS // 1000 + 1, f"reference has {STEPS // 1000 + 1} evaluations")
-
-    # 2. The same run in a two-run grid, killed (SIGKILL, runner and trainer) half-way.
+    # 1. An uninterrupted reference run: the first variant of a two-variant grid, picked with
+    # --variants (the other must not start); a name not in the grid is refused, changing nothing.
     grid = os.path.join(tmp, "grid.yaml")
     write_grid(grid, "killed", {"prospec": "[]", "prospec_np": "[prospec.planner_enabled=false]"})
+    ref_out = os.path.join(tmp, "ref")
+    bad = run(args, grid, ref_out, "--variants", "prospec,nonesuch", stderr=subprocess.PIPE,
+              text=True)
+    _, err = bad.communicate(timeout=60)
+    check(bad.returncode == 2 and "nonesuch" in err and len(err.strip().splitlines()) == 1
+          and not os.path.exists(ref_out), f"an unknown variant is one line, exit 2: {err!r}")
+    check(run(args, grid, ref_out, "--variants", "prospec").wait(timeout=600) == 0,
+          "reference grid finishes")
+    ref_eval = rows(os.path.join(ref_out, "cartpole_swingup", "prospec", "s3", "eval.csv"))
+    check(len(ref_eval) == STEPS // 1000 + 1, f"reference has {STEPS // 1000 + 1} evaluations")
+    check(not os.path.exists(os.path.join(ref_out, "cartpole_swingup", "prospec_np")),
+          "the variant not selected did not start")
+
+    # 2. The whole two-run grid, killed (SIGKILL, runner and trainer) half-way.
     out = os.path.join(tmp, "killed")
     first = os.path.join(out, "cartpole_swingup", "prospec", "s3")
     proc = run(args, grid, out, start_new_session=True)
