@@ -13,6 +13,7 @@ add_library(prospec_sim
   src/sim/render_backend.cpp
   src/sim/osmesa_context.cpp
   src/sim/egl_context.cpp
+  src/sim/mesa_loading.cpp
   src/sim/gl_context_factory.cpp
   src/sim/offscreen_renderer.cpp
   src/sim/environment.cpp)

@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "prospec/sim/mesa_loading.h"
+
 namespace prospec::sim {
 
 // The EGL entry points, resolved once from libEGL.so.1 loaded at run time (RTLD_LOCAL).
@@ -47,6 +49,11 @@ void resolve(void* library, const char* name, F& function, std::string& error) {
 
 Api load_api() {
   Api a;
+  // libglvnd's libEGL loads the vendor library itself, without RTLD_DEEPBIND: load Mesa's first,
+  // deep-bound, and libglvnd finds it loaded (mesa_loading.h). Where there is no Mesa EGL (an
+  // NVIDIA-only machine) this fails and changes nothing.
+  if (mesa_needs_deep_binding())
+    dlopen("libEGL_mesa.so.0", mesa_dlopen_flags(RTLD_NOW | RTLD_LOCAL));
   a.library = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
   if (!a.library) {
     a.error = std::string("cannot load libEGL.so.1 (Debian: libegl1): ") + dlerror();

@@ -5,6 +5,8 @@
 
 #include <stdexcept>
 
+#include "prospec/sim/mesa_loading.h"
+
 namespace prospec::sim {
 
 // The OSMesa entry points, resolved once from the library loaded at run time.
@@ -32,7 +34,7 @@ OsmesaContext::OsmesaContext(int width, int height) : width_(width), height_(hei
     // RTLD_GLOBAL: MuJoCo's loader looks OSMesaGetProcAddress up in the global scope.
     void* library = nullptr;
     for (const char* name : {"libOSMesa.so.8", "libOSMesa.so"})
-      if ((library = dlopen(name, RTLD_NOW | RTLD_GLOBAL))) break;
+      if ((library = dlopen(name, mesa_dlopen_flags(RTLD_NOW | RTLD_GLOBAL)))) break;
     if (!library) {
       a.error = std::string("cannot load libOSMesa.so.8 (Debian: libosmesa6): ") + dlerror();
       return a;
