@@ -46,10 +46,19 @@ target_compile_options(prospec_core PRIVATE ${PROSPEC_WARNINGS})
 target_compile_definitions(prospec_core PRIVATE ${PROSPEC_CORE_DEFINITIONS})
 set_target_properties(prospec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# Headless trainer: core + sim, no ROS.
-add_executable(prospec_train src/tools/train_main.cpp src/tools/planner_diagnostics.cpp)
-target_link_libraries(prospec_train prospec_core prospec_sim CLI11::CLI11)
+# Headless tools: core + sim, no ROS. The trainer, and the planner check (what the planner's
+# choices are worth in the simulator), over what they share.
+add_library(prospec_tools STATIC src/tools/environment_setup.cpp src/tools/planner_diagnostics.cpp
+            src/tools/planner_check.cpp src/tools/planner_check_summary.cpp)
+target_include_directories(prospec_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools)
+target_link_libraries(prospec_tools PUBLIC prospec_core prospec_sim)
+target_compile_options(prospec_tools PRIVATE ${PROSPEC_WARNINGS})
+add_executable(prospec_train src/tools/train_main.cpp)
+target_link_libraries(prospec_train prospec_tools CLI11::CLI11)
 target_compile_options(prospec_train PRIVATE ${PROSPEC_WARNINGS})
+add_executable(prospec_planner_check src/tools/planner_check_main.cpp)
+target_link_libraries(prospec_planner_check prospec_tools CLI11::CLI11)
+target_compile_options(prospec_planner_check PRIVATE ${PROSPEC_WARNINGS})
 
 add_executable(prospec_core_benchmark bench/core_benchmark.cpp)
 target_link_libraries(prospec_core_benchmark prospec_core CLI11::CLI11)
@@ -84,9 +93,18 @@ add_test(NAME prospec_train_pixels_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_pixels_test.sh
           $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(prospec_train_pixels_test PROPERTIES TIMEOUT 300)
+# prospec_planner_check on a small trained checkpoint: its self-checks, and the cases whose
+# answer is known (t = 0: imagined and real CQ are the same numbers; k = 1: nothing to gain).
+add_test(NAME prospec_planner_check_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/planner_check_test.sh
+          $<TARGET_FILE:prospec_train> $<TARGET_FILE:prospec_planner_check>
+          ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(prospec_planner_check_test PROPERTIES TIMEOUT 300)
+prospec_add_gtest(planner_check_summary_test SOURCES test/tools/planner_check_summary_test.cpp
+  LIBS prospec_tools)
 
 
-install(TARGETS prospec_core prospec_train
+install(TARGETS prospec_core prospec_train prospec_planner_check
   ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
   LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION}
   RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})

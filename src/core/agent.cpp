@@ -124,11 +124,6 @@ torch::Tensor Agent::current_observation(int stream) {
   return s.state;
 }
 
-torch::Tensor Agent::encode_current(int stream) {
-  std::lock_guard<std::mutex> lock(acting_mutex_);
-  return acting_->encode(current_observation(stream));
-}
-
 ActResult Agent::act(bool deterministic, bool with_planner, int stream) {
   return std::move(act({ActRequest{stream, deterministic, with_planner}}).front());
 }

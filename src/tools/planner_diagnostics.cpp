@@ -27,7 +27,7 @@ void PlannerDiagnostics::record_plan(const core::PlanResult& plan) {
 void PlannerDiagnostics::record_outcome(core::Agent& agent) {
   if (!pending_) return;
   torch::NoGradGuard no_grad;
-  const auto real = agent.encode_current();  // [1, D]
+  const auto real = agent.latent_now().unsqueeze(0);  // [1, D]
   const auto imagined = pending_->imagined_next.to(real.device());
   add("latent_mse", (imagined - real).pow(2).mean().item<double>());
   // The learner's critic: prospec_train syncs the acting copy after every update, so it is the

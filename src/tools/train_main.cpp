@@ -19,6 +19,7 @@
 
 #include <unistd.h>
 
+#include "environment_setup.h"
 #include "planner_diagnostics.h"
 #include "prospec/core/agent.h"
 #include "prospec/core/checkpoint.h"
@@ -33,11 +34,10 @@
 namespace {
 
 using prospec::core::Agent;
-using prospec::core::AgentObservation;
-using prospec::core::AgentSpec;
 using prospec::core::Config;
 using prospec::core::next_multiple;
 using prospec::core::ReturnSummary;
+using prospec::tools::agent_observation;
 namespace fs = std::filesystem;
 
 // SIGINT / SIGTERM: stop after the agent step (or evaluation step) under way, save the
@@ -82,19 +82,6 @@ Config build_config(const Options& o) {
   return config;
 }
 
-AgentSpec agent_spec(const prospec::sim::EnvironmentSpec& s, const Config& config) {
-  return prospec::core::agent_spec(
-      s, config.replay.store_body_positions ? 3 * int64_t(s.body_names.size()) : 0);
-}
-
-AgentObservation observation(const prospec::sim::TimeStep& ts, bool extras) {
-  AgentObservation obs{ts.image, ts.state, {}};
-  if (extras) {
-    for (const auto& p : ts.body_positions) obs.extras.insert(obs.extras.end(), p.begin(), p.end());
-  }
-  return obs;
-}
-
 // Episode seeds: a function of the run seed and the episode index only, so a resumed run sees
 // the episodes an uninterrupted one would. Training episode e of run seed s is simulator seed
 // s * kRunSeedStride + e; evaluation episode k of round r adds kEvaluationSeedOffset +
@@ -124,8 +111,8 @@ class Trainer {
   Trainer(const Config& config, const std::string& out_dir)
       : config_(config),
         out_(out_dir),
-        env_(environment_options(config)),
-        agent_(config, agent_spec(env_.spec(), config)) {}
+        env_(prospec::tools::environment_options(config)),
+        agent_(config, prospec::tools::agent_spec(env_.spec(), config)) {}
 
   void resume(const std::string& checkpoint) {
     agent_.load_checkpoint(checkpoint);
@@ -171,19 +158,6 @@ class Trainer {
   }
 
  private:
-  static prospec::sim::EnvironmentOptions environment_options(const Config& c) {
-    prospec::sim::EnvironmentOptions o;
-    o.task = c.env.task;
-    o.action_repeat = c.env.action_repeat;
-    o.render = c.pixels();
-    // Validated by the config (osmesa | egl | auto), so this parse cannot fail.
-    o.render_backend = prospec::sim::parse_render_backend(c.render.backend);
-    o.image_width = o.image_height = c.env.render_size;
-    o.camera = c.env.camera;
-    o.seed = c.system.seed;
-    return o;
-  }
-
   // Opens the CSVs for appending; on a resume first drops the rows written after the
   // checkpoint. Returns the number of evaluations kept.
   int64_t open_csv(int64_t resumed_at) {
@@ -221,7 +195,7 @@ class Trainer {
   void train_episode() {
     const bool extras = config_.replay.store_body_positions;
     auto ts = env_.reset(episode_seed(config_, agent_.progress().episodes));
-    agent_.begin_episode(observation(ts, extras));
+    agent_.begin_episode(agent_observation(ts, extras));
     double episode_return = 0;
     std::map<std::string, double> stats;
     const auto episode_start = std::chrono::steady_clock::now();
@@ -232,7 +206,7 @@ class Trainer {
       if (result.plan) planner_stats_.record_plan(*result.plan);
       ts = env_.step(action);
       episode_return += ts.reward;
-      agent_.observe(action, ts.reward, ts.discount, observation(ts, extras), ts.last);
+      agent_.observe(action, ts.reward, ts.discount, agent_observation(ts, extras), ts.last);
       // Before the update: the same weights the plan imagined with.
       if (result.plan) planner_stats_.record_outcome(agent_);
       auto s = agent_.update();
@@ -285,12 +259,12 @@ class Trainer {
     for (int k = 0; k < n; ++k) {
       // The same episodes for both modes: the difference is the planner's.
       auto ts = env_.reset(eval_seed(config_, eval_round_, k));
-      agent_.begin_evaluation_episode(observation(ts, extras));
+      agent_.begin_evaluation_episode(agent_observation(ts, extras));
       double total = 0;
       while (!ts.last && !g_stop) {
         ts = env_.step(act(true, with_planner));
         total += ts.reward;
-        agent_.observe_evaluation(observation(ts, extras));
+        agent_.observe_evaluation(agent_observation(ts, extras));
       }
       if (g_stop) return ReturnSummary::of({});  // cut by a signal: evaluate() writes no row
       returns.push_back(total);

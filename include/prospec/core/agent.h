@@ -71,9 +71,10 @@ class Agent {
   void begin_evaluation_episode(const AgentObservation& obs, int stream = 0);
   void observe_evaluation(const AgentObservation& next, int stream = 0);
 
-  // The acting copy's latent of the current observation [D], as the planner sees it, and its
-  // dynamics model's open-loop prediction from z0 [D] under actions [T, A] ([T+1, D]): what
-  // imagination is checked against (agent/imagination_check.h).
+  // The acting copy's latent [D] of the stream's current observation (for pixels its frame
+  // stack), as the next action would see it, and its dynamics model's open-loop prediction from
+  // z0 [D] under actions [T, A] ([T+1, D]): what imagination is checked against
+  // (agent/imagination_check.h, prospec_train's planner diagnostics, prospec_planner_check).
   torch::Tensor latent_now(int stream = 0);
   torch::Tensor imagine(const torch::Tensor& z0, const torch::Tensor& actions);
   // True once initial_random_agent_steps() agent steps are in the replay.
@@ -99,9 +100,6 @@ class Agent {
   const AgentSpec& spec() const { return spec_; }
   Learner& learner() { return *learner_; }
   ActingModel& acting() { return *acting_; }
-  // The acting encoder's latent [1, D] of the stream's current observation (for pixels its
-  // frame stack), as the next action would see it: what an imagined latent is compared with.
-  torch::Tensor encode_current(int stream = 0);
 
  private:
   // A stream's current observation, as the acting copy takes it.

@@ -1,0 +1,17 @@
+// One planned step's candidates as prospec_planner_check scores them (planner_check.h says how).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace prospec::tools {
+
+struct CandidateScores {
+  std::vector<double> imagined_cq, real_cq, value;  // one per candidate
+  double value_noise = 0;  // mean over candidates of their value's standard error (NaN: 1 rollout)
+  int64_t chosen = 0;      // the planner's pick
+  double planner_cq_error = 0;  // max |planner's CQ - imagined CQ recomputed here| (a self-check)
+  double restore_error = 0;     // max |probe observation after restoring - the observation|
+};
+
+}  // namespace prospec::tools

@@ -1,0 +1,125 @@
+#include "planner_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace prospec::tools {
+namespace {
+
+std::vector<double> to_vector(const torch::Tensor& t) {
+  const auto c = t.to(torch::kCPU, torch::kFloat64).contiguous();
+  return {c.data_ptr<double>(), c.data_ptr<double>() + c.numel()};
+}
+
+}  // namespace
+
+PlannerCheck::PlannerCheck(core::Agent& agent, sim::Environment& probe, const Options& options)
+    : agent_(agent), probe_(probe), options_(options) {
+  if (options.value_steps < 1 || options.value_rollouts < 1) {
+    throw std::invalid_argument("PlannerCheck: value_steps and value_rollouts must be >= 1");
+  }
+  if (!options.sampled && options.value_rollouts > 1) {
+    throw std::invalid_argument(
+        "PlannerCheck: rollouts of the policy mean are all the same: one, or sampled ones");
+  }
+  const auto* planner = agent.acting().planner();
+  if (planner == nullptr) {
+    throw std::invalid_argument("PlannerCheck: the agent has no planner (prospec.planner_enabled)");
+  }
+  planner_discount_ = planner->discount();
+  discount_ = agent.config().sac.discount;
+}
+
+CandidateScores PlannerCheck::score(const core::PlanResult& plan,
+                                    const std::vector<double>& physics_state,
+                                    const std::vector<float>& observation) {
+  torch::NoGradGuard no_grad;
+  const int64_t k = plan.cq.size(0), steps = plan.latents.size(1);
+  CandidateScores s;
+  s.chosen = plan.best;
+  const auto planner_cq = to_vector(plan.cq);
+  double noise = 0;
+  for (int64_t i = 0; i < k; ++i) {
+    // The imagined CQ again, with the learner's critic (the planner may have used the packed
+    // copy of the same weights): the real CQ below uses the same critic, so the two differ only
+    // by the latents.
+    double cq = 0;
+    for (int64_t j = 0; j < steps; ++j) {
+      cq += std::pow(planner_discount_, j) * min_q(plan.latents[i][j], plan.actions[i][j]);
+    }
+    s.imagined_cq.push_back(cq);
+    s.planner_cq_error = std::max(s.planner_cq_error, std::abs(cq - planner_cq[i]));
+    s.restore_error = std::max(s.restore_error, restore(physics_state, observation));
+    s.real_cq.push_back(real_cq(plan.actions[i]));
+    std::vector<double> values;
+    for (int r = 0; r < options_.value_rollouts; ++r) {
+      restore(physics_state, observation);
+      values.push_back(value(plan.actions[i][0]));
+    }
+    const double n = double(values.size());
+    const double mean = std::accumulate(values.begin(), values.end(), 0.0) / n;
+    double squares = 0;
+    for (double v : values) squares += (v - mean) * (v - mean);
+    s.value.push_back(mean);
+    noise += values.size() > 1 ? std::sqrt(squares / (n - 1) / n) : NAN;
+  }
+  s.value_noise = noise / double(k);
+  return s;
+}
+
+double PlannerCheck::restore(const std::vector<double>& physics_state,
+                             const std::vector<float>& observation) {
+  probe_.reset();  // a fresh episode: the time limit never cuts a rollout short
+  probe_.set_physics_state(physics_state);
+  const auto obs = probe_.current_observation();
+  double error = obs.size() == observation.size() ? 0.0 : INFINITY;
+  for (size_t i = 0; i < std::min(obs.size(), observation.size()); ++i) {
+    error = std::max(error, std::abs(double(obs[i]) - double(observation[i])));
+  }
+  agent_.begin_evaluation_episode({{}, obs, {}}, options_.probe_stream);
+  return error;
+}
+
+double PlannerCheck::min_q(const torch::Tensor& z, const torch::Tensor& action) {
+  auto& critic = *agent_.learner().critic();
+  return critic.min_q(z.unsqueeze(0), action.unsqueeze(0).to(z.device(), z.scalar_type()))
+      .item<double>();
+}
+
+double PlannerCheck::real_cq(const torch::Tensor& actions) {
+  double cq = 0;
+  for (int64_t j = 0; j < actions.size(0); ++j) {
+    if (j > 0) {
+      const auto ts = probe_.step(to_vector(actions[j - 1]));
+      agent_.observe_evaluation({{}, ts.state, {}}, options_.probe_stream);
+      if (ts.last) break;  // the task ended (or went unstable): nothing to score after it
+    }
+    cq += std::pow(planner_discount_, j) *
+          min_q(agent_.latent_now(options_.probe_stream), actions[j]);
+  }
+  return cq;
+}
+
+double PlannerCheck::value(const torch::Tensor& first_action) {
+  double total = 0;
+  auto action = to_vector(first_action);
+  int h = 0;
+  while (h < options_.value_steps) {
+    if (h > 0) action = agent_.act(!options_.sampled, false, options_.probe_stream).action;
+    const auto ts = probe_.step(action);
+    total += std::pow(discount_, h) * ts.reward;
+    agent_.observe_evaluation({{}, ts.state, {}}, options_.probe_stream);
+    ++h;
+    if (ts.terminal) return total;  // no value after a terminal state
+    if (ts.last) break;             // time limit or unstable: bootstrap from here
+  }
+  // The bootstrap: minQ at the policy mean's action (one number, not a draw).
+  const auto z = agent_.latent_now(options_.probe_stream);
+  const auto a =
+      torch::tensor(agent_.act(true, false, options_.probe_stream).action, torch::kFloat64);
+  return total + std::pow(discount_, h) * min_q(z, a);
+}
+
+}  // namespace prospec::tools

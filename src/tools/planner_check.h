@@ -1,0 +1,64 @@
+// What the prospective planner's choice is worth, measured in the simulator itself (issue 10,
+// "find out why planning does not help"). For one planned step it scores every candidate three
+// ways, all with the agent's critic:
+//   imagined CQ  eq. 32 over the candidate's imagined latents z_hat_0..t (what the planner ranked);
+//   real CQ      eq. 32 over the latents of the observations that the same actions a_0..a_t
+//                really lead to, the simulator restored to this step's physics state: the
+//                ranking a perfect dynamics model would give with this critic;
+//   value        the discounted return of a_0 followed by the policy for value_steps agent
+//                steps in the restored simulator, plus gamma^value_steps minQ where it stops,
+//                averaged over value_rollouts rollouts: what the candidate's first action (the
+//                one executed) is worth. The policy samples its actions, as the critic's Q
+//                assumes (sampled: true), or takes its mean (one rollout then says it all).
+//                The walker's physics is deterministic but chaotic, so one mean-policy rollout
+//                tells first actions apart by where the chaos takes them, not by what the
+//                policy can expect of them; value_noise (the rollouts' standard error) says how
+//                much of value_spread is that.
+// The restored simulator is a second Environment (the probe) and the agent sees it as its own
+// stream (evaluation calls only: nothing is recorded, nothing trains).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "candidate_scores.h"
+#include "prospec/core/agent.h"
+#include "prospec/sim/environment.h"
+
+namespace prospec::tools {
+
+class PlannerCheck {
+ public:
+  struct Options {
+    int value_steps = 100;   // agent steps of each value rollout
+    int value_rollouts = 4;  // rollouts averaged per candidate (1 with sampled = false)
+    bool sampled = true;     // the policy samples its actions in the rollouts
+    int probe_stream = 1;    // an agent stream the caller does not use
+  };
+  // probe: an Environment of the agent's task, state observations. Throws
+  // std::invalid_argument for value_steps or value_rollouts < 1, several rollouts of the mean
+  // policy (they would all be the same), or an agent without planner.
+  PlannerCheck(core::Agent& agent, sim::Environment& probe, const Options& options);
+
+  // plan: the planner's result for the observation `observation`, whose simulator state is
+  // `physics_state` (Environment::physics_state()).
+  CandidateScores score(const core::PlanResult& plan, const std::vector<double>& physics_state,
+                        const std::vector<float>& observation);
+
+ private:
+  // Restores the probe to `physics_state` and starts the probe stream there; returns the largest
+  // difference between the probe's observation and `observation`.
+  double restore(const std::vector<double>& physics_state, const std::vector<float>& observation);
+  double min_q(const torch::Tensor& z, const torch::Tensor& action);  // z [D], action [A]
+  double real_cq(const torch::Tensor& actions);                       // actions [t+1, A]
+  double value(const torch::Tensor& first_action);                    // one rollout, a_0 [A]
+
+  core::Agent& agent_;
+  sim::Environment& probe_;
+  Options options_;
+  double planner_discount_, discount_;
+};
+
+}  // namespace prospec::tools

@@ -1,0 +1,66 @@
+// PlannerCheckSummary and spearman() on scores whose answers are worked out by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "planner_check_summary.h"
+
+namespace prospec::tools {
+namespace {
+
+std::map<std::string, double> as_map(const PlannerCheckSummary& s) {
+  std::map<std::string, double> m;
+  for (const auto& [k, v] : s.fields()) m[k] = v;
+  return m;
+}
+
+TEST(Spearman, OrderTiesAndConstants) {
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3}, {10, 20, 30}), 1.0);
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3}, {5, -1, -7}), -1.0);
+  // Ranks 1.5, 1.5, 3 against 1, 2, 3: 1.5 / sqrt(1.5 * 2).
+  EXPECT_NEAR(spearman({4, 4, 9}, {0, 1, 2}), 1.5 / std::sqrt(3.0), 1e-12);
+  EXPECT_TRUE(std::isnan(spearman({2, 2, 2}, {0, 1, 2})));
+  EXPECT_TRUE(std::isnan(spearman({1}, {1})));
+  EXPECT_TRUE(std::isnan(spearman({1, 2}, {1, 2, 3})));
+}
+
+TEST(PlannerCheckSummary, MeansOverSteps) {
+  PlannerCheckSummary s;
+  // Step 1: the planner picks candidate 2, which real CQ and value also rank best.
+  s.add({{1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0});
+  // Step 2: it picks candidate 0; real CQ ranks candidate 1 best; candidate 2 has the best value.
+  s.add({{3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9});
+  const auto m = as_map(s);
+  EXPECT_EQ(s.steps(), 2);
+  EXPECT_DOUBLE_EQ(m.at("agree_real"), 0.5);
+  EXPECT_DOUBLE_EQ(m.at("agree_value"), 0.5);
+  EXPECT_DOUBLE_EQ(m.at("real_agree_value"), 0.5);
+  // Gains: step 1 30 - 20 = 10; step 2 5 - 7 = -2 -> mean 4, standard error |10 - (-2)| / 2 = 6.
+  EXPECT_DOUBLE_EQ(m.at("gain"), 4.0);
+  EXPECT_NEAR(m.at("gain_se"), 6.0, 1e-12);
+  EXPECT_DOUBLE_EQ(m.at("gain_vs_first"), ((30.0 - 10.0) + 0.0) / 2);
+  EXPECT_DOUBLE_EQ(m.at("gain_real"), (10.0 + (6.0 - 7.0)) / 2);
+  EXPECT_DOUBLE_EQ(m.at("gain_oracle"), (10.0 + 3.0) / 2);
+  EXPECT_DOUBLE_EQ(m.at("value_spread"), (20.0 + 5.0) / 2);
+  EXPECT_DOUBLE_EQ(m.at("value_noise"), 1.0);
+  // Step 2's ranks: imagined 3, 2, 1; real 1, 3, 2 -> -0.5; value 1, 2, 3 -> -1.
+  EXPECT_DOUBLE_EQ(m.at("rank_real"), (1.0 - 0.5) / 2);
+  EXPECT_DOUBLE_EQ(m.at("rank_value"), 0.0);
+  EXPECT_DOUBLE_EQ(m.at("real_rank_value"), (1.0 + 0.5) / 2);
+  EXPECT_DOUBLE_EQ(m.at("planner_cq_error"), 1e-6);
+  EXPECT_DOUBLE_EQ(m.at("restore_error"), 2e-9);
+}
+
+TEST(PlannerCheckSummary, ConstantScoresLeaveCorrelationsOut) {
+  PlannerCheckSummary s;
+  s.add({{1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0});  // k = 2, imagined CQ tied, one rollout
+  const auto m = as_map(s);
+  EXPECT_TRUE(std::isnan(m.at("rank_real")));
+  EXPECT_TRUE(std::isnan(m.at("value_noise")));
+  EXPECT_TRUE(std::isnan(m.at("gain_se")));  // one step: no standard error
+  EXPECT_DOUBLE_EQ(m.at("gain"), 2.0 - 3.0);
+}
+
+}  // namespace
+}  // namespace prospec::tools

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# prospec_planner_check on a small trained cartpole checkpoint (tiny profile, state):
+#  - its self-checks: the restored probe's observation is the episode's, and the imagined CQ it
+#    recomputes with the learner's critic is the planner's own;
+#  - t = 0: a candidate's imagined and real CQ are both minQ(z_0, a_0) of the same observation,
+#    so every row has them equal and the real CQ's best is always the planner's pick;
+#  - k = 1: no choice, so nothing gained and the pick is the best value;
+#  - the value rollouts sample the policy (4 of them do not agree to the last digit);
+#  - bad input (no such checkpoint, a run without planner, pixels asked for, several rollouts of
+#    the policy mean): one line, exit 1.
+#   planner_check_test.sh <prospec_train> <prospec_planner_check> <source dir>
+set -euo pipefail
+train="$1"
+check="$2"
+src="$3"
+out="$(mktemp -d /tmp/prospec_planner_check.XXXXXX)"
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*"; for f in "$out"/*.log; do echo "--- $f:"; tail -20 "$f"; done; exit 1; }
+export OMP_NUM_THREADS=1
+
+# cartpole_swingup (action repeat 8): 3 episodes, learning after the first 400 env steps.
+"$train" --config "$src/config/cartpole_swingup.yaml" --profile "$src/test/tools/tiny_profile.yaml" \
+  --seed 4 --out "$out/run" --set train.total_env_steps=3000 --set train.eval_episodes=0 \
+  >"$out/train.log" 2>&1 || fail "prospec_train exited $?"
+ckpt="$out/run/checkpoint"
+
+field() {  # field <summary.csv> <name>
+  python3 -c 'import csv,sys; r=next(csv.DictReader(open(sys.argv[1]))); print(r[sys.argv[2]])' "$1" "$2"
+}
+"$check" --checkpoint "$ckpt" --episodes 1 --every 5 --value-steps 20 --out "$out/default" \
+  >"$out/default.log" 2>&1 || fail "default check exited $?"
+python3 - "$out/default" <<'PY' || fail "default check's files"
+import csv, math, os, sys
+d = sys.argv[1]
+s = next(csv.DictReader(open(os.path.join(d, "planner_check_summary.csv"))))
+rows = list(csv.DictReader(open(os.path.join(d, "planner_check.csv"))))
+steps = int(float(s["steps"]))
+assert steps == 25, f"125 agent steps, every 5th scored: {steps}"  # planner_enabled by default
+assert len(rows) == 3 * steps, f"{len(rows)} rows for {steps} steps of k = 3"
+assert float(s["restore_error"]) < 1e-6, f"restore_error {s['restore_error']}"
+assert float(s["planner_cq_error"]) < 1e-3, f"planner_cq_error {s['planner_cq_error']}"
+for r in rows:
+    assert all(math.isfinite(float(r[k])) for k in ("imagined_cq", "real_cq", "value")), r
+assert sum(int(r["chosen"]) for r in rows) == steps, "one pick per step"
+for k in ("agree_real", "agree_value", "gain", "gain_oracle"):
+    assert math.isfinite(float(s[k])), f"{k} {s[k]}"
+assert float(s["gain_oracle"]) >= float(s["gain"]) - 1e-9, "no pick beats the best"
+assert float(s["value_noise"]) > 0, f"4 sampled rollouts agree exactly: {s['value_noise']}"
+print(f"{steps} steps: agree_real {float(s['agree_real']):.2f}, gain {float(s['gain']):.3f}")
+PY
+
+"$check" --checkpoint "$ckpt" --episodes 1 --every 5 --value-steps 5 --horizon 0 \
+  --out "$out/t0" >"$out/t0.log" 2>&1 || fail "t = 0 check exited $?"
+python3 - "$out/t0" <<'PY' || fail "t = 0: imagined and real CQ differ"
+import csv, os, sys
+d = sys.argv[1]
+for r in csv.DictReader(open(os.path.join(d, "planner_check.csv"))):
+    a, b = float(r["imagined_cq"]), float(r["real_cq"])
+    assert abs(a - b) <= 1e-5 * max(1.0, abs(a)), r
+PY
+[ "$(field "$out/t0/planner_check_summary.csv" agree_real)" = 1 ] || fail "t = 0: agree_real not 1"
+
+"$check" --checkpoint "$ckpt" --episodes 1 --every 25 --value-steps 5 --k 1 \
+  --out "$out/k1" >"$out/k1.log" 2>&1 || fail "k = 1 check exited $?"
+[ "$(field "$out/k1/planner_check_summary.csv" gain)" = 0 ] || fail "k = 1: gain not 0"
+[ "$(field "$out/k1/planner_check_summary.csv" agree_value)" = 1 ] || fail "k = 1: not the best"
+
+one_line_error() {  # one_line_error <what> <pattern> <args...>
+  local what="$1" pattern="$2"
+  shift 2
+  if "$check" "$@" >"$out/bad.log" 2>&1; then fail "$what: exit 0"; fi
+  [ "$(wc -l <"$out/bad.log")" -eq 1 ] || fail "$what: not one line: $(cat "$out/bad.log")"
+  grep -q "$pattern" "$out/bad.log" || fail "$what: $(cat "$out/bad.log")"
+}
+one_line_error "missing checkpoint" "prospec_planner_check:" --checkpoint "$out/none"
+one_line_error "no planner" "no planner" --checkpoint "$ckpt" --set prospec.planner_enabled=false
+one_line_error "pixels" "state runs only" --checkpoint "$ckpt" --set env.observation=pixels
+one_line_error "mean rollouts" "all the same" --checkpoint "$ckpt" --value-policy mean \
+  --value-rollouts 2
+echo "PASS"
