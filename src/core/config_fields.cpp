@@ -143,6 +143,7 @@ std::vector<ConfigField> make_fields() {
   p.add("projection_dim", &ProSpecConfig::projection_dim, within(1, 65536), kMustMatch);
   p.add("projection_target_tau", &ProSpecConfig::projection_target_tau, within(0, 1));
   p.add("prediction_batch", &ProSpecConfig::prediction_batch, within(0, 1 << 20));
+  p.add("latent_consistency_weight", &ProSpecConfig::latent_consistency_weight, within(0, 1e6));
   p.add("cycle_loss", &ProSpecConfig::cycle_loss, any_value(), kMustMatch);
   p.add("lambda_c", &ProSpecConfig::lambda_c, within(0, 1e6));
   p.add("cycle_batch", &ProSpecConfig::cycle_batch, within(1, 1 << 20));

@@ -125,30 +125,44 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
       unit_rows(heads_->online(imagined.reshape({b * u, latent_dim_}))).reshape({b, u, -1});
   // Targets: EMA encoder + EMA projection of the real o_1..o_U, one SAC-sized batch per step so
   // the memory stays that of one encoder pass.
-  std::vector<torch::Tensor> targets;
+  const bool consistency = config_.latent_consistency_weight > 0;
+  std::vector<torch::Tensor> targets, target_latents;
   {
     torch::NoGradGuard no_grad;
     for (int64_t step = 0; step < u; ++step) {
-      // In chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of 64).
-      targets.push_back(
-          projected_target(target_encoder, batch.future_obs.narrow(0, 0, b).select(1, step)));
+      const auto z_target =
+          target_latent(target_encoder, batch.future_obs.narrow(0, 0, b).select(1, step));
+      targets.push_back(unit_rows(heads_->target(z_target)));
+      if (consistency) target_latents.push_back(z_target);
     }
   }
   const auto cosine = (predicted * torch::stack(targets, 1)).sum(2);  // [B, U]
   const auto valid = batch.valid.narrow(0, 0, b).narrow(1, 0, u).to(cosine.dtype());
   // Eq. 4 up to a constant: sum over steps of (1 - cos), mean over the batch.
-  const auto loss = ((1 - cosine) * valid).sum(1).mean();
+  auto loss = ((1 - cosine) * valid).sum(1).mean();
   stats["prospec/pred_loss"] = loss.item<double>();
   stats["prospec/pred_cosine"] = ((cosine * valid).sum() / valid.sum().clamp_min(1)).item<double>();
+  if (consistency) {
+    // Beside eq. 4 (latent_consistency_weight, not the paper's): z_hat_u itself on f_m(o_u).
+    const auto mse = (imagined - torch::stack(target_latents, 1)).pow(2).mean(2);  // [B, U]
+    const auto term = (mse * valid).sum(1).mean();
+    stats["prospec/latent_consistency"] = term.item<double>();
+    loss = loss + config_.latent_consistency_weight * term;
+  }
   return loss;
+}
+
+torch::Tensor ProSpecObjective::target_latent(EncoderImpl& target_encoder,
+                                              const torch::Tensor& obs) {
+  torch::NoGradGuard no_grad;
+  // In chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of 64).
+  return encode_in_chunks(target_encoder, obs, kTargetEncoderChunk);
 }
 
 torch::Tensor ProSpecObjective::projected_target(EncoderImpl& target_encoder,
                                                  const torch::Tensor& obs) {
   torch::NoGradGuard no_grad;
-  // In chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of 64).
-  const auto z_target = encode_in_chunks(target_encoder, obs, kTargetEncoderChunk);
-  return unit_rows(heads_->target(z_target));
+  return unit_rows(heads_->target(target_latent(target_encoder, obs)));
 }
 
 torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,

@@ -305,6 +305,45 @@ TEST(ProSpecObjectiveTest, PredictionLossEqualsTheCosineOfHeadsAndTargetsCompute
   EXPECT_NEAR(loss, expected, 1e-4);
 }
 
+// latent_consistency_weight w adds w x sum_u mean_D (z_hat_u - f_m(o_u))^2 (mean over the batch)
+// to eq. 4, recomputed here from the parts; w = 0 leaves eq. 4 alone.
+TEST(ProSpecObjectiveTest, LatentConsistencyAddsTheImaginedLatentsMseToEq4) {
+  torch::manual_seed(9);
+  auto config = small_config();
+  config.cycle_loss = false;
+  config.latent_consistency_weight = 0.5;
+  Fixture f(config);
+  const auto batch = random_batch();
+  std::map<std::string, double> stats;
+  const auto z = f.encoder->forward(f.obs).detach();
+  const double loss =
+      f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>();
+  torch::NoGradGuard no_grad;
+  double expected = 0;
+  for (int64_t n = 0; n < kBatch; ++n) {
+    auto latent = z.narrow(0, n, 1);
+    for (int64_t u = 0; u < kSteps; ++u) {
+      latent = f.dynamics->forward(latent, batch.actions.narrow(0, n, 1).select(1, u));
+      const auto target = f.target_encoder->forward(batch.future_obs.narrow(0, n, 1).select(1, u));
+      expected += (latent - target).pow(2).mean().item<double>();
+    }
+  }
+  expected /= kBatch;
+  EXPECT_GT(expected, 0.01);
+  EXPECT_NEAR(stats.at("prospec/latent_consistency"), expected, 1e-4);
+  EXPECT_NEAR(loss, stats.at("prospec/pred_loss") + 0.5 * expected, 1e-4);
+
+  config.latent_consistency_weight = 0;
+  Fixture plain(config);
+  std::map<std::string, double> plain_stats;
+  const double eq4 = plain.prospec()
+                         .prediction_loss(plain.encoder->forward(plain.obs), batch,
+                                          *plain.target_encoder, plain_stats)
+                         .item<double>();
+  EXPECT_DOUBLE_EQ(eq4, plain_stats.at("prospec/pred_loss"));
+  EXPECT_EQ(plain_stats.count("prospec/latent_consistency"), 0u);
+}
+
 TEST(ProSpecObjectiveTest, CycleLossCanBeDrivenDown) {
   torch::manual_seed(7);
   auto config = small_config();

@@ -38,6 +38,11 @@ struct ProSpecConfig {
   // sample): 0 = the whole SAC batch (512, what Table 14's one batch size implies); the authors'
   // release uses 128.
   int prediction_batch = 0;
+  // Not in the paper (0 = the paper): adds this weight x sum over the U steps of the MSE between
+  // the imagined latent z_hat_u and the target encoder's latent of o_u to eq. 4 (TD-MPC's latent
+  // consistency), so that the planner's critic scores imagined latents from the distribution it
+  // was trained on (docs/algorithm.md sec. 2, BENCHMARKS "What the planner's choices are worth").
+  double latent_consistency_weight = 0.0;
 
   // --- Cycle-consistency loss (eqs. 7-10, Algorithm 2) ---
   bool cycle_loss = true;         // false = ProSpec-NC ablation

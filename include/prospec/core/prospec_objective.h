@@ -56,8 +56,9 @@ class ProSpecObjective : public AuxiliaryObjective {
   ProSpecObjective(const ProSpecConfig& config, std::shared_ptr<LatentDynamics> dynamics,
                    int64_t latent_dim, int64_t action_dim, uint64_t seed);
 
-  // stats: prospec/pred_loss, prospec/cycle_loss, prospec/cycle_latent_mse,
-  // prospec/cycle_action_mse, prospec/lambda_c, prospec/aux_loss (those that apply).
+  // stats: prospec/pred_loss (eq. 4 alone), prospec/latent_consistency, prospec/cycle_loss,
+  // prospec/cycle_latent_mse, prospec/cycle_action_mse, prospec/lambda_c, prospec/aux_loss
+  // (those that apply).
   torch::Tensor loss(const torch::Tensor& z_online, const SequenceBatch& batch,
                      EncoderImpl& target_encoder, int64_t env_steps,
                      std::map<std::string, double>& stats) override;
@@ -80,7 +81,8 @@ class ProSpecObjective : public AuxiliaryObjective {
 
  private:
   void check_batch(const torch::Tensor& z_online, const SequenceBatch& batch) const;
-  // normalize(g_m(f_m(obs))) without gradient: the target side of both distances.
+  // f_m(obs) and normalize(g_m(f_m(obs))) without gradient: the target sides of the losses.
+  torch::Tensor target_latent(EncoderImpl& target_encoder, const torch::Tensor& obs);
   torch::Tensor projected_target(EncoderImpl& target_encoder, const torch::Tensor& obs);
 
   ProSpecConfig config_;
