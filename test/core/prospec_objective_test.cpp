@@ -276,6 +276,24 @@ TEST(ProSpecObjectiveTest, PredictionLossIsOneMinusCosineSummedOverSteps) {
   EXPECT_NEAR(loss, kSteps * (1 - stats.at("prospec/pred_cosine")), 1e-4);
 }
 
+// Row by row, without the objective's batching: z_hat_u = h^u(z, a_0..a_{u-1}) and the target
+// encoder's f_m(o_u), term(z_hat_u, f_m(o_u)) summed over u = 1..U, then the mean over rows.
+template <typename Term>
+double mean_over_rows_of_summed_steps(Fixture& f, const torch::Tensor& z,
+                                      const SequenceBatch& batch, Term term) {
+  torch::NoGradGuard no_grad;
+  double total = 0;
+  for (int64_t n = 0; n < kBatch; ++n) {
+    auto latent = z.narrow(0, n, 1);
+    for (int64_t u = 0; u < kSteps; ++u) {
+      latent = f.dynamics->forward(latent, batch.actions.narrow(0, n, 1).select(1, u));
+      total +=
+          term(latent, f.target_encoder->forward(batch.future_obs.narrow(0, n, 1).select(1, u)));
+    }
+  }
+  return total / kBatch;
+}
+
 // Eq. 4 recomputed here from the parts: z_hat_u = h^u(z, a_0..a_{u-1}), the prediction
 // q(g(z_hat_u)) against the target g_m(f_m(o_u)), by torch's own cosine.
 TEST(ProSpecObjectiveTest, PredictionLossEqualsTheCosineOfHeadsAndTargetsComputedApart) {
@@ -288,19 +306,12 @@ TEST(ProSpecObjectiveTest, PredictionLossEqualsTheCosineOfHeadsAndTargetsCompute
   const auto z = f.encoder->forward(f.obs).detach();
   const double loss =
       f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>();
-  torch::NoGradGuard no_grad;
-  double expected = 0;
-  for (int64_t n = 0; n < kBatch; ++n) {
-    auto latent = z.narrow(0, n, 1);
-    for (int64_t u = 0; u < kSteps; ++u) {
-      latent = f.dynamics->forward(latent, batch.actions.narrow(0, n, 1).select(1, u));
-      const auto prediction = f.prospec().heads().online(latent);
-      const auto target = f.prospec().heads().target(
-          f.target_encoder->forward(batch.future_obs.narrow(0, n, 1).select(1, u)));
-      expected += 1 - torch::cosine_similarity(prediction, target, 1).item<double>();
-    }
-  }
-  expected /= kBatch;
+  const double expected = mean_over_rows_of_summed_steps(
+      f, z, batch, [&f](const torch::Tensor& z_hat, const torch::Tensor& z_target) {
+        const auto prediction = f.prospec().heads().online(z_hat);
+        const auto target = f.prospec().heads().target(z_target);
+        return 1 - torch::cosine_similarity(prediction, target, 1).item<double>();
+      });
   EXPECT_GT(expected, 0.1);  // far from a perfect prediction, so the comparison means something
   EXPECT_NEAR(loss, expected, 1e-4);
 }
@@ -318,17 +329,10 @@ TEST(ProSpecObjectiveTest, LatentConsistencyAddsTheImaginedLatentsMseToEq4) {
   const auto z = f.encoder->forward(f.obs).detach();
   const double loss =
       f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>();
-  torch::NoGradGuard no_grad;
-  double expected = 0;
-  for (int64_t n = 0; n < kBatch; ++n) {
-    auto latent = z.narrow(0, n, 1);
-    for (int64_t u = 0; u < kSteps; ++u) {
-      latent = f.dynamics->forward(latent, batch.actions.narrow(0, n, 1).select(1, u));
-      const auto target = f.target_encoder->forward(batch.future_obs.narrow(0, n, 1).select(1, u));
-      expected += (latent - target).pow(2).mean().item<double>();
-    }
-  }
-  expected /= kBatch;
+  const double expected = mean_over_rows_of_summed_steps(
+      f, z, batch, [](const torch::Tensor& z_hat, const torch::Tensor& z_target) {
+        return (z_hat - z_target).pow(2).mean().item<double>();
+      });
   EXPECT_GT(expected, 0.01);
   EXPECT_NEAR(stats.at("prospec/latent_consistency"), expected, 1e-4);
   EXPECT_NEAR(loss, stats.at("prospec/pred_loss") + 0.5 * expected, 1e-4);
