@@ -78,28 +78,27 @@ prospec_add_gtest(prospec_core_learning_test
 # The pixel update and acting on a CUDA device (skipped without one; scripts/device/gpu_run.sh).
 prospec_add_gtest(prospec_core_cuda_test SOURCES test/core/cuda_test.cpp
   LIBS prospec_core prospec_sim)
+# The tools' end-to-end tests: bash test/tools/<script> <tool binaries...> <source dir>, 300 s.
+function(prospec_add_tool_test name script)
+  set(binaries)
+  foreach(tool ${ARGN})
+    list(APPEND binaries $<TARGET_FILE:${tool}>)
+  endforeach()
+  add_test(NAME ${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/${script} ${binaries}
+            ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endfunction()
 # SIGINT / SIGTERM mid-episode: prospec_train stops within seconds and --resume goes on.
-add_test(NAME prospec_train_signal_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_signal_test.sh
-          $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(prospec_train_signal_test PROPERTIES TIMEOUT 300)
+prospec_add_tool_test(prospec_train_signal_test train_signal_test.sh prospec_train)
 # A run interrupted at an episode boundary and resumed gives the uninterrupted run's episodes.
-add_test(NAME prospec_train_resume_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_resume_test.sh
-          $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(prospec_train_resume_test PROPERTIES TIMEOUT 300)
+prospec_add_tool_test(prospec_train_resume_test train_resume_test.sh prospec_train)
 # From pixels past the random steps: planning, its diagnostics, eval.csv and eval.png.
-add_test(NAME prospec_train_pixels_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_pixels_test.sh
-          $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(prospec_train_pixels_test PROPERTIES TIMEOUT 300)
+prospec_add_tool_test(prospec_train_pixels_test train_pixels_test.sh prospec_train)
 # prospec_planner_check on a small trained checkpoint: its self-checks, and the cases whose
 # answer is known (t = 0: imagined and real CQ are the same numbers; k = 1: nothing to gain).
-add_test(NAME prospec_planner_check_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/planner_check_test.sh
-          $<TARGET_FILE:prospec_train> $<TARGET_FILE:prospec_planner_check>
-          ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(prospec_planner_check_test PROPERTIES TIMEOUT 300)
+prospec_add_tool_test(prospec_planner_check_test planner_check_test.sh prospec_train
+  prospec_planner_check)
 prospec_add_gtest(planner_check_summary_test SOURCES test/tools/planner_check_summary_test.cpp
   LIBS prospec_tools)
 
