@@ -402,6 +402,8 @@ def summarize(out):
                 [area_under_curve(e) for e in evals.values()])
             walls = [read_status(r["dir"]).get("wall_s", float("nan")) for r in complete]
             row["wall_s_mean"] = mean_std(walls)[0]
+            # Every run's time, finished or not: what the group has cost so far.
+            row["wall_s_total"] = sum(read_status(r["dir"]).get("wall_s", 0.0) for r in group)
             row["agent_steps_per_s"] = mean_std([median_steps_per_s(r["dir"]) for r in complete])[0]
             planner = [planner_means(r["dir"]) for r in complete]
             for key in PLANNER_COLUMNS:
@@ -433,6 +435,10 @@ def summarize(out):
                     f"{pm(r['at_50k_mean'], r['at_50k_std'])} | "
                     f"{pm(r['auc_mean'], r['auc_std'])} | {format_duration(r['wall_s_mean'])} | "
                     f"{r['agent_steps_per_s']:.1f} |\n")
+        done = sum(r["complete"] for r in results)
+        f.write(f"\nRun time: {format_duration(sum(r['wall_s_total'] for r in results))} in all "
+                f"({done} of {len(runs)} runs done; the sum of every run's wall time, a grid run "
+                "with --jobs N on N free cores takes about 1/N of it).\n")
         if any(math.isfinite(r["planner_cq_spread"]) for r in results):
             f.write("\nThe planner while collecting data (train.csv, means over the second half of "
                     "each run, then over seeds): how often it overrode the policy's own draw "

@@ -81,6 +81,7 @@ def main():
     # 2. The whole two-run grid, killed (SIGKILL, runner and trainer) half-way.
     out = os.path.join(tmp, "killed")
     first = os.path.join(out, "cartpole_swingup", "prospec", "s3")
+    began = time.time()
     proc = run(args, grid, out, start_new_session=True)
     deadline = time.time() + 600
     while time.time() < deadline and last_steps(first) < 2500 and proc.poll() is None:
@@ -94,6 +95,7 @@ def main():
 
     # 3. Resumed: the same command finishes the grid.
     check(run(args, grid, out).wait(timeout=600) == 0, "resumed grid finishes")
+    elapsed = time.time() - began
     log = open(os.path.join(first, "run.log")).read()
     check("resumed from" in log, "the killed run resumed from its checkpoint")
     got = rows(os.path.join(first, "eval.csv"))
@@ -120,6 +122,11 @@ def main():
           "results' final return is the last evaluation's")
     check(float(results["prospec"]["final_planner_mean"]) ==
           float(got[-1]["planner_mean_return"]), "the planner-on figure is recorded")
+    # Run time: the runs' wall times summed (the killed segment's is lost with its runner); one
+    # job at a time, so above zero and at most the runner invocations' own time.
+    total = sum(float(r["wall_s_total"]) for r in results.values())
+    check(0 < total <= elapsed, f"run time in all {total:.0f} s, runners took {elapsed:.0f} s")
+    check("Run time:" in open(os.path.join(out, "results.md")).read(), "results.md gives it")
     if shutil.which("gnuplot"):
         check(os.path.getsize(os.path.join(out, "cartpole_swingup.png")) > 1000, "curve plotted")
     if failures:
