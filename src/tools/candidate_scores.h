@@ -12,6 +12,7 @@ struct CandidateScores {
   int64_t chosen = 0;      // the planner's pick
   double planner_cq_error = 0;  // max |planner's CQ - imagined CQ recomputed here| (a self-check)
   double restore_error = 0;     // max |probe observation after restoring - the observation|
+  std::vector<double> mean_distance;  // per candidate: |a_0 - the policy mean at z_0| (L2)
 };
 
 }  // namespace prospec::tools

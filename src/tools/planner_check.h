@@ -14,6 +14,8 @@
 //                tells first actions apart by where the chaos takes them, not by what the
 //                policy can expect of them; value_noise (the rollouts' standard error) says how
 //                much of value_spread is that.
+//   mean distance  how far the candidate's first action is from the policy mean (L2): whether
+//                the pick explores as much as the policy sample ProSpec-NP would execute.
 // The restored simulator is a second Environment (the probe) and the agent sees it as its own
 // stream (evaluation calls only: nothing is recorded, nothing trains).
 #pragma once

@@ -89,6 +89,9 @@ void PlannerCheckSummary::add(const CandidateScores& s) {
   mean("gain_oracle").add(max_value - mean_value);
   mean("value_spread").add(max_value - min_value);
   mean("value_noise").add(s.value_noise);
+  // NaN (left out) without distances, or when every candidate is the mean (k = 1, evaluation).
+  mean("pick_distance")
+      .add(s.mean_distance.empty() ? kNaN : s.mean_distance[s.chosen] / mean_of(s.mean_distance));
   planner_cq_error_ = std::max(planner_cq_error_, s.planner_cq_error);
   restore_error_ = std::max(restore_error_, s.restore_error);
 }

@@ -14,6 +14,9 @@
 //   value_spread     best value - worst value;
 //   value_noise      the standard error of a candidate's value over its rollouts (compare it
 //                    with value_spread: how far the values themselves tell candidates apart);
+//   pick_distance    the pick's first action's distance from the policy mean over the k
+//                    candidates' mean distance: 1 when the pick explores as a policy sample
+//                    does, below 1 when the planner prefers actions near the mean;
 //   planner_cq_error, restore_error   the largest self-check differences seen.
 #pragma once
 

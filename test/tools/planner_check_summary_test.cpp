@@ -28,9 +28,9 @@ TEST(Spearman, OrderTiesAndConstants) {
 TEST(PlannerCheckSummary, MeansOverSteps) {
   PlannerCheckSummary s;
   // Step 1: the planner picks candidate 2, which real CQ and value also rank best.
-  s.add({{1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0});
+  s.add({{1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0, {1, 2, 0.5}});
   // Step 2: it picks candidate 0; real CQ ranks candidate 1 best; candidate 2 has the best value.
-  s.add({{3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9});
+  s.add({{3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9, {2, 1, 0}});
   const auto m = as_map(s);
   EXPECT_EQ(s.steps(), 2);
   EXPECT_DOUBLE_EQ(m.at("agree_real"), 0.5);
@@ -48,18 +48,21 @@ TEST(PlannerCheckSummary, MeansOverSteps) {
   EXPECT_DOUBLE_EQ(m.at("rank_real"), (1.0 - 0.5) / 2);
   EXPECT_DOUBLE_EQ(m.at("rank_value"), 0.0);
   EXPECT_DOUBLE_EQ(m.at("real_rank_value"), (1.0 + 0.5) / 2);
+  // The pick's distance from the mean over the candidates': 0.5 / (3.5 / 3), then 2 / 1.
+  EXPECT_DOUBLE_EQ(m.at("pick_distance"), (0.5 / (3.5 / 3) + 2.0) / 2);
   EXPECT_DOUBLE_EQ(m.at("planner_cq_error"), 1e-6);
   EXPECT_DOUBLE_EQ(m.at("restore_error"), 2e-9);
 }
 
 TEST(PlannerCheckSummary, ConstantScoresLeaveCorrelationsOut) {
   PlannerCheckSummary s;
-  s.add({{1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0});  // k = 2, imagined CQ tied, one rollout
+  s.add({{1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0, {}});  // k = 2, imagined CQ tied, one rollout
   const auto m = as_map(s);
   EXPECT_TRUE(std::isnan(m.at("rank_real")));
   EXPECT_TRUE(std::isnan(m.at("value_noise")));
   EXPECT_TRUE(std::isnan(m.at("gain_se")));  // one step: no standard error
   EXPECT_DOUBLE_EQ(m.at("gain"), 2.0 - 3.0);
+  EXPECT_TRUE(std::isnan(m.at("pick_distance")));  // no distances given
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 #    recomputes with the learner's critic is the planner's own;
 #  - t = 0: a candidate's imagined and real CQ are both minQ(z_0, a_0) of the same observation,
 #    so every row has them equal and the real CQ's best is always the planner's pick;
-#  - k = 1: no choice, so nothing gained and the pick is the best value;
+#  - k = 1: no choice, so nothing gained, the pick is the best value and explores as the
+#    candidates do; as in evaluation, candidate 0 is the policy mean (distance 0);
 #  - the value rollouts sample the policy (4 of them do not agree to the last digit);
 #  - bad input (no such checkpoint, a run without planner, pixels asked for, several rollouts of
 #    the policy mean): one line, exit 1.
@@ -41,6 +42,7 @@ assert float(s["restore_error"]) < 1e-6, f"restore_error {s['restore_error']}"
 assert float(s["planner_cq_error"]) < 1e-3, f"planner_cq_error {s['planner_cq_error']}"
 for r in rows:
     assert all(math.isfinite(float(r[k])) for k in ("imagined_cq", "real_cq", "value")), r
+    assert float(r["mean_distance"]) > 0, f"a sampled first action is the policy mean: {r}"
 assert sum(int(r["chosen"]) for r in rows) == steps, "one pick per step"
 for k in ("agree_real", "agree_value", "gain", "gain_oracle"):
     assert math.isfinite(float(s[k])), f"{k} {s[k]}"
@@ -64,6 +66,18 @@ PY
   --out "$out/k1" >"$out/k1.log" 2>&1 || fail "k = 1 check exited $?"
 [ "$(field "$out/k1/planner_check_summary.csv" gain)" = 0 ] || fail "k = 1: gain not 0"
 [ "$(field "$out/k1/planner_check_summary.csv" agree_value)" = 1 ] || fail "k = 1: not the best"
+[ "$(field "$out/k1/planner_check_summary.csv" pick_distance)" = 1 ] || fail "k = 1: pick_distance"
+
+# As in evaluation, candidate 0 is the policy mean: its distance from the mean is 0, the
+# sampled ones' is not.
+"$check" --checkpoint "$ckpt" --episodes 1 --every 25 --value-steps 5 --deterministic \
+  --out "$out/eval" >"$out/eval.log" 2>&1 || fail "evaluation check exited $?"
+python3 - "$out/eval" <<'PY' || fail "evaluation: candidate 0's distance from the mean"
+import csv, os, sys
+for r in csv.DictReader(open(os.path.join(sys.argv[1], "planner_check.csv"))):
+    d = float(r["mean_distance"])
+    assert (d < 1e-5) if r["candidate"] == "0" else (d > 1e-3), r
+PY
 
 one_line_error() {  # one_line_error <what> <pattern> <args...>
   local what="$1" pattern="$2"
