@@ -340,15 +340,21 @@ def mean_std(values):
     return mean, math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1))
 
 
-def at_step(evals, step):
-    """The first evaluation at or after `step` and before the next one was due: evaluations run
-    at the first episode end past each multiple of the period, which a resume from a mid-episode
-    checkpoint shifts by up to an episode."""
-    period = evals[1]["env_steps"] - evals[0]["env_steps"] if len(evals) > 1 else 0
+def scheduled(evals):
+    """{due env steps: return}: each evaluation under the multiple of the period it was due at.
+    Evaluations run at the first episode end past each multiple of the period, which a resume
+    from a mid-episode checkpoint shifts by up to an episode (10416 for 10000), so seeds agree on
+    the due step, not on the step an evaluation ran at."""
+    period = max(evals[1]["env_steps"] - evals[0]["env_steps"], 1) if len(evals) > 1 else 1
+    out = {}
     for e in evals:
-        if step <= e["env_steps"] < step + max(period, 1):
-            return e["eval_return"]
-    return float("nan")
+        out.setdefault(e["env_steps"] // period * period, e["eval_return"])
+    return out
+
+
+def at_step(evals, step):
+    """The evaluation due at `step` (a multiple of the period), NaN if there is none."""
+    return scheduled(evals).get(step, float("nan"))
 
 
 def area_under_curve(evals):
@@ -458,23 +464,30 @@ def summarize(out):
     return results
 
 
+def curve_points(curves):
+    """{due env steps: (mean, std, seeds)} over the runs' scheduled() evaluations."""
+    points = {}
+    for s in sorted({s for c in curves for s in c}):
+        values = [c[s] for c in curves if s in c]
+        points[s] = mean_std(values) + (len(values),)
+    return points
+
+
 def plot_task(out, grid, task, runs):
     if not shutil.which("gnuplot"):
         print("prospec_grid: gnuplot not found, no plots", file=sys.stderr)
         return
     plots = []
     for i, variant in enumerate(grid["variants"]):
-        curves = [read_evals(r["dir"]) for r in runs if r["task"] == task and
+        curves = [scheduled(read_evals(r["dir"])) for r in runs if r["task"] == task and
                   r["variant"] == variant]
-        steps = sorted({e["env_steps"] for c in curves for e in c})
+        points = curve_points(curves)
         data = os.path.join(out, f".{task}_{variant}.dat")
         with open(data, "w") as f:
-            for s in steps:
-                values = [e["eval_return"] for c in curves for e in c if e["env_steps"] == s]
-                mean, std = mean_std(values)
+            for s, (mean, std, n) in points.items():
                 std = 0.0 if not math.isfinite(std) else std
-                f.write(f"{s} {mean} {mean - std} {mean + std} {len(values)}\n")
-        if steps:
+                f.write(f"{s} {mean} {mean - std} {mean + std} {n}\n")
+        if points:
             plots.append(f"'{data}' using 1:3:4 with filledcurves fs transparent solid 0.2 "
                          f"lc {i + 1} notitle, '{data}' using 1:2 with linespoints lc {i + 1} "
                          f"lw 2 pt 7 ps 0.5 title '{variant}'")

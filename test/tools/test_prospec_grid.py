@@ -3,11 +3,13 @@
 it names (an unknown name is refused); killed with SIGKILL while a run is half done, it resumes
 where that run's last checkpoint was; the resumed run's evaluations equal an uninterrupted
 run's, no evaluation row is doubled, and the summary's rows are the per-run eval.csv rows.
+The curve averages seeds at the step each evaluation was due, however far a resume shifted it.
 
   test_prospec_grid.py --trainer PATH/prospec_train
 """
 import argparse
 import csv
+import importlib.util
 import os
 import shutil
 import signal
@@ -49,6 +51,24 @@ def last_steps(run_dir):
         return 0
 
 
+def curve_of_shifted_seeds(check):
+    # Seed 1 resumed mid-episode, so its evaluations ran 416 env steps late; seed 2 stopped early.
+    spec = importlib.util.spec_from_file_location("prospec_grid", GRID)
+    grid = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(grid)
+    ev = lambda pairs: [{"env_steps": s, "eval_return": r} for s, r in pairs]
+    one = grid.scheduled(ev([(0, 10.0), (5000, 20.0), (10416, 40.0), (15416, 80.0)]))
+    two = grid.scheduled(ev([(0, 30.0), (5000, 40.0), (10000, 60.0)]))
+    points = grid.curve_points([one, two])
+    check(list(points) == [0, 5000, 10000, 15000], f"due steps {list(points)}")
+    check(points[10000][0] == 50.0 and points[10000][2] == 2, f"10416 and 10000 averaged: "
+          f"{points[10000]}")
+    check(points[15000][0] == 80.0 and points[15000][2] == 1, f"one seed at 15000: "
+          f"{points[15000]}")
+    check(grid.at_step(ev([(0, 1.0), (5000, 2.0), (25416, 3.0)]), 25000) == 3.0,
+          "the 25k return is the evaluation due at 25k")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--trainer", required=True)
@@ -60,6 +80,8 @@ def main():
         print(("ok   " if ok else "FAIL ") + what, flush=True)
         if not ok:
             failures.append(what)
+
+    curve_of_shifted_seeds(check)
 
     # 1. An uninterrupted reference run: the first variant of a two-variant grid, picked with
     # --variants (the other must not start); a name not in the grid is refused, changing nothing.
