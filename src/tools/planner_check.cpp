@@ -40,8 +40,8 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
   CandidateScores s;
   s.chosen = plan.best;
   const auto planner_cq = to_vector(plan.cq);
-  const auto& z0 = plan.latents.select(1, 0);  // [k, D]: the real latent, once per candidate
-  const auto mean_action = agent_.learner().actor()->mean_action(z0.slice(0, 0, 1));
+  const auto z0 = plan.latents.select(1, 0).slice(0, 0, 1);  // [1, D]: every candidate's start
+  const auto mean_action = agent_.learner().actor()->mean_action(z0);
   s.mean_distance = to_vector((plan.actions.select(1, 0) - mean_action).norm(2, 1));
   double noise = 0;
   for (int64_t i = 0; i < k; ++i) {

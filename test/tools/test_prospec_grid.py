@@ -56,7 +56,10 @@ def curve_of_shifted_seeds(check):
     spec = importlib.util.spec_from_file_location("prospec_grid", GRID)
     grid = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(grid)
-    ev = lambda pairs: [{"env_steps": s, "eval_return": r} for s, r in pairs]
+
+    def ev(pairs):
+        return [{"env_steps": s, "eval_return": r} for s, r in pairs]
+
     one = grid.scheduled(ev([(0, 10.0), (5000, 20.0), (10416, 40.0), (15416, 80.0)]))
     two = grid.scheduled(ev([(0, 30.0), (5000, 40.0), (10000, 60.0)]))
     points = grid.curve_points([one, two])
