@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "prospec/agent/agent_runtime.h"
@@ -520,7 +522,14 @@ TEST(AgentRuntime, AsynchronousUpdatesNeverPassTheCap) {
     EXPECT_LE(agent.updates(), agent.agent_steps() / 2) << i;
     driver.answer(d);
   }
+  // The learner has its own thread: on a loaded machine it may not have finished an update
+  // while the observations were answered (seen under ctest -j2). Give it time; the cap must
+  // still hold at rest.
+  for (int wait = 0; wait < 3000 && agent.updates() == 0; ++wait) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_GT(agent.updates(), 0u);
+  EXPECT_LE(agent.updates(), agent.agent_steps() / 2);
 }
 
 // Plays `n` observations and keeps, by seq, each input and decision.
