@@ -340,12 +340,17 @@ def mean_std(values):
     return mean, math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1))
 
 
+def eval_period(evals):
+    """Env steps between evaluations (the first two rows; 1 when there are fewer)."""
+    return max(evals[1]["env_steps"] - evals[0]["env_steps"], 1) if len(evals) > 1 else 1
+
+
 def scheduled(evals):
     """{due env steps: return}: each evaluation under the multiple of the period it was due at.
     Evaluations run at the first episode end past each multiple of the period, which a resume
     from a mid-episode checkpoint shifts by up to an episode (10416 for 10000), so seeds agree on
     the due step, not on the step an evaluation ran at."""
-    period = max(evals[1]["env_steps"] - evals[0]["env_steps"], 1) if len(evals) > 1 else 1
+    period = eval_period(evals)
     out = {}
     for e in evals:
         out.setdefault(e["env_steps"] // period * period, e["eval_return"])
@@ -353,8 +358,13 @@ def scheduled(evals):
 
 
 def at_step(evals, step):
-    """The evaluation due at `step` (a multiple of the period), NaN if there is none."""
-    return scheduled(evals).get(step, float("nan"))
+    """The first evaluation at or after `step` and before the next one was due (the same shift
+    as scheduled(); `step` need not be a multiple of the period), NaN if there is none."""
+    period = eval_period(evals)
+    for e in evals:
+        if step <= e["env_steps"] < step + period:
+            return e["eval_return"]
+    return float("nan")
 
 
 def area_under_curve(evals):
