@@ -40,6 +40,7 @@ if(TORCH_CXX_FLAGS MATCHES "_GLIBCXX_USE_CXX11_ABI=0")
 endif()
 message(STATUS "prospec: libtorch ${Torch_VERSION} from ${Torch_DIR}")
 find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)  # checkpoint files' CRC-32
 find_package(CLI11 CONFIG REQUIRED)  # prospec_train's command line (header-only)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)

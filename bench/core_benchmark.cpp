@@ -133,6 +133,57 @@ void update_benchmark(bool pixels, int batch, int micro, int reps, double gemm) 
       100.0 * flops / s / 1e9 / gemm);
 }
 
+// One pixel update per encoder path, fp32 first (the reference of the same run): SAC alone and
+// full ProSpec (Table 14's prediction and cycle losses, planner off: acting is not measured).
+struct EncoderPath {
+  const char* name;
+  const char* precision;
+  bool channels_last;
+  int micro;
+};
+
+void precision_benchmark(int batch, bool prospec, int reps, double gemm) {
+  const EncoderPath paths[] = {{"fp32, micro 64 (the fp32 default)", "fp32", false, 64},
+                               {"bf16, micro 64", "bf16", false, 64},
+                               {"bf16, one pass", "bf16", false, 0},
+                               {"bf16, channels-last, micro 64", "bf16", true, 64},
+                               {"bf16, channels-last, one pass", "bf16", true, 0}};
+  double reference = 0;
+  for (const auto& path : paths) {
+    Config c = bench_config(true, batch, path.micro);
+    std::vector<std::string> o = {std::string("system.encoder_precision=") + path.precision,
+                                  std::string("system.encoder_channels_last=") +
+                                      (path.channels_last ? "true" : "false")};
+    if (prospec) {
+      o.push_back("prospec.prediction_loss=true");
+      o.push_back("prospec.cycle_loss=true");
+    }
+    apply_overrides(c, o);
+    std::string note;
+    encoder_compute(c.system, &note);
+    if (!note.empty()) {
+      std::printf("  %s: skipped: %s\n", path.name, note.c_str());
+      continue;
+    }
+    Learner learner(c, walker_spec());
+    fill_random(learner.replay(), 1200, 500);
+    const double s = time_it([&] { learner.update(60000); }, reps);
+    if (reference == 0) reference = s;
+    const double enc = encoder_flops(c.network, 9, 84);
+    const double flops = update_flops_per_sample(c, enc) * batch;
+    std::printf("  %-5s %-7s batch %3d %-34s %7.3f s  x%.2f of fp32  %6.1f GFLOP/s (SAC part)  "
+                "%5.1f%% of fp32 GEMM\n",
+                "pixel", prospec ? "ProSpec" : "SAC", batch, path.name, s, reference / s,
+                flops / s / 1e9, 100.0 * flops / s / 1e9 / gemm);
+  }
+}
+
+double bf16_gemm_gflops(int64_t n) {
+  auto a = torch::randn({n, n}).to(torch::kBFloat16), b = torch::randn({n, n}).to(torch::kBFloat16);
+  const double s = time_it([&] { (void)torch::mm(a, b); }, 5);
+  return 2.0 * n * n * n / s / 1e9;
+}
+
 // Encoder forward + backward + Adam step alone, at one batch size, optionally micro-batched.
 void encoder_scaling(int batch, int micro, bool channels_last, double gemm) {
   NetworkConfig n;
@@ -179,6 +230,11 @@ void sampling_benchmark(int batch) {
       3);
   std::printf("input batch %3d: replay sample %.3f s, augment obs+next_obs %.3f s\n", batch, sample,
               augment);
+  // With the ProSpec losses' sequences (U = 5 future observations per row, augmented as well).
+  const double sample_u = time_it([&] { raw = learner.replay().sample(batch, 5, gen); }, 3);
+  const double augment_u = time_it([&] { (void)aug.augment(raw.future_obs, gen); }, 3);
+  std::printf("input batch %3d, U = 5: replay sample %.3f s, augment future_obs %.3f s\n", batch,
+              sample_u, augment_u);
 }
 
 int64_t rss_bytes() {
@@ -218,6 +274,10 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", quick, "fewer repetitions");
   app.add_flag("--no-replay", skip_replay, "skip the replay memory figure");
   app.add_flag("--updates-only", updates_only, "only the update benchmarks");
+  bool precision = false;
+  app.add_flag("--precision", precision,
+               "only the pixel update per encoder precision (fp32 / bf16, channels-last, micro "
+               "batch), SAC and ProSpec at batch 128 and 512");
   app.add_option("--threads", threads, "libtorch thread counts to measure, e.g. 1,2")
       ->delimiter(',')
       ->check(CLI::Range(1, 1 << 30));
@@ -234,6 +294,15 @@ int main(int argc, char** argv) {
     torch::set_num_threads(t);
     const double gemm = gemm_gflops(2048);
     std::printf("\n== %d thread(s): GEMM 2048x2048 %.1f GFLOP/s\n", t, gemm);
+    if (precision) {
+      sampling_benchmark(512);
+      std::printf("   bf16 GEMM 2048x2048 %.1f GFLOP/s; native bf16: %s\n", bf16_gemm_gflops(2048),
+                  cpu_has_native_bf16() ? "yes" : "no");
+      for (bool prospec : {false, true}) {
+        for (int b : {128, 512}) precision_benchmark(b, prospec, quick ? 1 : 2, gemm);
+      }
+      continue;
+    }
     if (!updates_only) {
       for (int b : {64, 128, 256, 512}) encoder_scaling(b, 0, false, gemm);
       encoder_scaling(512, 0, true, gemm);

@@ -84,10 +84,14 @@ AgentSpec walker_spec() {  // walker: 24-d state, 6-d action
   return spec;
 }
 
+// --set overrides, applied after each measurement's own (e.g. system.encoder_precision=bf16).
+std::vector<std::string> g_overrides;
+
 Config make_config(bool pixels, std::vector<std::string> overrides) {
   Config config = parse_config("");
   overrides.push_back("replay.capacity=4000");
   if (!pixels) overrides.push_back("env.observation=state");
+  overrides.insert(overrides.end(), g_overrides.begin(), g_overrides.end());
   apply_overrides(config, overrides);
   return config;
 }
@@ -318,7 +322,8 @@ void breakdown(bool pixels, int reps) {
   const auto config = make_config(pixels, {});
   const auto spec = walker_spec();
   const auto shape = observation_shape(config, spec);
-  Encoder encoder(config.network, shape), target_encoder(config.network, shape);
+  const auto compute = encoder_compute(config.system);
+  Encoder encoder(config.network, shape, compute), target_encoder(config.network, shape, compute);
   auto dynamics = make_latent_dynamics(config.prospec, 50, 6);
   ProSpecObjective objective(config.prospec, dynamics, 50, 6, config.system.seed);
   const int64_t b = 512, u = config.prospec.prediction_steps;
@@ -376,6 +381,9 @@ int main(int argc, char** argv) {
   bool quick = false, no_pixel_updates = false;
   app.add_option("--threads", threads, "libtorch threads")->check(CLI::Range(1, 1 << 30));
   app.add_flag("--quick", quick, "fewer repetitions");
+  app.add_option("--set", g_overrides,
+                 "config override for every measurement, e.g. system.encoder_precision=bf16 "
+                 "(repeatable)");
   app.add_flag("--no-pixel-updates", no_pixel_updates, "skip the pixel update benchmark");
   app.add_flag("--cpu-time", use_cpu_time, "time by thread CPU time, not the wall clock");
   bool acting_only = false;

@@ -14,6 +14,7 @@ set(PROSPEC_CORE_SOURCES
   src/core/checkpoint.cpp
   src/core/agent.cpp
   src/core/error_text.cpp
+  src/core/update_abandon.cpp   # abandoning an update in flight (torch-free)
   src/core/csv_rows.cpp         # a resumed run's CSV rows (torch-free)
   src/core/evaluation_log.cpp   # eval.csv, shared by prospec_train and the ROS agent (torch-free)
   src/core/curve_plot.cpp       # eval.png through gnuplot (torch-free)
@@ -41,7 +42,8 @@ set(PROSPEC_CORE_TESTS "")
 add_library(prospec_core STATIC ${PROSPEC_CORE_SOURCES})
 target_include_directories(prospec_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(prospec_core SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
-target_link_libraries(prospec_core PUBLIC ${TORCH_LIBRARIES} yaml-cpp Threads::Threads)
+target_link_libraries(prospec_core PUBLIC ${TORCH_LIBRARIES} yaml-cpp Threads::Threads
+                      PRIVATE ZLIB::ZLIB)
 target_compile_options(prospec_core PRIVATE ${PROSPEC_WARNINGS})
 target_compile_definitions(prospec_core PRIVATE ${PROSPEC_CORE_DEFINITIONS})
 set_target_properties(prospec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -31,7 +31,7 @@ PACKAGES=(
   # rendering: OSMesa, and EGL (headers, the glvnd loader, Mesa's EGL for surfaceless on a CPU)
   libosmesa6-dev libegl-dev libegl1 libegl-mesa0
   libopenblas0-pthread libeigen3-dev
-  libyaml-cpp-dev libcli11-dev
+  libyaml-cpp-dev libcli11-dev zlib1g-dev
   colcon python3-colcon-ros python3-colcon-cmake
   libgtest-dev libbenchmark-dev catkin-lint
   rviz xvfb imagemagick xauth

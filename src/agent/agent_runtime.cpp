@@ -123,6 +123,7 @@ struct AgentRuntime::Impl {
   std::vector<Stream> streams;
   std::optional<EvaluationSchedule> evaluations;
   Milestone autosaves;
+  std::optional<std::string> autosave_failure;  // said with the next answer, then cleared
   bool shut_down = false;
 
   // Planner parameters requested through the service (applied before the next action).
@@ -293,22 +294,26 @@ struct AgentRuntime::Impl {
     if (autosaves.reached(env_now)) autosave();
   }
 
+  // A failed autosave (a full disk) leaves the previous one as it was and training goes on; the
+  // next answer's note says why.
   void autosave() {
     learner->pause();
     try {
-      save_to(std::filesystem::path(options.run_dir) / "autosave", options.autosave_replay);
-    } catch (...) {
-      learner->resume();
-      throw;
+      save_to(std::filesystem::path(options.run_dir) / "autosave", options.autosave_replay,
+              /*keep_previous=*/true);
+    } catch (const std::exception& e) {
+      autosave_failure = "autosave at " + std::to_string(agent->progress().env_steps) +
+                         " env steps failed, training goes on with the previous autosave kept: " +
+                         core::error_text(e);
     }
     learner->resume();
   }
 
   // The core checkpoint with the probe's file inside the same atomic write.
-  void save_to(const std::filesystem::path& dir, bool include_replay) {
-    if (!probe) return agent->save_checkpoint(dir.string(), include_replay);
-    agent->save_checkpoint(dir.string(), include_replay,
-                           [this](const std::string& tmp_dir) { probe->save(tmp_dir); });
+  void save_to(const std::filesystem::path& dir, bool include_replay, bool keep_previous = false) {
+    std::function<void(const std::string&)> extra;
+    if (probe) extra = [this](const std::string& tmp_dir) { probe->save(tmp_dir); };
+    agent->save_checkpoint(dir.string(), include_replay, extra, keep_previous);
   }
 
   void apply_planner_params() {
@@ -499,6 +504,10 @@ struct AgentRuntime::Impl {
         continue_segment(in);
       } else {
         begin_segment(in);
+      }
+      if (autosave_failure) {
+        note += (note.empty() ? "" : "; ") + *autosave_failure;
+        autosave_failure.reset();
       }
       s.step_targets_valid = admission.continues && probe != nullptr;
       if (in.last) finish_episode(in.stream);
@@ -749,15 +758,19 @@ void AgentRuntime::settle() {
 
 std::string AgentRuntime::run_dir() const { return impl_->options.run_dir; }
 
+std::atomic<bool>& AgentRuntime::abandon_flag() { return impl_->agent->abandon_flag(); }
+
 void AgentRuntime::shutdown() {
   std::lock_guard<std::mutex> lock(impl_->acting_mutex);
   auto& m = *impl_;
   if (m.shut_down) return;
   m.shut_down = true;
+  m.agent->abandon_flag().store(true);
   m.learner->stop();
   if (m.options.save_on_shutdown && m.options.autosave_every_env_steps > 0) {
     use_torch_threads(m.config.system.acting_threads);
-    m.save_to(std::filesystem::path(m.options.run_dir) / "autosave", m.options.autosave_replay);
+    m.save_to(std::filesystem::path(m.options.run_dir) / "autosave", m.options.autosave_replay,
+              /*keep_previous=*/true);
   }
 }
 

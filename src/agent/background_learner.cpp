@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "prospec/core/error_text.h"
+#include "prospec/core/update_abandon.h"
 
 namespace prospec::agent {
 
@@ -17,7 +18,7 @@ BackgroundLearner::BackgroundLearner(std::function<void()> update, int torch_thr
 BackgroundLearner::~BackgroundLearner() { stop(); }
 
 bool BackgroundLearner::may_update() const {
-  return !stopping_ && !paused_ && !error_ && count_ < limit_;
+  return !stopping_ && !paused_ && !abandoned_ && !error_ && count_ < limit_;
 }
 
 void BackgroundLearner::run(int torch_threads) {
@@ -30,14 +31,19 @@ void BackgroundLearner::run(int torch_threads) {
     busy_ = true;
     lock.unlock();
     std::optional<std::string> failure;
+    bool abandoned = false;
     try {
       update_();
+    } catch (const core::UpdateAbandoned&) {
+      abandoned = true;
     } catch (const std::exception& e) {
       failure = "learner update failed: " + core::error_text(e);
     }
     lock.lock();
     busy_ = false;
-    if (failure) {
+    if (abandoned) {
+      abandoned_ = true;
+    } else if (failure) {
       error_ = failure;
     } else {
       ++count_;
@@ -56,7 +62,8 @@ void BackgroundLearner::set_limit(int64_t limit) {
 
 bool BackgroundLearner::wait_for(int64_t target) {
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return count_ >= target || stopping_ || error_ || paused_; });
+  done_.wait(lock,
+             [&] { return count_ >= target || stopping_ || abandoned_ || error_ || paused_; });
   return count_ >= target;
 }
 
@@ -83,6 +90,11 @@ void BackgroundLearner::reset_count(int64_t count) {
 int64_t BackgroundLearner::count() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return count_;
+}
+
+bool BackgroundLearner::abandoned() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return abandoned_;
 }
 
 std::optional<std::string> BackgroundLearner::error() const {

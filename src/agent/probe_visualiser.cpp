@@ -80,7 +80,7 @@ Point3 ProbeVisualiser::decode(const std::vector<float>& latent) {
 void ProbeVisualiser::save(const std::filesystem::path& dir) const {
   torch::serialize::OutputArchive archive;
   training_->save(archive);
-  archive.save_to((dir / kFile).string());
+  core::save_archive(archive, (dir / kFile).string());
 }
 
 std::unique_ptr<ProbeHead> ProbeVisualiser::read(const std::filesystem::path& dir) const {

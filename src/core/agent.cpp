@@ -67,6 +67,7 @@ Agent::Agent(const Config& config, const AgentSpec& spec)
       spec_(spec),
       learner_(std::make_unique<Learner>(config, spec)),
       acting_(std::make_unique<ActingModel>(config, spec)) {
+  learner_->set_abandon_flag(&abandon_);
   acting_->sync_from(*learner_);
 }
 
@@ -216,7 +217,8 @@ TrainingProgress Agent::progress() const {
 }
 
 void Agent::save_checkpoint(const std::string& dir, bool with_replay,
-                            const std::function<void(const std::string&)>& write_extra) const {
+                            const std::function<void(const std::string&)>& write_extra,
+                            bool keep_previous) const {
   std::lock_guard<std::mutex> lock(acting_mutex_);
   write_checkpoint_atomically(dir, [&](const std::string& tmp) {
     torch::serialize::OutputArchive archive;
@@ -230,17 +232,19 @@ void Agent::save_checkpoint(const std::string& dir, bool with_replay,
     archive.write("progress",
                   torch::tensor({progress_.agent_steps, progress_.env_steps, progress_.episodes},
                                 torch::kInt64));
-    archive.save_to(tmp + "/" + kCheckpointStateFile);
+    save_archive(archive, tmp + "/" + kCheckpointStateFile);
     if (with_replay) {
       torch::serialize::OutputArchive replay;
       learner_->replay().save(replay);
-      replay.save_to(tmp + "/" + kCheckpointReplayFile);
+      save_archive(replay, tmp + "/" + kCheckpointReplayFile);
     }
     if (write_extra) write_extra(tmp);
-  });
+  }, keep_previous);
 }
 
 void Agent::load_checkpoint(const std::string& dir) {
+  existing_checkpoint_file(dir, kCheckpointStateFile);  // "no such checkpoint" before the rest
+  verify_checkpoint_files(dir);                          // every file as it was written
   auto archive = open_archive(dir, kCheckpointStateFile);
   check_compatible(stored_config(archive, dir), config_, dir);
   auto learner = std::make_unique<Learner>(config_, spec_);
@@ -273,6 +277,7 @@ void Agent::load_checkpoint(const std::string& dir) {
   } catch (const std::exception& e) {
     throw CheckpointError("checkpoint '" + dir + "' cannot be loaded: " + error_text(e));
   }
+  learner->set_abandon_flag(&abandon_);
   std::lock_guard<std::mutex> lock(acting_mutex_);
   learner_.swap(learner);
   acting_.swap(acting);

@@ -70,7 +70,12 @@ torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen
   }
   if (config_.intensity) {
     auto noise = torch::randn({n}, gen, torch::kFloat32).clamp(-2.0, 2.0);
-    out = out * (1.0 + config_.intensity_scale * noise.to(out.device())).view({n, 1, 1, 1});
+    const auto factor = (1.0 + config_.intensity_scale * noise.to(out.device())).view({n, 1, 1, 1});
+    // In place where `out` is our own copy: a second tensor of the whole batch (650 MB for the
+    // ProSpec sequences at batch 512) doubles the memory traffic and, past glibc's trim
+    // threshold, every update's page faults (3.1 s against 0.04 s measured, docs/BENCHMARKS.md).
+    const bool own = !out.storage().is_alias_of(frames.storage());
+    out = own ? out.mul_(factor) : out * factor;
   }
   shape[shape.size() - 1] = image_size_;
   shape[shape.size() - 2] = image_size_;

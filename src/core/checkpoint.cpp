@@ -1,9 +1,16 @@
 #include "prospec/core/checkpoint.h"
 
+#include <fcntl.h>
 #include <torch/torch.h>
 #include <unistd.h>
+#include <zlib.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <system_error>
 #include <utility>
@@ -14,8 +21,140 @@
 namespace prospec::core {
 namespace fs = std::filesystem;
 
+namespace {
+
+std::string system_reason(int error) {
+  return std::error_code(error, std::generic_category()).message();
+}
+
+// Writes all of `size` bytes; false with errno set on failure.
+bool write_all(int fd, const char* data, size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += n;
+    size -= static_cast<size_t>(n);
+  }
+  return true;
+}
+
+struct FileChecksum {
+  uint64_t size = 0;
+  uint32_t crc = 0;
+};
+
+// Reads `path` through, and (with `sync`) flushes it to the disk: size and CRC-32.
+FileChecksum checksum_file(const fs::path& path, bool sync) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    throw CheckpointError("checkpoint: cannot read '" + path.string() + "': " +
+                          system_reason(errno));
+  }
+  FileChecksum sum;
+  uLong crc = crc32(0L, Z_NULL, 0);
+  std::vector<unsigned char> buffer(1 << 20);
+  int error = 0;
+  while (true) {
+    const ssize_t n = ::read(fd, buffer.data(), buffer.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      error = errno;
+      break;
+    }
+    if (n == 0) break;
+    crc = crc32(crc, buffer.data(), static_cast<uInt>(n));
+    sum.size += static_cast<uint64_t>(n);
+  }
+  if (error == 0 && sync && ::fsync(fd) != 0) error = errno;
+  ::close(fd);
+  if (error != 0) {
+    throw CheckpointError("checkpoint: cannot read '" + path.string() + "': " +
+                          system_reason(error));
+  }
+  sum.crc = static_cast<uint32_t>(crc);
+  return sum;
+}
+
+// Writes `text` to `path`, synced; CheckpointError naming the file on any failure.
+void write_text_file(const fs::path& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw CheckpointError("checkpoint: cannot create '" + path.string() + "': " +
+                          system_reason(errno));
+  }
+  int error = write_all(fd, text.data(), text.size()) ? 0 : errno;
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    throw CheckpointError("checkpoint: cannot write '" + path.string() + "': " +
+                          system_reason(error));
+  }
+}
+
+// One line per file: "<crc32 hex> <size> <path relative to dir>", every file but the list.
+void write_checksums(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file() && entry.path().filename() != kCheckpointChecksumFile) {
+      files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  std::ostringstream list;
+  for (const auto& file : files) {
+    const auto sum = checksum_file(file, /*sync=*/true);
+    char crc[16];
+    std::snprintf(crc, sizeof crc, "%08x", static_cast<unsigned>(sum.crc));
+    list << crc << ' ' << sum.size << ' ' << file.lexically_relative(dir).string() << '\n';
+  }
+  write_text_file(dir / kCheckpointChecksumFile, list.str());
+}
+
+void sync_directory(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // best effort: the renames are done either way
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+void save_archive(torch::serialize::OutputArchive& archive, const std::string& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw CheckpointError("checkpoint: cannot create '" + path + "': " + system_reason(errno));
+  }
+  int error = 0;
+  try {
+    archive.save_to([&](const void* data, size_t size) -> size_t {
+      if (error == 0 && !write_all(fd, static_cast<const char*>(data), size)) error = errno;
+      // Always "all written": a short count makes libtorch throw, and throw again from its
+      // writer's destructor. The error is reported below instead.
+      return size;
+    });
+  } catch (...) {
+    ::close(fd);
+    ::unlink(path.c_str());
+    throw;
+  }
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    ::unlink(path.c_str());
+    throw CheckpointError("checkpoint: cannot write '" + path + "': " + system_reason(error));
+  }
+}
+
+std::string previous_generation(const std::string& dir) {
+  return fs::path(dir).lexically_normal().string() + ".previous";
+}
+
 void write_checkpoint_atomically(const std::string& dir,
-                                 const std::function<void(const std::string&)>& write) {
+                                 const std::function<void(const std::string&)>& write,
+                                 bool keep_previous) {
   if (dir.empty()) throw CheckpointError("checkpoint: empty path");
   const fs::path target = fs::path(dir).lexically_normal();
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -32,11 +171,13 @@ void write_checkpoint_atomically(const std::string& dir,
   }
   try {
     write(tmp.string());
+    write_checksums(tmp);
+    sync_directory(tmp);
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
   }
-  // Move the previous checkpoint aside, put the new one in place, then drop the old one.
+  // Move the previous checkpoint aside, put the new one in place, then drop (or keep) the old.
   const bool had_previous = fs::exists(target);
   if (had_previous) {
     fs::rename(target, old, ec);
@@ -51,7 +192,79 @@ void write_checkpoint_atomically(const std::string& dir,
     fs::remove_all(tmp, ec);
     throw CheckpointError("checkpoint: cannot rename into '" + target.string() + "'");
   }
-  if (had_previous) fs::remove_all(old, ec);
+  if (had_previous) {
+    if (keep_previous) {
+      const fs::path previous = previous_generation(target.string());
+      fs::remove_all(previous, ec);
+      fs::rename(old, previous, ec);
+    }
+    fs::remove_all(old, ec);
+  }
+  sync_directory(parent);
+}
+
+void verify_checkpoint_files(const std::string& dir) {
+  const fs::path list_path = fs::path(dir) / kCheckpointChecksumFile;
+  std::error_code ec;
+  if (!fs::is_regular_file(list_path, ec)) return;
+  std::ifstream list(list_path);
+  std::string line;
+  int line_number = 0;
+  while (std::getline(list, line)) {
+    ++line_number;
+    if (line.empty()) continue;
+    std::istringstream fields(line);
+    std::string crc_text, name;
+    uint64_t size = 0;
+    fields >> crc_text >> size;
+    std::getline(fields >> std::ws, name);
+    char* end = nullptr;
+    const unsigned long crc = std::strtoul(crc_text.c_str(), &end, 16);
+    if (end == crc_text.c_str() || *end != '\0' || name.empty()) {
+      throw CheckpointError("checkpoint '" + dir + "': " + kCheckpointChecksumFile + " line " +
+                            std::to_string(line_number) + " is damaged");
+    }
+    const fs::path file = fs::path(dir) / name;
+    if (!fs::is_regular_file(file, ec)) {
+      throw CheckpointError("checkpoint '" + dir + "': " + name + " is missing");
+    }
+    const auto sum = checksum_file(file, /*sync=*/false);
+    if (sum.size != size) {
+      throw CheckpointError("checkpoint '" + dir + "': " + name + " has " +
+                            std::to_string(sum.size) + " bytes, " + std::to_string(size) +
+                            " were written (truncated or replaced)");
+    }
+    if (sum.crc != static_cast<uint32_t>(crc)) {
+      throw CheckpointError("checkpoint '" + dir + "': " + name +
+                            " is corrupt (its CRC-32 differs from the one written with it)");
+    }
+  }
+}
+
+std::string checkpoint_to_resume(const std::string& dir, std::string* note) {
+  if (note) note->clear();
+  auto usable = [](const std::string& d, std::string& why) {
+    std::error_code ec;
+    if (!fs::is_regular_file(fs::path(d) / kCheckpointStateFile, ec)) {
+      why = "checkpoint '" + d + "': " + kCheckpointStateFile + " is missing";
+      return false;
+    }
+    try {
+      verify_checkpoint_files(d);
+      return true;
+    } catch (const CheckpointError& e) {
+      why = e.what();
+      return false;
+    }
+  };
+  std::string why, why_previous;
+  if (usable(dir, why)) return dir;
+  const std::string previous = previous_generation(dir);
+  if (usable(previous, why_previous)) {
+    if (note) *note = why + "; resuming from the generation before it, '" + previous + "'";
+    return previous;
+  }
+  throw CheckpointError(why);
 }
 
 bool checkpoint_file_exists(const std::string& dir, const std::string& file) {

@@ -125,6 +125,8 @@ std::vector<ConfigField> make_fields() {
   system.add("learner_threads", &SystemConfig::learner_threads, within(1, 256));
   system.add("acting_threads", &SystemConfig::acting_threads, within(1, 256));
   system.add("fast_acting", &SystemConfig::fast_acting, any_value());
+  system.add("encoder_precision", &SystemConfig::encoder_precision, one_of({"fp32", "bf16"}));
+  system.add("encoder_channels_last", &SystemConfig::encoder_channels_last, any_value());
   system.add("seed", &SystemConfig::seed, any_value());
 
   SectionFields<ProSpecConfig> p(fields, "prospec", &Config::prospec);

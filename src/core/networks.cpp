@@ -4,8 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "prospec/core/update_abandon.h"
+
 namespace prospec::core {
 namespace {
+
+namespace F = torch::nn::functional;
 
 torch::nn::Sequential mlp(int64_t in, int64_t hidden, int64_t out) {
   return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
@@ -23,16 +27,21 @@ void check_rank(const torch::Tensor& t, int64_t rank, const char* what) {
 
 }  // namespace
 
-EncoderImpl::EncoderImpl(const NetworkConfig& config, const ObservationShape& shape)
-    : shape_(shape), latent_dim_(config.latent_dim) {
+EncoderImpl::EncoderImpl(const NetworkConfig& config, const ObservationShape& shape,
+                         EncoderCompute compute)
+    : shape_(shape), compute_(compute), latent_dim_(config.latent_dim) {
+  if (compute_.dtype != torch::kFloat32 && compute_.dtype != torch::kBFloat16) {
+    throw std::invalid_argument("Encoder: compute dtype must be float32 or bfloat16");
+  }
   body_ = register_module("body", torch::nn::Sequential());
   int64_t flat = 0;
   if (shape.pixels) {
     int64_t in = shape.channels;
     for (int i = 0; i < config.num_conv_layers; ++i) {
       // First conv stride 2, the rest stride 1 (84 -> 41 -> 39 -> 37 -> 35).
-      body_->push_back(torch::nn::Conv2d(
-          torch::nn::Conv2dOptions(in, config.num_filters, 3).stride(i == 0 ? 2 : 1)));
+      convs_.emplace_back(
+          torch::nn::Conv2dOptions(in, config.num_filters, 3).stride(i == 0 ? 2 : 1));
+      body_->push_back(convs_.back());
       body_->push_back(torch::nn::ReLU());
       in = config.num_filters;
     }
@@ -54,7 +63,7 @@ EncoderImpl::EncoderImpl(const NetworkConfig& config, const ObservationShape& sh
   init_weights(*this);
 }
 
-torch::Tensor EncoderImpl::trunk(const torch::Tensor& obs) {
+torch::Tensor EncoderImpl::features(const torch::Tensor& obs) {
   if (shape_.pixels) {
     check_rank(obs, 4, "Encoder pixels");
     if (obs.size(1) != shape_.channels || obs.size(2) != shape_.height ||
@@ -64,7 +73,7 @@ torch::Tensor EncoderImpl::trunk(const torch::Tensor& obs) {
           << shape_.width << "], got " << obs.sizes();
       throw std::invalid_argument(msg.str());
     }
-    return body_->forward(obs.to(torch::kFloat32) / 255.0).flatten(1);
+    return pixel_features(obs);
   }
   check_rank(obs, 2, "Encoder state");
   if (obs.size(1) != shape_.state_dim) {
@@ -72,11 +81,30 @@ torch::Tensor EncoderImpl::trunk(const torch::Tensor& obs) {
     msg << "Encoder: expected [B, " << shape_.state_dim << "], got " << obs.sizes();
     throw std::invalid_argument(msg.str());
   }
-  return body_->forward(obs.to(torch::kFloat32));
+  return fc_(body_->forward(obs.to(torch::kFloat32)));
+}
+
+torch::Tensor EncoderImpl::pixel_features(const torch::Tensor& obs) {
+  if (compute_.dtype == torch::kFloat32 && !compute_.channels_last) {
+    return fc_(body_->forward(obs.to(torch::kFloat32) / 255.0).flatten(1));
+  }
+  // The same layers as body_ and fc_, on weights cast to the compute dtype. 0..255 are exact in
+  // bf16 (8 significant bits), so only x / 255 and the products round.
+  const auto dtype = compute_.dtype;
+  auto x = obs.to(dtype) / 255.0;
+  if (compute_.channels_last) x = x.contiguous(at::MemoryFormat::ChannelsLast);
+  for (auto& conv : convs_) {
+    const auto& o = conv->options;
+    x = torch::relu(F::conv2d(x, conv->weight.to(dtype),
+                              F::Conv2dFuncOptions().bias(conv->bias.to(dtype)).stride(o.stride())));
+  }
+  // flatten(1) of an NHWC tensor is a copy in NCHW order: the fc's weights mean the same.
+  x = x.contiguous().flatten(1);
+  return F::linear(x, fc_->weight.to(dtype), fc_->bias.to(dtype)).to(torch::kFloat32);
 }
 
 torch::Tensor EncoderImpl::forward(const torch::Tensor& obs) {
-  return torch::tanh(norm_(fc_(trunk(obs))));
+  return torch::tanh(norm_(features(obs)));
 }
 
 ActorImpl::ActorImpl(int64_t latent_dim, int64_t action_dim, const NetworkConfig& config)
@@ -203,9 +231,13 @@ void soft_update(const torch::nn::Module& online, torch::nn::Module& target, dou
 }
 
 torch::Tensor encode_in_chunks(EncoderImpl& encoder, const torch::Tensor& obs, int64_t chunk) {
+  throw_if_abandoned();  // a stop need not wait for the rest of a long update
   if (chunk <= 0 || obs.size(0) <= chunk || obs.is_cuda()) return encoder.forward(obs);
   std::vector<torch::Tensor> parts;
-  for (const auto& part : obs.split(chunk, 0)) parts.push_back(encoder.forward(part));
+  for (const auto& part : obs.split(chunk, 0)) {
+    if (!parts.empty()) throw_if_abandoned();
+    parts.push_back(encoder.forward(part));
+  }
   return torch::cat(parts, 0);
 }
 

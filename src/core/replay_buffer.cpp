@@ -326,14 +326,19 @@ void ReplayBuffer::save(torch::serialize::OutputArchive& archive) const {
                                         torch::kInt64));
   archive.write("total", scalar_tensor(total_));
   archive.write("open_tails", torch::tensor(open_tail_, torch::kInt64));
-  // Only written slots are saved (slots 0..stored-1).
+  // Only written slots are saved (slots 0..stored-1). libtorch writes a view's whole storage,
+  // so a partly filled buffer is copied out first: a pixel replay of 400 steps wrote all 3 GB
+  // of its 100k-step capacity before.
   const int64_t stored = std::min(total_, n);
-  if (layout_.pixels) archive.write("frames", frames_.narrow(0, 0, stored));
-  if (!layout_.pixels) archive.write("states", states_.narrow(0, 0, stored));
-  if (layout_.extras_dim > 0) archive.write("extras", extras_.narrow(0, 0, stored));
-  archive.write("actions", actions_.narrow(0, 0, stored));
-  archive.write("rewards", rewards_.narrow(0, 0, stored));
-  archive.write("discounts", discounts_.narrow(0, 0, stored));
+  auto written = [&](const torch::Tensor& t) {
+    return stored < n ? t.narrow(0, 0, stored).clone() : t;
+  };
+  if (layout_.pixels) archive.write("frames", written(frames_));
+  if (!layout_.pixels) archive.write("states", written(states_));
+  if (layout_.extras_dim > 0) archive.write("extras", written(extras_));
+  archive.write("actions", written(actions_));
+  archive.write("rewards", written(rewards_));
+  archive.write("discounts", written(discounts_));
   archive.write("step_in_episode",
                 torch::tensor(std::vector<int64_t>(step_in_episode_.begin(),
                                                    step_in_episode_.begin() + stored),

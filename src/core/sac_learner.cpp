@@ -10,6 +10,7 @@
 #include "prospec/core/generators.h"
 #include "prospec/core/latent_dynamics.h"
 #include "prospec/core/prospec_factory.h"
+#include "prospec/core/update_abandon.h"
 
 namespace prospec::core {
 namespace {
@@ -33,6 +34,33 @@ torch::Device resolve_device(const SystemConfig& config) {
     return torch::kCUDA;
   }
   throw std::invalid_argument("system.device must be 'cpu' or 'cuda', got '" + config.device + "'");
+}
+
+bool cpu_has_native_bf16() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512bf16") || __builtin_cpu_supports("amx-bf16");
+#else
+  return false;  // no check written for other architectures: fp32, said in the note
+#endif
+}
+
+EncoderCompute encoder_compute(const SystemConfig& config, std::string* note) {
+  if (note) note->clear();
+  EncoderCompute compute;
+  compute.channels_last = config.encoder_channels_last;
+  if (config.encoder_precision == "bf16") {
+    if (config.device == "cpu" && !cpu_has_native_bf16()) {
+      if (note) {
+        *note =
+            "system.encoder_precision is bf16 but this CPU has no native bf16 arithmetic "
+            "(AVX512-BF16 or AMX): the encoder computes in fp32";
+      }
+    } else {
+      compute.dtype = torch::kBFloat16;
+    }
+  }
+  return compute;
 }
 
 ObservationShape observation_shape(const Config& config, const AgentSpec& spec) {
@@ -109,8 +137,9 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
     ~RestoreGlobal() { set_generator_state(gen, state); }
   } restore{const_cast<at::Generator&>(global), caller_state};
   const auto shape = observation_shape(config, spec);
-  encoder_ = Encoder(config.network, shape);
-  target_encoder_ = Encoder(config.network, shape);
+  const auto compute = encoder_compute(config.system);
+  encoder_ = Encoder(config.network, shape, compute);
+  target_encoder_ = Encoder(config.network, shape, compute);
   actor_ = Actor(config.network.latent_dim, spec.action_dim, config.network);
   critic_ = Critic(config.network.latent_dim, spec.action_dim, config.network);
   target_critic_ = Critic(config.network.latent_dim, spec.action_dim, config.network);
@@ -223,6 +252,7 @@ void Learner::update_critic(const Batch& batch, int64_t env_steps,
   }
   critic_optimizer_->zero_grad();
   loss.backward();
+  throw_if_abandoned();  // the last point before a weight changes
   if (config_.sac.grad_clip_norm > 0) {
     // Each optimizer's parameters clipped on their own norm, as the release does per module.
     stats["grad_norm"] = torch::nn::utils::clip_grad_norm_(all_parameters(*critic_optimizer_),
@@ -283,16 +313,37 @@ void Learner::update_targets() {
 
 std::map<std::string, double> Learner::update(int64_t env_steps) {
   std::map<std::string, double> stats;
-  Batch batch = sample_batch();  // outside the lock: acting may sync meanwhile
-  std::lock_guard<std::mutex> lock(weights_mutex_);
-  update_critic(batch, env_steps, stats);
+  AbandonScope abandon(abandon_flag_);
+  // An abandoned update gives its random draws back: resuming from a checkpoint taken after it
+  // continues the streams as if it had never started.
+  std::vector<at::Generator> generators{sample_generator_, augment_generator_, policy_generator_};
+  if (auxiliary_) {
+    for (auto& g : auxiliary_->random_generators()) generators.push_back(g);
+  }
+  std::vector<torch::Tensor> states;
+  for (const auto& g : generators) states.push_back(generator_state(g));
+  try {
+    throw_if_abandoned();
+    Batch batch = sample_batch();  // outside the lock: acting may sync meanwhile
+    std::lock_guard<std::mutex> lock(weights_mutex_);
+    update_critic(batch, env_steps, stats);
+    finish_update(batch, stats);
+  } catch (const UpdateAbandoned&) {
+    for (size_t i = 0; i < generators.size(); ++i) set_generator_state(generators[i], states[i]);
+    throw;
+  }
+  return stats;
+}
+
+// After the critic step: runs to the end, so that an update is either whole or not at all.
+void Learner::finish_update(const Batch& batch, std::map<std::string, double>& stats) {
+  AbandonScope never(nullptr);
   if (update_count_ % config_.sac.actor_update_every_updates == 0) {
     update_actor_and_alpha(batch, stats);
   }
   update_targets();
   ++update_count_;
   stats["alpha"] = log_alpha_.detach().exp().item<double>();
-  return stats;
 }
 
 void Learner::save(torch::serialize::OutputArchive& archive) const {

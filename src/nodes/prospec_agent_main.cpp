@@ -1,6 +1,7 @@
 // prospec_agent: learns and acts on the simulator's observations (see prospec/ros/agent_node.h).
 #include <ros/ros.h>
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -11,7 +12,14 @@
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
-void on_stop_signal(int) { g_stop = 1; }
+// The node's abandon flag once the node exists: a stop does not wait for an update in flight.
+std::atomic<std::atomic<bool>*> g_abandon{nullptr};
+static_assert(std::atomic<bool>::is_always_lock_free && decltype(g_abandon)::is_always_lock_free,
+              "the signal handler stores into these atomics");
+void on_stop_signal(int) {
+  g_stop = 1;
+  if (auto* flag = g_abandon.load()) flag->store(true);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -29,7 +37,10 @@ int main(int argc, char** argv) {
   try {
     auto options = prospec::ros_bridge::read_agent_node_options(private_nh);
     prospec::ros_bridge::AgentNode node(nh, private_nh, std::move(options));
+    g_abandon.store(&node.abandon_flag());
+    if (g_stop) node.abandon_flag().store(true);  // a signal during the start
     node.spin([] { return g_stop != 0; });
+    g_abandon.store(nullptr);
   } catch (const std::exception& e) {
     ROS_DEBUG("prospec_agent: %s", prospec::core::error_detail(e).c_str());
     ROS_FATAL("prospec_agent: %s", prospec::core::error_text(e).c_str());

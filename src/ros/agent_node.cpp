@@ -8,6 +8,7 @@
 
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
+#include "prospec/core/checkpoint.h"
 #include "prospec/core/error_text.h"
 #include "prospec/core/task_description.h"
 #include "prospec/ros/checked_param.h"
@@ -169,13 +170,23 @@ void check_same_task(const agent::TaskDescription& first, const agent::TaskDescr
   }
 }
 
+// resume:=latest: the newest autosave whose files verify, else the generation before it (said
+// in one line); a run dir with neither starts fresh. A corrupt autosave with no usable previous
+// one is refused (CheckpointError), not silently replaced by a fresh start.
 std::string resolve_resume(const std::string& resume, const std::string& run_dir) {
   if (resume != "latest") return resume;
-  const auto autosave = std::filesystem::path(run_dir) / "autosave";
-  if (std::filesystem::exists(autosave / "state.pt")) return autosave.string();
-  ROS_INFO("prospec_agent: resume:=latest but %s holds no autosave: starting fresh",
-           autosave.c_str());
-  return "";
+  const auto autosave = (std::filesystem::path(run_dir) / "autosave").string();
+  const auto previous = core::previous_generation(autosave);
+  if (!std::filesystem::exists(std::filesystem::path(autosave) / core::kCheckpointStateFile) &&
+      !std::filesystem::exists(std::filesystem::path(previous) / core::kCheckpointStateFile)) {
+    ROS_INFO("prospec_agent: resume:=latest but %s holds no autosave: starting fresh",
+             autosave.c_str());
+    return "";
+  }
+  std::string note;
+  const auto chosen = core::checkpoint_to_resume(autosave, &note);
+  if (!note.empty()) ROS_WARN("prospec_agent: resume:=latest: %s", note.c_str());
+  return chosen;
 }
 
 }  // namespace

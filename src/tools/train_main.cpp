@@ -303,7 +303,8 @@ class Trainer {
   }
 
   void save(bool with_replay) {
-    agent_.save_checkpoint((out_ / "checkpoint").string(), with_replay);
+    agent_.save_checkpoint((out_ / "checkpoint").string(), with_replay, nullptr,
+                           /*keep_previous=*/true);
   }
 
   Config config_;
@@ -335,6 +336,12 @@ int main(int argc, char** argv) {
   app.add_option("--obs", o.obs, "observation override")->check(CLI::IsMember({"pixels", "state"}));
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!o.resume.empty()) {
+      // A checkpoint whose files do not verify gives way to the generation before it.
+      std::string note;
+      o.resume = prospec::core::checkpoint_to_resume(o.resume, &note);
+      if (!note.empty()) std::fprintf(stderr, "prospec_train: %s\n", note.c_str());
+    }
     const Config config = build_config(o);
     if (o.out_dir.empty()) {
       o.out_dir = !o.resume.empty()

@@ -210,49 +210,73 @@ TEST(ProgressReport, CountersSetBackByALoadSayWhatHappened) {
   EXPECT_NE(line.find("counters set back from 9000 env steps"), std::string::npos) << line;
   EXPECT_EQ(line.find("no env step"), std::string::npos) << line;
   EXPECT_EQ(line.find("ETA"), std::string::npos) << line;
-  // The pace estimate spans no load: measured from the first learning interval after it.
+  // The pace spans no load: measured from the first learning interval after it.
   ProgressReporter r(c, {0, 1000, 10});
-  r.line({10, 1000, 10});   // the pace is measured from here on, once steps and updates move
+  r.line({10, 2000, 20});   // learning: 100 env steps/s
   r.line({20, 500, 5});     // loaded: back to 500
   r.line({30, 1500, 505});  // 1000 env steps in the 10 s since the load
   const auto estimate = r.estimate();
   ASSERT_TRUE(estimate.has_value());
   EXPECT_NE(estimate->find("(100.0 env steps/s"), std::string::npos) << *estimate;
+  const auto after = r.line({40, 2500, 1005});
+  EXPECT_NE(after.find("at the recent pace (100.0 env steps/s over 20 s)"), std::string::npos)
+      << after;
 }
 
-TEST(ProgressReport, RateAndEtaOverTheInterval) {
+TEST(ProgressReport, RateOverTheIntervalAndTheEtaAtTheGivenPace) {
   ProgressContext c;
   c.total_env_steps = 500000;
-  const auto line = format_progress({0, 1000, 50}, {10, 1200, 150}, c);
-  EXPECT_NE(line.find("env steps 1200/500000"), std::string::npos) << line;
-  EXPECT_NE(line.find("150 updates"), std::string::npos) << line;
-  EXPECT_NE(line.find("20.0 env steps/s | ETA 6h55m"), std::string::npos) << line;
+  const auto waiting = format_progress({0, 1000, 50}, {10, 1200, 150}, c);
+  EXPECT_NE(waiting.find("env steps 1200/500000"), std::string::npos) << waiting;
+  EXPECT_NE(waiting.find("150 updates"), std::string::npos) << waiting;
+  EXPECT_NE(waiting.find("20.0 env steps/s | ETA once learning has run a while"),
+            std::string::npos)
+      << waiting;
+  const auto line = format_progress({0, 1000, 50}, {10, 1200, 150}, c, RecentPace{10.0, 60});
+  EXPECT_NE(line.find("20.0 env steps/s | ETA 13h51m at the recent pace (10.0 env steps/s over "
+                      "60 s)"),
+            std::string::npos)
+      << line;
   EXPECT_EQ(format_duration(45), "45 s");
   EXPECT_EQ(format_duration(600), "10 min");
   EXPECT_EQ(format_duration(3 * 86400), "3.0 days");
   EXPECT_EQ(format_duration(NAN), "?");
 }
 
-TEST(ProgressReport, EstimatesTheRunOnceFromTheFirstLearningIntervalWithAdviceForPixelsOnCpu) {
+TEST(ProgressReport, OneEtaInTheLineAndTheEstimateFromTheRecentLearningPace) {
   ProgressContext c;
   c.total_env_steps = 500000;
   c.pixels = true;
   c.device = "cpu";
   ProgressReporter r(c, {0, 0, 0});
-  r.line({10, 1000, 0});  // random steps: fast, no learning: no estimate from these
+  const auto random = r.line({10, 1000, 0});  // random steps: fast, no learning: no ETA
+  EXPECT_NE(random.find("ETA once learning has run a while"), std::string::npos) << random;
   EXPECT_FALSE(r.estimate());
-  r.line({20, 1500, 100});  // learning started inside this interval
+  r.line({20, 1500, 100});  // learning started inside this interval: not a pace yet
   EXPECT_FALSE(r.estimate());
-  r.line({30, 1700, 300});  // all learning: 20 env steps/s
+  const auto first = r.line({30, 1700, 300});  // all learning: 20 env steps/s
   const auto estimate = r.estimate();
   ASSERT_TRUE(estimate);
   EXPECT_NE(estimate->find("20.0 env steps/s, pixels on cpu"), std::string::npos) << *estimate;
   EXPECT_NE(estimate->find("498300 env steps of this run take about 6h55m"), std::string::npos)
       << *estimate;
+  EXPECT_NE(first.find("ETA 6h55m at the recent pace (20.0 env steps/s"), std::string::npos)
+      << first;
   EXPECT_NE(estimate->find("obs:=state"), std::string::npos) << *estimate;
   EXPECT_NE(estimate->find("device:=cuda"), std::string::npos) << *estimate;
   r.line({40, 1900, 500});
   EXPECT_FALSE(r.estimate()) << "said twice";
+  // The pace is the recent one: slower intervals move the ETA once the old ones leave the span.
+  double t = 40;
+  uint64_t steps = 1900, updates = 500;
+  std::string line;
+  for (size_t i = 0; i < ProgressReporter::kPaceSamples; ++i) {
+    t += 10;
+    steps += 50;  // 5 env steps/s
+    updates += 25;
+    line = r.line({t, steps, updates});
+  }
+  EXPECT_NE(line.find("at the recent pace (5.0 env steps/s"), std::string::npos) << line;
 
   c.pixels = false;
   ProgressReporter state(c, {0, 0, 10});

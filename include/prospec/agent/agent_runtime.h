@@ -16,6 +16,7 @@
 // swap them in between two observations.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -153,8 +154,13 @@ class AgentRuntime {
   void settle();
   std::string run_dir() const;
 
-  // Stops the learner (and autosaves when configured). Idempotent.
+  // Stops the learner (and autosaves when configured). Idempotent. The update in flight is
+  // abandoned (core/update_abandon.h: weights and optimiser state as after the last whole
+  // update), so the stop does not wait for it however long updates take.
   void shutdown();
+  // Raised, updates stop at once as in shutdown() (the acting thread's wait for one ends too);
+  // for a signal handler (a lock-free atomic store), before shutdown() runs.
+  std::atomic<bool>& abandon_flag();
 
  private:
   struct Impl;

@@ -18,7 +18,8 @@ namespace prospec::agent {
 class BackgroundLearner {
  public:
   // `update` runs one learner update (it may throw: the thread then pauses itself and reports
-  // the error). `torch_threads` is the intra-op thread count set on the learner thread (the
+  // the error; core::UpdateAbandoned instead stops the thread's updates for good, as stop()
+  // does, without an error: the update's owner raised its abandon flag to stop at once). `torch_threads` is the intra-op thread count set on the learner thread (the
   // OpenMP count of libtorch here is per thread once each thread sets it).
   BackgroundLearner(std::function<void()> update, int torch_threads, int64_t initial_count);
   ~BackgroundLearner();
@@ -27,13 +28,15 @@ class BackgroundLearner {
 
   // Updates may run while count() < limit.
   void set_limit(int64_t limit);
-  // Blocks until count() >= target. False when the learner stopped, failed or is paused.
+  // Blocks until count() >= target. False when the learner stopped, failed, was abandoned or is
+  // paused.
   bool wait_for(int64_t target);
   void pause();  // returns once no update runs; none starts until resume()
   void resume();
   void reset_count(int64_t count);  // after a checkpoint load (call while paused)
   int64_t count() const;
   std::optional<std::string> error() const;
+  bool abandoned() const;  // an update was abandoned: no more run
   void stop();  // joins the thread
 
  private:
@@ -44,7 +47,7 @@ class BackgroundLearner {
   mutable std::mutex mutex_;
   std::condition_variable wake_, done_;
   int64_t count_ = 0, limit_ = 0;
-  bool paused_ = false, busy_ = false, stopping_ = false;
+  bool paused_ = false, busy_ = false, stopping_ = false, abandoned_ = false;
   std::optional<std::string> error_;
   std::thread thread_;
 };

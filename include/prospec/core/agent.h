@@ -16,6 +16,7 @@
 
 #include <torch/torch.h>
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -85,15 +86,23 @@ class Agent {
 
   // Writes the checkpoint directory atomically (checkpoint.h). `write_extra(tmp_dir)`, when
   // given, adds the caller's own files to the directory before it is renamed into place, so
-  // they appear together with the state or not at all.
-  void save_checkpoint(
-      const std::string& dir, bool with_replay,
-      const std::function<void(const std::string& tmp_dir)>& write_extra = nullptr) const;
+  // they appear together with the state or not at all. `keep_previous`: the checkpoint it
+  // replaces stays as previous_generation(dir) (autosaves). CheckpointError naming the file and
+  // the reason when it cannot be written (a full disk): nothing of the agent changes.
+  void save_checkpoint(const std::string& dir, bool with_replay,
+                       const std::function<void(const std::string& tmp_dir)>& write_extra = nullptr,
+                       bool keep_previous = false) const;
   // Loads into fresh objects, then swaps them in: on any error (CheckpointError) *this is
-  // untouched. A checkpoint whose config differs in a key that must match (config_field.h:
+  // untouched. Every file the checkpoint's checksum file lists is verified first (a corrupt
+  // one is refused, naming it). A checkpoint whose config differs in a key that must match (config_field.h:
   // task, observations, network sizes, the ProSpec networks) is refused naming the key.
   // Without replay.pt the replay starts empty.
   void load_checkpoint(const std::string& dir);
+
+  // While raised, learner updates are abandoned (update_abandon.h): an update in flight stops at
+  // its next check with nothing changed, and no other starts. A lock-free atomic, so a signal
+  // handler may raise it. Stays with the agent across checkpoint loads.
+  std::atomic<bool>& abandon_flag() { return abandon_; }
 
   TrainingProgress progress() const;
   const Config& config() const { return config_; }
@@ -117,6 +126,7 @@ class Agent {
   std::unique_ptr<ActingModel> acting_;
   std::vector<StreamObservation> streams_;
   TrainingProgress progress_;
+  std::atomic<bool> abandon_{false};
   mutable std::mutex acting_mutex_;
 };
 

@@ -41,6 +41,9 @@ class AuxiliaryObjective {
   virtual void save(torch::serialize::OutputArchive& archive) const = 0;
   virtual void load(torch::serialize::InputArchive& archive) = 0;
   virtual void to(torch::Device device) = 0;
+  // Handles to the random generators its loss draws from (the Learner puts their states back
+  // when an update is abandoned, so that an abandoned update draws nothing).
+  virtual std::vector<at::Generator> random_generators() { return {}; }
 };
 
 }  // namespace prospec::core

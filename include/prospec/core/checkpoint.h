@@ -36,11 +36,36 @@ inline constexpr const char* kCheckpointStateFile = "state.pt";
 inline constexpr const char* kCheckpointReplayFile = "replay.pt";
 inline constexpr int kCheckpointFormatVersion = 1;
 
-// Runs write(tmp_dir) on a fresh temporary directory next to `dir`, then replaces `dir` by it
-// (the previous checkpoint is removed only after the new one is in place). Throws
-// CheckpointError when the directory cannot be created or renamed; cleans up on failure.
+// Lists every file of a checkpoint with its size and CRC-32 (zlib), written last; a checkpoint
+// without it (written before it existed) is loaded unchecked.
+inline constexpr const char* kCheckpointChecksumFile = "checksums.txt";
+
+// Runs write(tmp_dir) on a fresh temporary directory next to `dir`, adds the checksum file,
+// syncs the files to disk, then replaces `dir` by it. The previous checkpoint is removed only
+// after the new one is in place or, with `keep_previous`, becomes previous_generation(dir) (the
+// one before that is removed), so a checkpoint found corrupt later has a fallback. Throws
+// CheckpointError naming the file and the system's reason when anything cannot be written (a
+// full disk) or renamed; the temporary directory is removed and `dir` is left as it was.
 void write_checkpoint_atomically(const std::string& dir,
-                                 const std::function<void(const std::string& tmp_dir)>& write);
+                                 const std::function<void(const std::string& tmp_dir)>& write,
+                                 bool keep_previous = false);
+
+// Writes `archive` to `path` through our own file writer: libtorch's throws again from its
+// destructor on a write error (a full disk) and ends the process. CheckpointError naming the
+// file and the reason when it cannot be written completely.
+void save_archive(torch::serialize::OutputArchive& archive, const std::string& path);
+
+// "<dir>.previous": the generation write_checkpoint_atomically(dir, ..., true) keeps.
+std::string previous_generation(const std::string& dir);
+
+// Checks every file that `dir`'s checksum file lists (size and CRC-32); CheckpointError naming
+// the first file that is missing or differs. Nothing to check without a checksum file.
+void verify_checkpoint_files(const std::string& dir);
+
+// The checkpoint to resume from when `dir` is asked for: `dir` when it is there and its files
+// verify, else its previous generation when that verifies (`note` then says in one line why
+// `dir` was passed over). CheckpointError when neither can be used (the reason for `dir`).
+std::string checkpoint_to_resume(const std::string& dir, std::string* note = nullptr);
 
 // "<dir>/<file>"; throws CheckpointError naming the path when it does not exist.
 std::string existing_checkpoint_file(const std::string& dir, const std::string& file);

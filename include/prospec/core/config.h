@@ -127,6 +127,14 @@ struct SystemConfig {
   // CPU and planner only (device cuda, and the plain policy of ProSpec-NP, act on libtorch,
   // whose sync is cheaper than repacking); false acts on the libtorch networks.
   bool fast_acting = true;
+  // The pixel encoder's arithmetic (EncoderCompute in networks.h): fp32, or bf16 for its
+  // convolutions and fc (fp32 weights, gradients, optimiser state, losses and TD targets). On a
+  // CPU with native bf16 (AVX512-BF16 or AMX) oneDNN runs a bf16 pixel update ~2-3x faster
+  // (docs/BENCHMARKS.md, "Pixel updates in bf16"); on one without, bf16 falls back to fp32
+  // with a one-line note. Table 14 says nothing of precision: fp32 is the reference.
+  std::string encoder_precision = "fp32";  // fp32 | bf16
+  // NHWC activations for the encoder's convolutions (channels-last, oneDNN's native layout).
+  bool encoder_channels_last = false;
   uint64_t seed = 1;
 };
 

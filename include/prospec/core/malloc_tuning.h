@@ -6,11 +6,15 @@
 
 #include <malloc.h>
 
+#include <limits>
+
 namespace prospec::core {
 
 inline bool keep_freed_memory_in_process() {
   const bool no_mmap = mallopt(M_MMAP_MAX, 0) == 1;
-  const bool no_trim = mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1;  // keep up to 1 GiB free on top
+  // Keep up to 2 GiB (mallopt's int limit) free on top: a ProSpec pixel update at batch 512
+  // frees over 1 GB at once (its U = 5 sequences), more than the 1 GiB this kept before.
+  const bool no_trim = mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max()) == 1;
   return no_mmap && no_trim;
 }
 

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 #include "prospec/core/config.h"
 #include "prospec/core/optional_generator.h"
@@ -26,21 +27,36 @@ struct PolicySample {
   torch::Tensor mean;      // [B, A], tanh(mean of the Gaussian)
 };
 
+// How the pixel encoder computes; its weights, their gradients and the optimiser state stay fp32
+// either way (encoder_compute() in sac_learner.h reads it from SystemConfig).
+struct EncoderCompute {
+  // kFloat32, or kBFloat16: the convolutions and the fc run on bf16 copies of the weights and
+  // the input (the casts are in the autograd graph, so the gradients reach the fp32 weights);
+  // LayerNorm, tanh and everything after the encoder stay fp32.
+  torch::Dtype dtype = torch::kFloat32;
+  bool channels_last = false;  // NHWC activations for the convolutions (oneDNN's own layout)
+};
+
 // Pixels: x/255 -> conv 3x3 s2 -> (num_conv_layers-1) x conv 3x3 s1, ReLU each -> fc -> LayerNorm
 // -> tanh. State: MLP -> fc -> LayerNorm -> tanh, so the latent means the same kind of thing.
 class EncoderImpl : public torch::nn::Module {
  public:
-  EncoderImpl(const NetworkConfig& config, const ObservationShape& shape);
+  EncoderImpl(const NetworkConfig& config, const ObservationShape& shape,
+              EncoderCompute compute = {});
   // pixels: [B, C, H, W] uint8 or float in 0..255; state: [B, S] float. Returns [B, latent_dim].
   torch::Tensor forward(const torch::Tensor& obs);
   int64_t latent_dim() const { return latent_dim_; }
   const ObservationShape& shape() const { return shape_; }
+  const EncoderCompute& compute() const { return compute_; }
 
  private:
-  torch::Tensor trunk(const torch::Tensor& obs);
+  torch::Tensor features(const torch::Tensor& obs);        // checked input -> fc output (fp32)
+  torch::Tensor pixel_features(const torch::Tensor& obs);  // convs and fc, in compute_.dtype
   ObservationShape shape_;
+  EncoderCompute compute_;
   int64_t latent_dim_;
   torch::nn::Sequential body_{nullptr};  // convs (pixels) or hidden MLP layers (state)
+  std::vector<torch::nn::Conv2d> convs_;  // body_'s convolutions, in order (pixels)
   torch::nn::Linear fc_{nullptr};
   torch::nn::LayerNorm norm_{nullptr};
 };
@@ -95,6 +111,7 @@ void soft_update(const torch::nn::Module& online, torch::nn::Module& target, dou
 // batch size (docs/BENCHMARKS.md, "Learning core"). With grad, each chunk is its own conv node,
 // so the backward runs per chunk too. A CPU workaround only: on CUDA, where one large pass is
 // what the GPU is fast at, it is always one pass.
+// Checks throw_if_abandoned() (update_abandon.h) before each chunk.
 torch::Tensor encode_in_chunks(EncoderImpl& encoder, const torch::Tensor& obs, int64_t chunk);
 
 }  // namespace prospec::core

@@ -67,6 +67,7 @@ class ProSpecObjective : public AuxiliaryObjective {
   void save(torch::serialize::OutputArchive& archive) const override;
   void load(torch::serialize::InputArchive& archive) override;
   void to(torch::Device device) override;
+  std::vector<at::Generator> random_generators() override { return {cycle_generator_}; }
 
   // The parts of loss(), unweighted, for tests and analysis.
   torch::Tensor prediction_loss(const torch::Tensor& z_online, const SequenceBatch& batch,

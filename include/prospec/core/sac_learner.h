@@ -7,6 +7,7 @@
 
 #include <torch/torch.h>
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -39,6 +40,12 @@ AgentSpec agent_spec(const TaskDescription& task, int64_t extras_dim = 0);
 
 // Resolves the device of `config` (throws std::runtime_error for cuda without a GPU).
 torch::Device resolve_device(const SystemConfig& config);
+// How the encoders compute under `config` (system.encoder_precision, encoder_channels_last).
+// bf16 on a CPU without native bf16 instructions (emulated bf16 is slower than fp32) falls back
+// to fp32; `note`, when given, then receives the one line that says so (empty otherwise).
+EncoderCompute encoder_compute(const SystemConfig& config, std::string* note = nullptr);
+// Whether this CPU has native bf16 arithmetic (x86: AVX512-BF16 or AMX-BF16).
+bool cpu_has_native_bf16();
 // The encoder's input shape for `config` (stacked, cropped frames or the state vector).
 ObservationShape observation_shape(const Config& config, const AgentSpec& spec);
 ReplayLayout replay_layout(const Config& config, const AgentSpec& spec);
@@ -71,8 +78,12 @@ class Learner {
   // sac.encoder_target_update_every_updates. env_steps: env steps taken so far (the auxiliary
   // loss's schedules count them). Returns training statistics (losses, alpha, Q, entropy, aux
   // stats). Holds weights_mutex() while it changes weights. Throws std::logic_error when the
-  // replay is empty.
+  // replay is empty. Throws UpdateAbandoned (update_abandon.h), with nothing of the update done,
+  // when the abandon flag is raised before its first optimiser step.
   std::map<std::string, double> update(int64_t env_steps);
+  // The flag that abandons updates while it is true (checked between encoder chunks and before
+  // the first optimiser step; nullptr: never). Not owned; it must outlive its use here.
+  void set_abandon_flag(const std::atomic<bool>* flag) { abandon_flag_ = flag; }
 
   ReplayBuffer& replay() { return *replay_; }
   const ReplayBuffer& replay() const { return *replay_; }
@@ -110,6 +121,7 @@ class Learner {
   torch::Tensor encode(Encoder& encoder, const torch::Tensor& obs);
   void update_critic(const Batch& batch, int64_t env_steps, std::map<std::string, double>& stats);
   void update_actor_and_alpha(const Batch& batch, std::map<std::string, double>& stats);
+  void finish_update(const Batch& batch, std::map<std::string, double>& stats);
   void update_targets();  // each target at its own period (update_count_ before the increment)
 
   Config config_;
@@ -128,6 +140,7 @@ class Learner {
   std::unique_ptr<Augmenter> augmenter_;
   at::Generator sample_generator_, augment_generator_, policy_generator_;
   int64_t update_count_ = 0;
+  const std::atomic<bool>* abandon_flag_ = nullptr;
   mutable std::mutex weights_mutex_;
 };
 

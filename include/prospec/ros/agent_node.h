@@ -31,6 +31,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include <atomic>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -88,6 +89,9 @@ class AgentNode {
   // services on the second queue. Then stops the runtime (its autosave) while roscpp is still
   // up, so that the last lines reach stdout and /rosout.
   void spin(const std::function<bool()>& stop_requested = {});
+  // The runtime's abandon flag (AgentRuntime::abandon_flag): a signal handler raises it so that
+  // an update of many seconds in flight stops at once, before spin() sees the stop request.
+  std::atomic<bool>& abandon_flag() { return runtime_->abandon_flag(); }
 
  private:
   // One simulator feeding the agent: its topics, who may publish on them, its last answer (the

@@ -1,0 +1,25 @@
+# CPU profile for learning from camera images on one or two cores (prospec_train --profile,
+# train.launch profile:=cpu_pixels). Table 14 stays the default of config/<task>.yaml; a Table 14
+# pixel update is 8-10 s on one core here (batch 512, fp32), days per run. This profile keeps
+# Table 14's networks, losses, schedules, k = 3, t = 6, U = 5 and the EMA rates and changes only
+# what the CPU needs, each value with its reason (docs/BENCHMARKS.md, "Pixel updates in bf16"
+# and "From pixels, cartpole_swingup: the CPU pixel profile").
+system:
+  encoder_precision: bf16     # fp32 weights, bf16 convolutions and fc: 2.2-2.4x faster SAC
+                              # pixel updates where the CPU has native bf16 (falls back to fp32
+                              # with a one-line note where it has not)
+  encoder_channels_last: true # oneDNN's native layout: another ~10 % at batch 128
+sac:
+  batch_size: 128             # Table 14: 512 (4x the compute per update)
+  encoder_micro_batch: 0      # bf16 channels-last is as fast in one pass as in chunks of 64
+  grad_clip_norm: 10          # the authors' release clips at 10 (the paper says nothing); the
+                              # unclipped CPU run of issue 10 collapsed after a critic-loss spike
+  actor_lr: 1.0e-3            # CURL's DMC rate (Table 14: 1e-4): the smaller batch takes 4x
+  critic_lr: 1.0e-3           #   fewer samples per update
+  alpha_lr: 1.0e-3
+  encoder_lr: 1.0e-4          # Table 14; the collapsed run had 1e-3 (the state profile's)
+aux:
+  lr: 1.0e-4                  # Table 14, with the encoder it shapes
+train:
+  eval_every_env_steps: 5000  # the 25k and 50k returns measured, not interpolated
+  eval_episodes: 5            # Table 14: 10 (each evaluation runs them twice: policy, planner)

@@ -1,0 +1,12 @@
+# cartpole_swingup from pixels to 100k env steps, ProSpec against ProSpec-NP, the CPU pixel
+# profile (issue 25 item 3):  scripts/prospec_grid.py run grids/pixels_cartpole.yaml --jobs 2
+# ProSpec's seeds first:      ... --variants prospec
+name: pixels_cartpole
+obs: pixels
+profile: config/profiles/cpu_pixels.yaml
+tasks: [cartpole_swingup]
+seeds: [1, 2, 3]
+set: [train.total_env_steps=100000]
+variants:
+  prospec: []
+  prospec_np: [prospec.planner_enabled=false]

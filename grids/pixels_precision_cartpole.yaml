@@ -1,0 +1,14 @@
+# Does bf16 learn as fp32 does? cartpole_swingup from pixels to 30k env steps, the CPU pixel
+# profile with its bf16 encoder against the same profile in fp32 (the fp32 default path:
+# NCHW, micro-batches of 64), 2 seeds (issue 25 item 1):
+#   scripts/prospec_grid.py run grids/pixels_precision_cartpole.yaml --jobs 2
+name: pixels_precision_cartpole
+obs: pixels
+profile: config/profiles/cpu_pixels.yaml
+tasks: [cartpole_swingup]
+seeds: [1, 2]
+set: [train.total_env_steps=30000]
+variants:
+  bf16: []
+  fp32: [system.encoder_precision=fp32, system.encoder_channels_last=false,
+         sac.encoder_micro_batch=64]
