@@ -151,9 +151,9 @@ void precision_benchmark(int batch, bool prospec, int reps, double gemm) {
   double reference = 0;
   for (const auto& path : paths) {
     Config c = bench_config(true, batch, path.micro);
-    std::vector<std::string> o = {std::string("system.encoder_precision=") + path.precision,
-                                  std::string("system.encoder_channels_last=") +
-                                      (path.channels_last ? "true" : "false")};
+    std::vector<std::string> o = {
+        std::string("system.encoder_precision=") + path.precision,
+        std::string("system.encoder_channels_last=") + (path.channels_last ? "true" : "false")};
     if (prospec) {
       o.push_back("prospec.prediction_loss=true");
       o.push_back("prospec.cycle_loss=true");
@@ -171,10 +171,11 @@ void precision_benchmark(int batch, bool prospec, int reps, double gemm) {
     if (reference == 0) reference = s;
     const double enc = encoder_flops(c.network, 9, 84);
     const double flops = update_flops_per_sample(c, enc) * batch;
-    std::printf("  %-5s %-7s batch %3d %-34s %7.3f s  x%.2f of fp32  %6.1f GFLOP/s (SAC part)  "
-                "%5.1f%% of fp32 GEMM\n",
-                "pixel", prospec ? "ProSpec" : "SAC", batch, path.name, s, reference / s,
-                flops / s / 1e9, 100.0 * flops / s / 1e9 / gemm);
+    std::printf(
+        "  %-5s %-7s batch %3d %-34s %7.3f s  x%.2f of fp32  %6.1f GFLOP/s (SAC part)  "
+        "%5.1f%% of fp32 GEMM\n",
+        "pixel", prospec ? "ProSpec" : "SAC", batch, path.name, s, reference / s, flops / s / 1e9,
+        100.0 * flops / s / 1e9 / gemm);
   }
 }
 

@@ -15,6 +15,7 @@ set(PROSPEC_CORE_SOURCES
   src/core/agent.cpp
   src/core/error_text.cpp
   src/core/update_abandon.cpp   # abandoning an update in flight (torch-free)
+  src/core/precision_support.cpp  # native bf16 on this CPU (torch-free)
   src/core/csv_rows.cpp         # a resumed run's CSV rows (torch-free)
   src/core/evaluation_log.cpp   # eval.csv, shared by prospec_train and the ROS agent (torch-free)
   src/core/curve_plot.cpp       # eval.png through gnuplot (torch-free)

@@ -125,6 +125,12 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${CATKIN_ENV} bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/agent_signal_test.sh
             ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(agent_signal_test PROPERTIES TIMEOUT 300)
+  # The same with updates of several seconds: each signal comes mid-update, which the stop
+  # abandons instead of waiting for it (issue 27).
+  add_test(NAME agent_signal_slow_updates_test
+    COMMAND ${CATKIN_ENV} bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/agent_signal_test.sh
+            ${CMAKE_CURRENT_SOURCE_DIR} slow)
+  set_tests_properties(agent_signal_slow_updates_test PROPERTIES TIMEOUT 400)
 else()
   message(STATUS "prospec: CATKIN_ENABLE_TESTING is off, the agent's rostests are not registered")
 endif()

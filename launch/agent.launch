@@ -9,7 +9,9 @@
   <arg name="k" default="-1"/>
   <arg name="t" default="-1"/>
   <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
-  <arg name="profile" default=""/>  <!-- e.g. $(find prospec)/config/profiles/cpu_state.yaml -->
+  <!-- e.g. $(find prospec)/config/profiles/cpu_state.yaml; auto: cpu_pixels.yaml for pixels on a
+       CPU, else none; paper or empty: none -->
+  <arg name="profile" default=""/>
   <arg name="overrides" default="[]"/>
   <arg name="resume" default=""/>
   <arg name="mode" default="reproducible"/>
@@ -36,6 +38,7 @@
     <param name="k" value="$(arg k)"/>
     <param name="t" value="$(arg t)"/>
     <param name="profile" value="$(arg profile)"/>
+    <param name="profiles_dir" value="$(find prospec)/config/profiles"/>
     <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
     <param name="resume" value="$(arg resume)"/>
     <param name="mode" value="$(arg mode)"/>

@@ -29,7 +29,9 @@
   <arg name="k" default="-1"/>   <!-- -1: the config's planner_candidates (Table 14: 3) -->
   <arg name="t" default="-1"/>   <!-- -1: the config's planner_horizon (Table 14: 6) -->
   <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
-  <arg name="profile" default=""/>  <!-- a partial config over it, e.g. config/profiles/cpu_state.yaml -->
+  <!-- A partial config over it, e.g. config/profiles/cpu_state.yaml; auto: the CPU pixel profile
+       (config/profiles/cpu_pixels.yaml) for pixels with device cpu, else none; paper: none. -->
+  <arg name="profile" default="auto"/>
   <arg name="overrides" default="[]"/>
   <arg name="mode" default="reproducible"/>
   <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)_$(arg obs)_seed$(arg seed)"/>

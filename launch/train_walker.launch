@@ -14,7 +14,7 @@
   <arg name="k" default="-1"/>
   <arg name="t" default="-1"/>
   <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
-  <arg name="profile" default=""/>
+  <arg name="profile" default="auto"/>
   <arg name="overrides" default="[]"/>
   <arg name="mode" default="reproducible"/>
   <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)_$(arg obs)_seed$(arg seed)"/>

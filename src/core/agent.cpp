@@ -220,31 +220,34 @@ void Agent::save_checkpoint(const std::string& dir, bool with_replay,
                             const std::function<void(const std::string&)>& write_extra,
                             bool keep_previous) const {
   std::lock_guard<std::mutex> lock(acting_mutex_);
-  write_checkpoint_atomically(dir, [&](const std::string& tmp) {
-    torch::serialize::OutputArchive archive;
-    archive.write("format_version", c10::IValue(int64_t{kCheckpointFormatVersion}));
-    write_string(archive, "config", to_yaml(config_));
-    torch::serialize::OutputArchive learner, acting;
-    learner_->save(learner);
-    acting_->save(acting);
-    archive.write("learner", learner);
-    archive.write("acting", acting);
-    archive.write("progress",
-                  torch::tensor({progress_.agent_steps, progress_.env_steps, progress_.episodes},
-                                torch::kInt64));
-    save_archive(archive, tmp + "/" + kCheckpointStateFile);
-    if (with_replay) {
-      torch::serialize::OutputArchive replay;
-      learner_->replay().save(replay);
-      save_archive(replay, tmp + "/" + kCheckpointReplayFile);
-    }
-    if (write_extra) write_extra(tmp);
-  }, keep_previous);
+  write_checkpoint_atomically(
+      dir,
+      [&](const std::string& tmp) {
+        torch::serialize::OutputArchive archive;
+        archive.write("format_version", c10::IValue(int64_t{kCheckpointFormatVersion}));
+        write_string(archive, "config", to_yaml(config_));
+        torch::serialize::OutputArchive learner, acting;
+        learner_->save(learner);
+        acting_->save(acting);
+        archive.write("learner", learner);
+        archive.write("acting", acting);
+        archive.write("progress", torch::tensor({progress_.agent_steps, progress_.env_steps,
+                                                 progress_.episodes},
+                                                torch::kInt64));
+        save_archive(archive, tmp + "/" + kCheckpointStateFile);
+        if (with_replay) {
+          torch::serialize::OutputArchive replay;
+          learner_->replay().save(replay);
+          save_archive(replay, tmp + "/" + kCheckpointReplayFile);
+        }
+        if (write_extra) write_extra(tmp);
+      },
+      keep_previous);
 }
 
 void Agent::load_checkpoint(const std::string& dir) {
   existing_checkpoint_file(dir, kCheckpointStateFile);  // "no such checkpoint" before the rest
-  verify_checkpoint_files(dir);                          // every file as it was written
+  verify_checkpoint_files(dir);                         // every file as it was written
   auto archive = open_archive(dir, kCheckpointStateFile);
   check_compatible(stored_config(archive, dir), config_, dir);
   auto learner = std::make_unique<Learner>(config_, spec_);

@@ -50,8 +50,8 @@ struct FileChecksum {
 FileChecksum checksum_file(const fs::path& path, bool sync) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
-    throw CheckpointError("checkpoint: cannot read '" + path.string() + "': " +
-                          system_reason(errno));
+    throw CheckpointError("checkpoint: cannot read '" + path.string() +
+                          "': " + system_reason(errno));
   }
   FileChecksum sum;
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -71,8 +71,8 @@ FileChecksum checksum_file(const fs::path& path, bool sync) {
   if (error == 0 && sync && ::fsync(fd) != 0) error = errno;
   ::close(fd);
   if (error != 0) {
-    throw CheckpointError("checkpoint: cannot read '" + path.string() + "': " +
-                          system_reason(error));
+    throw CheckpointError("checkpoint: cannot read '" + path.string() +
+                          "': " + system_reason(error));
   }
   sum.crc = static_cast<uint32_t>(crc);
   return sum;
@@ -82,15 +82,15 @@ FileChecksum checksum_file(const fs::path& path, bool sync) {
 void write_text_file(const fs::path& path, const std::string& text) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw CheckpointError("checkpoint: cannot create '" + path.string() + "': " +
-                          system_reason(errno));
+    throw CheckpointError("checkpoint: cannot create '" + path.string() +
+                          "': " + system_reason(errno));
   }
   int error = write_all(fd, text.data(), text.size()) ? 0 : errno;
   if (error == 0 && ::fsync(fd) != 0) error = errno;
   if (::close(fd) != 0 && error == 0) error = errno;
   if (error != 0) {
-    throw CheckpointError("checkpoint: cannot write '" + path.string() + "': " +
-                          system_reason(error));
+    throw CheckpointError("checkpoint: cannot write '" + path.string() +
+                          "': " + system_reason(error));
   }
 }
 
@@ -111,6 +111,12 @@ void write_checksums(const fs::path& dir) {
     list << crc << ' ' << sum.size << ' ' << file.lexically_relative(dir).string() << '\n';
   }
   write_text_file(dir / kCheckpointChecksumFile, list.str());
+}
+
+// A half-written file goes; only a regular file (never, say, a device written through).
+void remove_partial_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_regular_file(fs::symlink_status(path, ec))) fs::remove(path, ec);
 }
 
 void sync_directory(const fs::path& dir) {
@@ -137,13 +143,13 @@ void save_archive(torch::serialize::OutputArchive& archive, const std::string& p
     });
   } catch (...) {
     ::close(fd);
-    ::unlink(path.c_str());
+    remove_partial_file(path);
     throw;
   }
   if (error == 0 && ::fsync(fd) != 0) error = errno;
   if (::close(fd) != 0 && error == 0) error = errno;
   if (error != 0) {
-    ::unlink(path.c_str());
+    remove_partial_file(path);
     throw CheckpointError("checkpoint: cannot write '" + path + "': " + system_reason(error));
   }
 }

@@ -95,8 +95,9 @@ torch::Tensor EncoderImpl::pixel_features(const torch::Tensor& obs) {
   if (compute_.channels_last) x = x.contiguous(at::MemoryFormat::ChannelsLast);
   for (auto& conv : convs_) {
     const auto& o = conv->options;
-    x = torch::relu(F::conv2d(x, conv->weight.to(dtype),
-                              F::Conv2dFuncOptions().bias(conv->bias.to(dtype)).stride(o.stride())));
+    x = torch::relu(
+        F::conv2d(x, conv->weight.to(dtype),
+                  F::Conv2dFuncOptions().bias(conv->bias.to(dtype)).stride(o.stride())));
   }
   // flatten(1) of an NHWC tensor is a copy in NCHW order: the fc's weights mean the same.
   x = x.contiguous().flatten(1);

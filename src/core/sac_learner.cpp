@@ -9,6 +9,7 @@
 #include "prospec/core/checkpoint.h"
 #include "prospec/core/generators.h"
 #include "prospec/core/latent_dynamics.h"
+#include "prospec/core/precision_support.h"
 #include "prospec/core/prospec_factory.h"
 #include "prospec/core/update_abandon.h"
 
@@ -36,30 +37,12 @@ torch::Device resolve_device(const SystemConfig& config) {
   throw std::invalid_argument("system.device must be 'cpu' or 'cuda', got '" + config.device + "'");
 }
 
-bool cpu_has_native_bf16() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512bf16") || __builtin_cpu_supports("amx-bf16");
-#else
-  return false;  // no check written for other architectures: fp32, said in the note
-#endif
-}
-
 EncoderCompute encoder_compute(const SystemConfig& config, std::string* note) {
-  if (note) note->clear();
+  const std::string fallback = encoder_precision_note(config);
+  if (note) *note = fallback;
   EncoderCompute compute;
   compute.channels_last = config.encoder_channels_last;
-  if (config.encoder_precision == "bf16") {
-    if (config.device == "cpu" && !cpu_has_native_bf16()) {
-      if (note) {
-        *note =
-            "system.encoder_precision is bf16 but this CPU has no native bf16 arithmetic "
-            "(AVX512-BF16 or AMX): the encoder computes in fp32";
-      }
-    } else {
-      compute.dtype = torch::kBFloat16;
-    }
-  }
+  if (config.encoder_precision == "bf16" && fallback.empty()) compute.dtype = torch::kBFloat16;
   return compute;
 }
 

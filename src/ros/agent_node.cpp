@@ -10,6 +10,7 @@
 #include "prospec/DescribeTask.h"
 #include "prospec/core/checkpoint.h"
 #include "prospec/core/error_text.h"
+#include "prospec/core/precision_support.h"
 #include "prospec/core/task_description.h"
 #include "prospec/ros/checked_param.h"
 #include "prospec/ros/name_list_param.h"
@@ -77,15 +78,36 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
   nh.param<std::string>("config", config_path, "");
   o.config = config_path.empty() ? core::Config{} : core::load_config_file(config_path);
   // A profile (e.g. config/profiles/cpu_state.yaml) as prospec_train's --profile: a partial
-  // config over the file, under the overrides.
+  // config over the file, under the overrides. "auto" (train.launch's default): the CPU pixel
+  // profile for pixels on a CPU, where Table 14 takes days (said in one line); nothing on a GPU
+  // or from state. "paper": none, Table 14 as the config file has it.
   std::string profile;
   nh.param<std::string>("profile", profile, "");
-  if (!profile.empty()) core::apply_profile_file(o.config, profile);
   auto overrides = convenience_overrides(nh);
   std::vector<std::string> extra;
   if (nh.getParam("overrides", extra))
     overrides.insert(overrides.end(), extra.begin(), extra.end());
+  if (profile == "auto") {
+    core::Config as_run = o.config;  // the observations and device the overrides choose
+    core::apply_overrides(as_run, overrides);
+    profile = "";
+    if (as_run.pixels() && as_run.system.device == "cpu") {
+      std::string dir;
+      nh.param<std::string>("profiles_dir", dir, "");
+      profile = (std::filesystem::path(dir) / "cpu_pixels.yaml").string();
+      ROS_INFO(
+          "prospec_agent: pixels without a GPU (device cpu): the CPU pixel profile %s is in "
+          "force (bf16 encoder, batch 128; docs/BENCHMARKS.md); profile:=paper runs Table 14 "
+          "as it is (8-10 s per update here), device:=cuda runs it on a GPU",
+          profile.c_str());
+    }
+  } else if (profile == "paper") {
+    profile = "";
+  }
+  if (!profile.empty()) core::apply_profile_file(o.config, profile);
   core::apply_overrides(o.config, overrides);  // validates
+  const auto precision = core::encoder_precision_note(o.config.system);
+  if (!precision.empty()) ROS_WARN("prospec_agent: %s", precision.c_str());
   o.runtime = read_runtime_options(nh);
   nh.param<std::string>("resume", o.resume, "");
   nh.param<std::string>("describe_service", o.describe_service, o.describe_service);

@@ -29,6 +29,7 @@
 #include "prospec/core/evaluation_log.h"
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/core/next_multiple.h"
+#include "prospec/core/precision_support.h"
 #include "prospec/sim/environment.h"
 
 namespace {
@@ -350,6 +351,8 @@ int main(int argc, char** argv) {
     }
     torch::set_num_threads(config.system.learner_threads);
     std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, also into a file
+    const auto precision = prospec::core::encoder_precision_note(config.system);
+    if (!precision.empty()) std::fprintf(stderr, "prospec_train: %s\n", precision.c_str());
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     Trainer trainer(config, o.out_dir);

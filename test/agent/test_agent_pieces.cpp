@@ -16,6 +16,7 @@
 #include "prospec/agent/candidate_trajectories.h"
 #include "prospec/agent/progress_report.h"
 #include "prospec/agent/training_stats.h"
+#include "prospec/core/update_abandon.h"
 
 namespace prospec::agent {
 namespace {
@@ -165,6 +166,36 @@ TEST(BackgroundLearner, AFailingUpdateIsReportedAndStops) {
   EXPECT_EQ(learner.count(), 4);
 }
 
+// An update abandoned mid-way (core::UpdateAbandoned: a stop that must not wait for it) is not
+// counted and is no error; no other update starts, and a wait for updates ends at once.
+TEST(BackgroundLearner, AnAbandonedUpdateEndsTheUpdatesWithoutAnErrorOrACount) {
+  std::atomic<bool> abandon{false};
+  std::atomic<int> calls{0};
+  BackgroundLearner learner(
+      [&] {
+        ++calls;
+        core::AbandonScope scope(&abandon);
+        for (int i = 0; i < 2000; ++i) {  // a long update that checks between its parts
+          core::throw_if_abandoned();
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      },
+      1, 0);
+  learner.set_limit(1000);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto start = std::chrono::steady_clock::now();
+  abandon = true;
+  EXPECT_FALSE(learner.wait_for(1000));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1))
+      << "the wait did not end with the abandoned update (one update takes > 2 s)";
+  EXPECT_TRUE(learner.abandoned());
+  EXPECT_FALSE(learner.error());
+  EXPECT_EQ(learner.count(), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(calls.load(), 1) << "another update started after the abandoned one";
+  learner.stop();
+}
+
 TEST(TrainingStatsCsv, WritesAHeaderOnceAndOneRowPerRecord) {
   const auto path = std::filesystem::temp_directory_path() / "prospec_agent_stats_test.csv";
   std::filesystem::remove(path);
@@ -229,8 +260,7 @@ TEST(ProgressReport, RateOverTheIntervalAndTheEtaAtTheGivenPace) {
   const auto waiting = format_progress({0, 1000, 50}, {10, 1200, 150}, c);
   EXPECT_NE(waiting.find("env steps 1200/500000"), std::string::npos) << waiting;
   EXPECT_NE(waiting.find("150 updates"), std::string::npos) << waiting;
-  EXPECT_NE(waiting.find("20.0 env steps/s | ETA once learning has run a while"),
-            std::string::npos)
+  EXPECT_NE(waiting.find("20.0 env steps/s | ETA once learning has run a while"), std::string::npos)
       << waiting;
   const auto line = format_progress({0, 1000, 50}, {10, 1200, 150}, c, RecentPace{10.0, 60});
   EXPECT_NE(line.find("20.0 env steps/s | ETA 13h51m at the recent pace (10.0 env steps/s over "

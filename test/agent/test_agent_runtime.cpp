@@ -198,7 +198,9 @@ TEST(AgentRuntime, CheckpointRoundTripAndBadFiles) {
     EXPECT_FALSE(bad.success) << file;
     one_line(bad.message);
     EXPECT_NE(bad.message.find(file), std::string::npos) << bad.message;
-    EXPECT_NE(bad.message.find("truncated or corrupt"), std::string::npos) << bad.message;
+    // The archive reader says "truncated or corrupt" (probe.pt, read first), the checksum file
+    // "... were written (truncated or replaced)".
+    EXPECT_NE(bad.message.find("truncated"), std::string::npos) << bad.message;
     EXPECT_NE(bad.message.find(copy), std::string::npos) << bad.message;
     EXPECT_FALSE(bad.detail.empty());
     EXPECT_EQ(agent.agent_steps(), steps_now);
@@ -210,7 +212,8 @@ TEST(AgentRuntime, CheckpointRoundTripAndBadFiles) {
     ADD_FAILURE() << "resumed from a truncated checkpoint";
   } catch (const std::exception& e) {
     one_line(e.what());
-    EXPECT_NE(std::string(e.what()).find("state.pt cannot be read"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("state.pt has"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
   }
   auto unwritable = agent.save_checkpoint("/proc/prospec_no", false);
   EXPECT_FALSE(unwritable.success);

@@ -2,6 +2,8 @@
 // bad checkpoint refused with the agent untouched.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -147,7 +149,9 @@ TEST_F(BadCheckpointTest, Truncated) {
   const auto dir = good_checkpoint();
   const auto file = dir + "/state.pt";
   fs::resize_file(file, fs::file_size(file) / 2);
-  expect_refused(dir, "truncated or corrupt");
+  expect_refused(dir, "state.pt has");              // the checksum file's size
+  fs::remove(dir + "/" + kCheckpointChecksumFile);  // as written before checksums existed
+  expect_refused(dir, "truncated or corrupt");      // the archive reader's own check
 }
 
 TEST_F(BadCheckpointTest, RandomBytes) {
@@ -156,7 +160,140 @@ TEST_F(BadCheckpointTest, RandomBytes) {
   std::ofstream out(dir + "/state.pt", std::ios::binary | std::ios::trunc);
   for (int i = 0; i < 100000; ++i) out.put(static_cast<char>(rng() & 0xff));
   out.close();
+  expect_refused(dir, "state.pt has");
+  fs::remove(dir + "/" + kCheckpointChecksumFile);
   expect_refused(dir, "truncated or corrupt");
+}
+
+// Bytes overwritten in the middle of a file, its size unchanged: the archive reader does not
+// see it (before checksums, a damaged replay loaded without a word); the CRC-32 does.
+void overwrite_middle(const std::string& file, size_t count) {
+  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(static_cast<std::streamoff>(fs::file_size(file) / 2));
+  for (size_t i = 0; i < count; ++i) f.put(static_cast<char>(0xA5));
+}
+
+TEST_F(BadCheckpointTest, CorruptReplayIsRefusedNamingTheFile) {
+  Agent other(toy_config(), toy_agent_spec(3));
+  ToyTask task;
+  train(other, task, 25);
+  other.save_checkpoint(path("good"), /*with_replay=*/true);
+  const auto replay = path("good") + "/" + kCheckpointReplayFile;
+  const auto size = fs::file_size(replay);
+  overwrite_middle(replay, 512);
+  ASSERT_EQ(fs::file_size(replay), size);
+  expect_refused(path("good"), "replay.pt is corrupt");
+  try {
+    verify_checkpoint_files(path("good"));
+    FAIL() << "verified a corrupt replay";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("replay.pt is corrupt"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CheckpointTest, KeepsThePreviousGenerationAndResumesFromItWhenTheNewestIsCorrupt) {
+  Agent agent(toy_config(), toy_agent_spec(3));
+  ToyTask task;
+  train(agent, task, 25);
+  agent.save_checkpoint(path("auto"), true, nullptr, /*keep_previous=*/true);
+  EXPECT_FALSE(fs::exists(previous_generation(path("auto"))));  // nothing to keep yet
+  const auto first = snapshot(agent);
+  train(agent, task, 5);
+  agent.save_checkpoint(path("auto"), true, nullptr, /*keep_previous=*/true);
+  ASSERT_TRUE(fs::exists(previous_generation(path("auto")) + "/state.pt"));
+  train(agent, task, 5);
+  agent.save_checkpoint(path("auto"), true, nullptr, /*keep_previous=*/true);  // 3rd: 2 kept
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"auto", "auto.previous"}));
+  std::string note;
+  EXPECT_EQ(checkpoint_to_resume(path("auto"), &note), path("auto"));
+  EXPECT_TRUE(note.empty()) << note;
+
+  overwrite_middle(path("auto") + "/" + kCheckpointReplayFile, 64);
+  EXPECT_EQ(checkpoint_to_resume(path("auto"), &note), previous_generation(path("auto")));
+  EXPECT_NE(note.find("replay.pt is corrupt"), std::string::npos) << note;
+  EXPECT_NE(note.find("auto.previous"), std::string::npos) << note;
+  Agent resumed(toy_config(), toy_agent_spec(3));
+  resumed.load_checkpoint(checkpoint_to_resume(path("auto")));
+  EXPECT_EQ(resumed.progress().agent_steps, 30);  // the second save's
+
+  overwrite_middle(previous_generation(path("auto")) + "/state.pt", 64);
+  try {
+    checkpoint_to_resume(path("auto"));
+    FAIL() << "both generations are corrupt";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("replay.pt is corrupt"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(same(first, snapshot(resumed)));
+}
+
+TEST(SaveArchiveTest, AWriteErrorIsOneCheckpointErrorNotAnAbort) {
+  // /dev/full takes the open and fails every write with ENOSPC, as a full disk does; libtorch's
+  // own file writer threw again from its destructor there and the process aborted.
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "skipped: this system has no /dev/full";
+  torch::serialize::OutputArchive archive;
+  archive.write("x", torch::ones({1 << 20}));
+  try {
+    save_archive(archive, "/dev/full");
+    FAIL() << "a write to /dev/full succeeded";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write '/dev/full'"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists("/dev/full")) << "the device must not be removed as a partial file";
+}
+
+// A checkpoint written onto a filesystem that fills up mid-save (an 8 MB tmpfs): one
+// CheckpointError, no temporary left, the previous checkpoint intact and still the one to resume
+// from.
+TEST_F(CheckpointTest, AFullDiskFailsTheSaveAndKeepsThePreviousCheckpoint) {
+  const fs::path mount_point = dir_ / "small";
+  fs::create_directories(mount_point);
+  const std::string command =
+      "mount -t tmpfs -o size=8m tmpfs '" + mount_point.string() + "' 2>/dev/null";
+  if (std::system(command.c_str()) != 0) {
+    GTEST_SKIP() << "skipped: cannot mount an 8 MB tmpfs here (needs root with mount rights)";
+  }
+  struct Unmount {
+    fs::path at;
+    ~Unmount() { (void)std::system(("umount '" + at.string() + "'").c_str()); }
+  } unmount{mount_point};
+  Config config = toy_config();
+  apply_overrides(config, {"network.hidden_dim=256"});  // ~3 MB of state per checkpoint
+  Agent agent(config, toy_agent_spec(3));
+  ToyTask task;
+  train(agent, task, 25);
+  const auto dir = (mount_point / "auto").string();
+  agent.save_checkpoint(dir, false, nullptr, true);  // fits
+  const auto saved_steps = agent.progress().agent_steps;
+  train(agent, task, 5);
+  try {
+    agent.save_checkpoint(
+        dir, true,
+        [](const std::string& tmp) {
+          std::ofstream filler(tmp + "/filler.bin", std::ios::binary);
+          const std::string block(1 << 20, 'x');
+          for (int i = 0; i < 8 && filler; ++i) filler.write(block.data(), block.size());
+        },
+        true);
+    FAIL() << "a save larger than the filesystem succeeded";
+  } catch (const CheckpointError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("No space left on device"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(mount_point)) {
+    names.push_back(entry.path().filename());
+  }
+  EXPECT_EQ(names, std::vector<std::string>{"auto"}) << "a temporary or a generation was left";
+  Agent resumed(config, toy_agent_spec(3));
+  resumed.load_checkpoint(checkpoint_to_resume(dir));
+  EXPECT_EQ(resumed.progress().agent_steps, saved_steps);
+  train(agent, task, 1);  // the agent goes on
 }
 
 TEST_F(BadCheckpointTest, OtherTask) {

@@ -37,6 +37,61 @@ TEST(EncoderTest, PixelShapesRangeAndGradients) {
   EXPECT_EQ(encoder->named_parameters()["fc.weight"].size(1), 8 * 35 * 35);
 }
 
+// The bf16 and channels-last paths compute the same encoder from the same fp32 weights, to
+// bf16's rounding, and their gradients reach those fp32 weights.
+TEST(EncoderTest, Bf16AndChannelsLastPathsAgreeWithFp32AndTrainTheFp32Weights) {
+  Encoder reference(small_network(), pixel_shape());
+  const auto obs = torch::randint(0, 256, {6, 9, 84, 84}, torch::kUInt8);
+  const auto z_ref = reference->forward(obs);
+  for (const EncoderCompute compute :
+       {EncoderCompute{torch::kFloat32, true}, EncoderCompute{torch::kBFloat16, false},
+        EncoderCompute{torch::kBFloat16, true}}) {
+    Encoder encoder(small_network(), pixel_shape(), compute);
+    copy_parameters(*reference, *encoder);
+    const auto z = encoder->forward(obs);
+    ASSERT_EQ(z.scalar_type(), torch::kFloat32);
+    const double err = (z - z_ref).abs().max().item<double>();
+    // fp32 channels-last: float summation order only; bf16: 8 significant bits through 4 convs
+    // and an fc (measured ~1e-2 of a latent in [-1, 1]).
+    const double bound = compute.dtype == torch::kFloat32 ? 1e-5 : 0.08;
+    EXPECT_LT(err, bound) << "dtype " << compute.dtype << " channels_last "
+                          << compute.channels_last;
+    EXPECT_GT(torch::nn::functional::cosine_similarity(
+                  z.flatten(), z_ref.flatten(),
+                  torch::nn::functional::CosineSimilarityFuncOptions().dim(0))
+                  .item<double>(),
+              0.999);
+    z.pow(2).sum().backward();
+    for (const auto& p : encoder->named_parameters()) {
+      ASSERT_TRUE(p.value().grad().defined()) << p.key();
+      EXPECT_EQ(p.value().scalar_type(), torch::kFloat32) << p.key();
+      EXPECT_EQ(p.value().grad().scalar_type(), torch::kFloat32) << p.key();
+      EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0) << p.key();
+    }
+  }
+}
+
+TEST(EncoderTest, Bf16IsUsedWhereTheCpuHasItAndOtherwiseFallsBackWithANote) {
+  SystemConfig system;
+  std::string note = "stale";
+  EXPECT_EQ(encoder_compute(system, &note).dtype, torch::kFloat32);
+  EXPECT_TRUE(note.empty());
+  system.encoder_precision = "bf16";
+  system.encoder_channels_last = true;
+  const auto compute = encoder_compute(system, &note);
+  EXPECT_TRUE(compute.channels_last);
+  if (cpu_has_native_bf16()) {
+    EXPECT_EQ(compute.dtype, torch::kBFloat16);
+    EXPECT_TRUE(note.empty()) << note;
+  } else {
+    EXPECT_EQ(compute.dtype, torch::kFloat32);
+    EXPECT_NE(note.find("no native bf16"), std::string::npos) << note;
+    EXPECT_EQ(note.find('\n'), std::string::npos);
+  }
+  Config bad = parse_config("");
+  EXPECT_THROW(apply_overrides(bad, {"system.encoder_precision=fp16"}), ConfigError);
+}
+
 TEST(EncoderTest, StateEncoderAndBadShapes) {
   ObservationShape state{false, 0, 0, 0, 5};
   Encoder encoder(small_network(), state);

@@ -3,10 +3,13 @@
 // loss's ramp-up (in env steps, whatever the action repeat).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "prospec/core/agent.h"
+#include "prospec/core/update_abandon.h"
 #include "toy_agent_spec.h"
 
 namespace prospec::core {
@@ -61,6 +64,78 @@ void expect_ema(const std::vector<torch::Tensor>& target_before, const torch::nn
     const auto expected = tau * o[i].detach() + (1 - tau) * target_before[i];
     EXPECT_LT((t[i].detach() - expected).abs().max().item<double>(), 1e-6) << "tensor " << i;
   }
+}
+
+// An update abandoned through the flag (a stop that must not wait) changes nothing: weights,
+// optimiser state, the update count and every random stream are as before it, so the next
+// update is the one an uninterrupted learner makes.
+TEST(LearnerAbandon, AnAbandonedUpdateChangesNothingAndTheNextIsAsIfItNeverStarted) {
+  const auto config = small_state_config({"prospec.prediction_loss=true", "prospec.cycle_loss=true",
+                                          "prospec.cycle_batch=4", "prospec.virtual_trajectories=2",
+                                          "sac.encoder_micro_batch=2"});
+  Agent plain(config, toy_agent_spec(3)), abandoning(config, toy_agent_spec(3));
+  fill(plain, 40);
+  fill(abandoning, 40);
+  plain.learner().update(100);
+  abandoning.learner().update(100);
+  const auto before = abandoning.learner().state_tensors();
+  abandoning.abandon_flag().store(true);
+  EXPECT_THROW(abandoning.learner().update(100), UpdateAbandoned);
+  EXPECT_EQ(abandoning.learner().update_count(), 1);
+  const auto after = abandoning.learner().state_tensors();
+  ASSERT_EQ(before.size(), after.size());
+  for (size_t i = 0; i < before.size(); ++i) EXPECT_TRUE(torch::equal(before[i], after[i])) << i;
+  abandoning.abandon_flag().store(false);
+  for (int i = 0; i < 3; ++i) {
+    plain.learner().update(100);
+    abandoning.learner().update(100);
+  }
+  const auto a = plain.learner().state_tensors(), b = abandoning.learner().state_tensors();
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "tensor " << i;
+}
+
+// The flag raised from another thread at times spread over an update's length, as a signal
+// handler does: wherever the update stops, it is as if it had not started (the random streams
+// included: a restore missing would show in the updates after it).
+TEST(LearnerAbandon, AbandonedAtAnyPointTheRunGoesOnAsIfUninterrupted) {
+  const auto config = small_state_config({"prospec.prediction_loss=true", "prospec.cycle_loss=true",
+                                          "prospec.cycle_batch=4", "prospec.virtual_trajectories=2",
+                                          "sac.encoder_micro_batch=1", "sac.batch_size=64"});
+  Agent plain(config, toy_agent_spec(3)), abandoning(config, toy_agent_spec(3));
+  fill(plain, 40);
+  fill(abandoning, 40);
+  const auto start = std::chrono::steady_clock::now();
+  plain.learner().update(100);
+  const auto one_update = std::chrono::steady_clock::now() - start;
+  abandoning.learner().update(100);
+  int abandoned = 0;
+  for (int attempt = 0; attempt < 24; ++attempt) {
+    bool threw = false;
+    std::thread worker([&] {
+      try {
+        abandoning.learner().update(100);
+      } catch (const UpdateAbandoned&) {
+        threw = true;
+      }
+    });
+    std::this_thread::sleep_for(one_update * (attempt % 12) / 12);
+    abandoning.abandon_flag().store(true);
+    worker.join();
+    abandoning.abandon_flag().store(false);
+    if (threw) {
+      ++abandoned;
+    } else {
+      plain.learner().update(100);  // it finished first: the plain one makes the same update
+    }
+    ASSERT_EQ(plain.learner().update_count(), abandoning.learner().update_count());
+  }
+  EXPECT_GT(abandoned, 0) << "no update was abandoned: the test says nothing";
+  for (int i = 0; i < 2; ++i) {
+    plain.learner().update(100);
+    abandoning.learner().update(100);
+  }
+  const auto a = plain.learner().state_tensors(), b = abandoning.learner().state_tensors();
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "tensor " << i;
 }
 
 // Table 14: the target encoder every update (EMA 0.05), the Q targets every 2 (EMA 0.01).

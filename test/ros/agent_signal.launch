@@ -4,13 +4,14 @@
        agent writes when it stops. -->
   <arg name="run_dir"/>
   <arg name="resume" default=""/>
+  <arg name="overrides" default="[env.action_repeat=1]"/>
   <include file="$(find prospec)/launch/train.launch">
     <arg name="task" value="walker_walk"/>
     <arg name="obs" value="state"/>
     <arg name="robot_state_publisher" value="false"/>
     <arg name="seed" value="5"/>
     <arg name="config" value="$(find prospec)/test/agent/small_state.yaml"/>
-    <arg name="overrides" value="[env.action_repeat=1]"/>
+    <arg name="overrides" value="$(arg overrides)"/>
     <arg name="run_dir" value="$(arg run_dir)"/>
     <arg name="resume" value="$(arg resume)"/>
   </include>

@@ -8,10 +8,18 @@
 #    $PROSPEC_STOP_LIMIT_S s (default 8), without escalation, with an autosave that
 #    resume:=latest loads at the step it stopped.
 # Runs its own master on a free port (other ROS work on this machine is left alone).
-#   agent_signal_test.sh <source dir>   (in the package's environment: devel or install space)
+#   agent_signal_test.sh <source dir> [slow]   (in the package's environment: devel or install)
+# slow: updates of several seconds each (a 3 x 2048 state encoder at batch 4096, 5-10 s per
+# update on one core here): each signal comes while an update runs, and the stop must not wait
+# for it (the update is abandoned, issue 27) to be in time.
 set -euo pipefail
 src="$1"
+mode="${2:-fast}"
 limit="${PROSPEC_STOP_LIMIT_S:-8}"
+overrides="[env.action_repeat=1]"
+if [ "$mode" = slow ]; then
+  overrides="[env.action_repeat=1, network.state_hidden_dim=2048, network.state_hidden_layers=3, sac.batch_size=4096]"
+fi
 out="$(mktemp -d /tmp/prospec_agent_signal.XXXXXX)"
 lpid=""
 cleanup() {
@@ -52,8 +60,8 @@ agent_pid() { { rosnode info /prospec 2>/dev/null || true; } | sed -n 's/^Pid: /
 start() {
   # the previous run's output moves away first (else its lines would count for this one)
   [ -f "$out/launch.out" ] && mv "$out/launch.out" "$out/launch.$SECONDS.out"
-  roslaunch -p "$port" --screen "$src/test/ros/agent_signal.launch" run_dir:="$out/run" "$@" \
-    >"$out/launch.out" 2>&1 &
+  roslaunch -p "$port" --screen "$src/test/ros/agent_signal.launch" run_dir:="$out/run" \
+    overrides:="$overrides" "$@" >"$out/launch.out" 2>&1 &
   lpid=$!
   local deadline=$((SECONDS + 120))
   until grep -q 'prospec_agent: env steps.*env steps/s' "$out/launch.out" 2>/dev/null; do
@@ -113,6 +121,22 @@ resume_from_autosave() {
   echo "resumed from the autosave at $resumed_at agent steps, where it stopped"
 }
 
+# updates of the latest progress line
+latest_updates() {
+  sed -n 's/.*prospec_agent: env steps .* | \([0-9]*\) updates | .*/\1/p' "$out/launch.out" | tail -n 1
+}
+# slow mode: until $1 more updates than now have finished, then 1 s into the next one
+into_an_update() {
+  [ "$mode" = slow ] || return 0
+  local want=$(($(latest_updates || echo 0) + $1)) deadline=$((SECONDS + 120))
+  until [ "$(latest_updates)" -ge "$want" ] 2>/dev/null; do
+    kill -0 "$apid" 2>/dev/null || fail "the agent ended"
+    [ "$SECONDS" -lt "$deadline" ] || fail "no $1 updates within 120 s"
+    sleep 0.2
+  done
+  sleep 1
+}
+
 # 1. A fresh run: progress lines as they happen.
 start
 first=$(progress_lines)
@@ -129,6 +153,7 @@ done
 echo "stdout to a file: $((prev - first)) progress lines arrived in 5 s, none more than 2 s apart"
 
 # 2. Ctrl-C: SIGINT to roslaunch.
+into_an_update 2
 printed=$(latest_progress)
 t0=$(date +%s.%N)
 kill -INT "$lpid"
@@ -142,6 +167,7 @@ until [ "$(latest_progress)" -gt "$resumed_at" ]; do
   sleep 0.2
 done
 sleep 1
+into_an_update 1
 printed=$(latest_progress)
 t0=$(date +%s.%N)
 kill -TERM "$apid"
@@ -152,9 +178,10 @@ check_stop "SIGTERM to the agent"
 before="$resumed_at"
 resume_from_autosave
 [ "$resumed_at" -gt "$before" ] || fail "the second autosave ($resumed_at) is not later than $before"
+into_an_update 1
 printed=$(latest_progress)
 t0=$(date +%s.%N)
 kill -INT "$lpid"
 wait_gone "$apid" "$t0"
 check_stop "SIGINT to roslaunch, resumed run"
-echo "OK: each stop mid-episode, within $limit s, at the step its autosave resumes from"
+echo "OK ($mode updates): each stop mid-episode, within $limit s, at the step its autosave resumes from"

@@ -19,8 +19,9 @@ class BackgroundLearner {
  public:
   // `update` runs one learner update (it may throw: the thread then pauses itself and reports
   // the error; core::UpdateAbandoned instead stops the thread's updates for good, as stop()
-  // does, without an error: the update's owner raised its abandon flag to stop at once). `torch_threads` is the intra-op thread count set on the learner thread (the
-  // OpenMP count of libtorch here is per thread once each thread sets it).
+  // does, without an error: the update's owner raised its abandon flag to stop at once).
+  // `torch_threads` is the intra-op thread count set on the learner thread (the OpenMP count of
+  // libtorch here is per thread once each thread sets it).
   BackgroundLearner(std::function<void()> update, int torch_threads, int64_t initial_count);
   ~BackgroundLearner();
   BackgroundLearner(const BackgroundLearner&) = delete;
@@ -37,7 +38,7 @@ class BackgroundLearner {
   int64_t count() const;
   std::optional<std::string> error() const;
   bool abandoned() const;  // an update was abandoned: no more run
-  void stop();  // joins the thread
+  void stop();             // joins the thread
 
  private:
   void run(int torch_threads);

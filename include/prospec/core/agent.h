@@ -94,9 +94,9 @@ class Agent {
                        bool keep_previous = false) const;
   // Loads into fresh objects, then swaps them in: on any error (CheckpointError) *this is
   // untouched. Every file the checkpoint's checksum file lists is verified first (a corrupt
-  // one is refused, naming it). A checkpoint whose config differs in a key that must match (config_field.h:
-  // task, observations, network sizes, the ProSpec networks) is refused naming the key.
-  // Without replay.pt the replay starts empty.
+  // one is refused, naming it). A checkpoint whose config differs in a key that must match
+  // (config_field.h: task, observations, network sizes, the ProSpec networks) is refused naming the
+  // key. Without replay.pt the replay starts empty.
   void load_checkpoint(const std::string& dir);
 
   // While raised, learner updates are abandoned (update_abandon.h): an update in flight stops at

@@ -55,7 +55,7 @@ class EncoderImpl : public torch::nn::Module {
   ObservationShape shape_;
   EncoderCompute compute_;
   int64_t latent_dim_;
-  torch::nn::Sequential body_{nullptr};  // convs (pixels) or hidden MLP layers (state)
+  torch::nn::Sequential body_{nullptr};   // convs (pixels) or hidden MLP layers (state)
   std::vector<torch::nn::Conv2d> convs_;  // body_'s convolutions, in order (pixels)
   torch::nn::Linear fc_{nullptr};
   torch::nn::LayerNorm norm_{nullptr};

@@ -19,6 +19,7 @@
 #include "prospec/core/auxiliary_objective.h"
 #include "prospec/core/config.h"
 #include "prospec/core/networks.h"
+#include "prospec/core/precision_support.h"
 #include "prospec/core/replay_buffer.h"
 #include "prospec/core/task_description.h"
 
@@ -42,10 +43,9 @@ AgentSpec agent_spec(const TaskDescription& task, int64_t extras_dim = 0);
 torch::Device resolve_device(const SystemConfig& config);
 // How the encoders compute under `config` (system.encoder_precision, encoder_channels_last).
 // bf16 on a CPU without native bf16 instructions (emulated bf16 is slower than fp32) falls back
-// to fp32; `note`, when given, then receives the one line that says so (empty otherwise).
+// to fp32; `note`, when given, then receives the one line that says so (empty otherwise:
+// encoder_precision_note in precision_support.h).
 EncoderCompute encoder_compute(const SystemConfig& config, std::string* note = nullptr);
-// Whether this CPU has native bf16 arithmetic (x86: AVX512-BF16 or AMX-BF16).
-bool cpu_has_native_bf16();
 // The encoder's input shape for `config` (stacked, cropped frames or the state vector).
 ObservationShape observation_shape(const Config& config, const AgentSpec& spec);
 ReplayLayout replay_layout(const Config& config, const AgentSpec& spec);
