@@ -184,7 +184,17 @@ void write_checkpoint_atomically(const std::string& dir,
     throw;
   }
   // Move the previous checkpoint aside, put the new one in place, then drop (or keep) the old.
+  // Only a previous checkpoint that verifies becomes the fallback generation: after a resume
+  // from the fallback (the newest was corrupt), the corrupt one must not replace it.
   const bool had_previous = fs::exists(target);
+  bool keep = keep_previous && had_previous;
+  if (keep) {
+    try {
+      verify_checkpoint_files(target.string());
+    } catch (const CheckpointError&) {
+      keep = false;
+    }
+  }
   if (had_previous) {
     fs::rename(target, old, ec);
     if (ec) {
@@ -199,7 +209,7 @@ void write_checkpoint_atomically(const std::string& dir,
     throw CheckpointError("checkpoint: cannot rename into '" + target.string() + "'");
   }
   if (had_previous) {
-    if (keep_previous) {
+    if (keep) {
       const fs::path previous = previous_generation(target.string());
       fs::remove_all(previous, ec);
       fs::rename(old, previous, ec);

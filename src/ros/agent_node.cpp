@@ -302,6 +302,9 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   }
   resend_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.resend_after),
                                               &AgentNode::on_resend_timer, this);
+  private_nh_.setParam("busy_until", 0.0);
+  busy_timer_ =
+      service_nh_.createWallTimer(ros::WallDuration(0.5), &AgentNode::on_busy_timer, this);
   // Subscribed last: the simulators' latched observations may arrive at once.
   for (size_t i = 0; i < streams_.size(); ++i) connect_stream(*streams_[i], static_cast<int>(i));
 }
@@ -513,6 +516,11 @@ void AgentNode::act_on(const std::vector<int>& streams) {
   }
   if (inputs.empty()) return;
   std::vector<agent::Decision> decisions;
+  struct Busy {  // the simulator's resend warning waits while this round is under way
+    std::atomic<double>& since;
+    ~Busy() { since.store(0); }
+  } busy{busy_since_};
+  busy_since_.store(ros::WallTime::now().toSec());
   try {
     decisions = runtime_->on_observations(inputs);
   } catch (const std::exception& e) {
@@ -619,6 +627,19 @@ bool AgentNode::on_get_planner(prospec::GetPlannerParams::Request&,
   res.t = p.t;
   res.enabled = p.enabled;
   return true;
+}
+
+void AgentNode::on_busy_timer(const ros::WallTimerEvent&) {
+  // Only after a second inside one round: normal answers take milliseconds, and a param write
+  // is a call to the master.
+  const double since = busy_since_.load(), now = ros::WallTime::now().toSec();
+  const bool busy = since > 0 && now - since > 1.0;
+  if (busy) {
+    private_nh_.setParam("busy_until", now + 1.5);
+  } else if (said_busy_) {
+    private_nh_.setParam("busy_until", 0.0);
+  }
+  said_busy_ = busy;
 }
 
 void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {

@@ -170,11 +170,29 @@ void MujocoSimNode::on_republish_timer(const ros::WallTimerEvent&) {
       (ros::WallTime::now() - latest_published_).toSec() < options_.republish_after) {
     return;
   }
-  ROS_WARN_THROTTLE(
-      10.0, "mujoco_sim: no valid answer to observation %lu for %.1f s: publishing it again",
-      static_cast<unsigned long>(latest_observation_->seq), options_.republish_after);
+  if (agent_busy()) {
+    ROS_DEBUG_THROTTLE(10.0,
+                       "mujoco_sim: observation %lu unanswered for %.1f s, the agent is busy with "
+                       "it (updating): publishing it again",
+                       static_cast<unsigned long>(latest_observation_->seq),
+                       options_.republish_after);
+  } else {
+    ROS_WARN_THROTTLE(
+        10.0, "mujoco_sim: no valid answer to observation %lu for %.1f s: publishing it again",
+        static_cast<unsigned long>(latest_observation_->seq), options_.republish_after);
+  }
   observation_pub_.publish(latest_observation_);
   latest_published_ = ros::WallTime::now();
+}
+
+// The agent's word that it is handling the observation (its ~busy_until, a wall time, lies
+// ahead); an agent that says nothing (another implementation, or ended) is never busy.
+bool MujocoSimNode::agent_busy() const {
+  const auto& agents = options_.allowed_action_publishers;
+  if (agents.empty() || agents.front() == "*") return false;
+  double until = 0;
+  if (!ros::param::getCached(agents.front() + "/busy_until", until)) return false;
+  return until > ros::WallTime::now().toSec();
 }
 
 bool MujocoSimNode::on_reset(prospec::ResetEpisode::Request& req,

@@ -219,6 +219,15 @@ TEST_F(CheckpointTest, KeepsThePreviousGenerationAndResumesFromItWhenTheNewestIs
   resumed.load_checkpoint(checkpoint_to_resume(path("auto")));
   EXPECT_EQ(resumed.progress().agent_steps, 30);  // the second save's
 
+  // The next save after resuming from the fallback: the corrupt newest is dropped, not made
+  // the fallback, so the good generation stays until a verified one replaces it.
+  resumed.save_checkpoint(path("auto"), true, nullptr, /*keep_previous=*/true);
+  Agent fallback(toy_config(), toy_agent_spec(3));
+  fallback.load_checkpoint(previous_generation(path("auto")));
+  EXPECT_EQ(fallback.progress().agent_steps, 30);
+  EXPECT_TRUE(same(snapshot(fallback), snapshot(resumed)));
+  overwrite_middle(path("auto") + "/" + kCheckpointReplayFile, 64);
+
   overwrite_middle(previous_generation(path("auto")) + "/state.pt", 64);
   try {
     checkpoint_to_resume(path("auto"));

@@ -108,6 +108,11 @@ check_stop() {
   # action repeat 1: env steps are agent steps
   [ "$stopped_at" -ge "$printed" ] || fail "$what: stopped at $stopped_at < $printed printed before"
   [ $((stopped_at % 1000)) -ne 0 ] || fail "$what: stopped at an episode boundary: not mid-episode"
+  # A slow update is no fault: until the signal the simulator resends quietly while the agent
+  # says it is busy (after it, the stopping agent answers no more, and a warning is right).
+  local warned
+  warned=$(head -n "$lines_at_signal" "$out/launch.out" | grep -c 'mujoco_sim: no valid answer' || true)
+  [ "$warned" -eq 0 ] || fail "$what: the simulator warned of a missing answer while the agent was updating"
 }
 
 # Resumes from the autosave, which must hold the $stopped_at agent steps of the stop; sets
@@ -155,6 +160,7 @@ echo "stdout to a file: $((prev - first)) progress lines arrived in 5 s, none mo
 # 2. Ctrl-C: SIGINT to roslaunch.
 into_an_update 2
 printed=$(latest_progress)
+lines_at_signal=$(wc -l < "$out/launch.out")
 t0=$(date +%s.%N)
 kill -INT "$lpid"
 wait_gone "$apid" "$t0"
@@ -169,6 +175,7 @@ done
 sleep 1
 into_an_update 1
 printed=$(latest_progress)
+lines_at_signal=$(wc -l < "$out/launch.out")
 t0=$(date +%s.%N)
 kill -TERM "$apid"
 wait_gone "$apid" "$t0"
@@ -180,6 +187,7 @@ resume_from_autosave
 [ "$resumed_at" -gt "$before" ] || fail "the second autosave ($resumed_at) is not later than $before"
 into_an_update 1
 printed=$(latest_progress)
+lines_at_signal=$(wc -l < "$out/launch.out")
 t0=$(date +%s.%N)
 kill -INT "$lpid"
 wait_gone "$apid" "$t0"

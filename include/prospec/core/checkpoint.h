@@ -43,7 +43,8 @@ inline constexpr const char* kCheckpointChecksumFile = "checksums.txt";
 // Runs write(tmp_dir) on a fresh temporary directory next to `dir`, adds the checksum file,
 // syncs the files to disk, then replaces `dir` by it. The previous checkpoint is removed only
 // after the new one is in place or, with `keep_previous`, becomes previous_generation(dir) (the
-// one before that is removed), so a checkpoint found corrupt later has a fallback. Throws
+// one before that is removed) when its files verify, so a checkpoint found corrupt later has a
+// fallback (a corrupt one is dropped and the older fallback stays). Throws
 // CheckpointError naming the file and the system's reason when anything cannot be written (a
 // full disk) or renamed; the temporary directory is removed and `dir` is left as it was.
 void write_checkpoint_atomically(const std::string& dir,

@@ -132,6 +132,9 @@ class AgentNode {
   void on_stats_timer(const ros::WallTimerEvent&);
   void on_progress_timer(const ros::WallTimerEvent&);
   void on_resend_timer(const ros::WallTimerEvent&);
+  // While an observation is being handled (a reproducible round waits for its updates), ~busy_until
+  // says until when (wall seconds, refreshed every 0.5 s): the simulator resends quietly then.
+  void on_busy_timer(const ros::WallTimerEvent&);
   void finish_if_done(uint64_t env_steps);
 
   AgentNodeOptions options_;
@@ -142,7 +145,9 @@ class AgentNode {
   std::vector<std::unique_ptr<Stream>> streams_;
   ros::Publisher marker_pub_, realised_pub_, stats_pub_, camera_pub_;
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
-  ros::WallTimer stats_timer_, progress_timer_, resend_timer_;
+  ros::WallTimer stats_timer_, progress_timer_, resend_timer_, busy_timer_;
+  std::atomic<double> busy_since_{0};  // wall time the acting thread entered the runtime; 0: idle
+  bool said_busy_ = false;             // ~busy_until was last set to a time ahead
   std::mutex answer_mutex_;  // every stream's last_answer / resent (acting and timer threads)
   int planner_actions_ = 0;
   int realised_tracks_ = 0;

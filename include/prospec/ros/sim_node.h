@@ -29,7 +29,10 @@
 // connection header. Others are refused with a throttled line naming them, and change nothing.
 // Lock-step recovery: when the latest observation has had no valid answer for ~republish_after
 // seconds (wall; 0 = never), it is published again, same seq, until answered: an answer or an
-// observation lost on the way, or an agent that restarted, can never stall the pair.
+// observation lost on the way, or an agent that restarted, can never stall the pair. The resend
+// is a warning only when the agent is not busy with it: while the agent's ~busy_until param (the
+// first allowed action publisher's; set by prospec_agent while a round waits for its updates)
+// lies ahead, the resend is quiet (a debug line), since a slow update is not a fault.
 #pragma once
 
 #include <ros/ros.h>
@@ -79,6 +82,7 @@ class MujocoSimNode {
   void on_action(const ros::MessageEvent<prospec::Action const>& event);
   void on_timer(const ros::WallTimerEvent&);
   void on_republish_timer(const ros::WallTimerEvent&);
+  bool agent_busy() const;  // the agent's ~busy_until lies ahead
   bool on_reset(prospec::ResetEpisode::Request& req, prospec::ResetEpisode::Response& res);
   bool on_describe(prospec::DescribeTask::Request& req, prospec::DescribeTask::Response& res);
 
