@@ -190,9 +190,18 @@ bool Agent::ready_to_update() const {
 
 std::map<std::string, double> Agent::update() {
   if (!ready_to_update()) return {};
-  const int64_t env_steps = progress().env_steps;
+  const auto p = progress();
+  // The updates due after the transitions stored, counted as agent::LearnerSchedule counts
+  // them: updates_per_step per agent step from the first update on. That is updates_per_step
+  // per call, and one more after a resume from a checkpoint written when an update had been
+  // abandoned (a stop); at most 2 x updates_per_step per call, so a resume with a larger
+  // updates_per_step catches up gradually.
+  const int64_t per_step = config_.sac.updates_per_step;
+  const int64_t due = (p.agent_steps - config_.first_update_agent_steps() + 1) * per_step;
   std::map<std::string, double> stats;
-  for (int i = 0; i < config_.sac.updates_per_step; ++i) stats = learner_->update(env_steps);
+  for (int64_t i = 0; i < 2 * per_step && learner_->update_count() < due; ++i) {
+    stats = learner_->update(p.env_steps);
+  }
   return stats;
 }
 

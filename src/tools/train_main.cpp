@@ -9,6 +9,7 @@
 #include <torch/torch.h>
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -30,6 +31,7 @@
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/core/next_multiple.h"
 #include "prospec/core/precision_support.h"
+#include "prospec/core/update_abandon.h"
 #include "prospec/sim/environment.h"
 
 namespace {
@@ -49,9 +51,13 @@ constexpr const char* kPlannerColumns[] = {"planner_override_fraction", "planner
                                            "planner_q_error"};
 
 volatile std::sig_atomic_t g_stop = 0;
+// The agent's abandon flag: an update in flight stops at once (it is owed, and runs after the
+// resume), so the stop does not wait for an update of many seconds.
+std::atomic<std::atomic<bool>*> g_abandon{nullptr};
 void on_signal(int) {
   if (g_stop) std::_Exit(130);
   g_stop = 1;
+  if (auto* flag = g_abandon.load()) flag->store(true);
   const char note[] =
       "prospec_train: stopping after this step (checkpoint follows; again: quit now)\n";
   [[maybe_unused]] auto written = write(STDERR_FILENO, note, sizeof note - 1);
@@ -126,6 +132,8 @@ class Trainer {
                 static_cast<long long>(agent_.progress().env_steps),
                 static_cast<long long>(agent_.progress().episodes));
   }
+
+  std::atomic<bool>& abandon_flag() { return agent_.abandon_flag(); }
 
   void run() {
     fs::create_directories(out_);
@@ -210,7 +218,12 @@ class Trainer {
       agent_.observe(action, ts.reward, ts.discount, agent_observation(ts, extras), ts.last);
       // Before the update: the same weights the plan imagined with.
       if (result.plan) planner_stats_.record_outcome(agent_);
-      auto s = agent_.update();
+      std::map<std::string, double> s;
+      try {
+        s = agent_.update();
+      } catch (const prospec::core::UpdateAbandoned&) {
+        break;  // a stop: the update is owed to the resumed run
+      }
       if (!s.empty()) stats = s;
       agent_.sync();  // reproducible mode: the acting copy follows every update
       ++steps;
@@ -356,6 +369,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     Trainer trainer(config, o.out_dir);
+    g_abandon.store(&trainer.abandon_flag());
     if (!o.resume.empty()) trainer.resume(o.resume);
     trainer.run();
   } catch (const std::exception& e) {

@@ -2,11 +2,21 @@
 # prospec_train stops promptly on SIGINT / SIGTERM (issue 12): started with the tiny test
 # config and 1000-step episodes, signalled mid-episode, it must exit within a few seconds with
 # a checkpoint from which --resume continues (and stops as promptly again).
-#   train_signal_test.sh <prospec_train> <source dir>
+#   train_signal_test.sh <prospec_train> <source dir> [slow]
+# slow: updates of tens of seconds here (a 3 x 2048 state encoder at batch 8192), far longer
+# than the limit: the signal comes mid-update, which the stop abandons instead of waiting for it
+# (issue 27; the update is owed and runs after the resume).
 set -euo pipefail
 train="$1"
 src="$2"
+mode="${3:-fast}"
 limit="${PROSPEC_STOP_LIMIT_S:-5}"
+slow=()
+if [ "$mode" = slow ]; then
+  slow=(--set network.state_hidden_dim=2048 --set network.state_hidden_layers=3
+        --set sac.batch_size=8192)
+  limit="${PROSPEC_STOP_LIMIT_S:-8}"
+fi
 out="$(mktemp -d /tmp/prospec_train_signal.XXXXXX)"
 trap 'rm -rf "$out"' EXIT
 fail() { echo "FAIL: $*"; echo "--- log:"; cat "$out/log" 2>/dev/null || true; exit 1; }
@@ -52,11 +62,11 @@ run_and_signal INT '[ -f "$out/run/config.yaml" ]' \
   --config "$src/test/agent/small_state.yaml" --out "$out/run" \
   --set env.action_repeat=1 --set train.total_env_steps=1000000 \
   --set train.eval_every_env_steps=1000000 --set train.eval_episodes=0 \
-  --set train.log_every_episodes=1 --set train.checkpoint_every_env_steps=0
+  --set train.log_every_episodes=1 --set train.checkpoint_every_env_steps=0 "${slow[@]}"
 first="$stopped_at"
 echo "first run stopped mid-episode at $first env steps"
 
 run_and_signal TERM 'grep -q "^resumed from" "$out/log"' --resume "$out/run/checkpoint"
 grep -q "^resumed from .* at $first env steps" "$out/log" || fail "resume did not start at $first"
 [ "$stopped_at" -gt "$first" ] || fail "the resumed run did not step ($stopped_at <= $first)"
-echo "resumed run went on from $first to $stopped_at env steps and stopped mid-episode: OK"
+echo "resumed run went on from $first to $stopped_at env steps and stopped mid-episode: OK ($mode updates)"

@@ -80,7 +80,10 @@ class Agent {
   torch::Tensor imagine(const torch::Tensor& z0, const torch::Tensor& actions);
   // True once initial_random_agent_steps() agent steps are in the replay.
   bool ready_to_update() const;
-  // sac.updates_per_step learner updates (empty stats when not ready).
+  // The learner updates due (sac.updates_per_step per agent step from the first update on; see
+  // agent.cpp), the stats of the last (empty when not ready). Throws core::UpdateAbandoned when
+  // the abandon flag stops one: that one is owed, and runs with the next call or after a
+  // resume.
   std::map<std::string, double> update();
   void sync();
 
