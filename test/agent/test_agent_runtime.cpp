@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "prospec/agent/agent_runtime.h"
+#include "prospec/core/checkpoint.h"
 #include "prospec/core/config.h"
 #include "prospec/sim/environment.h"
 
@@ -233,6 +235,53 @@ TEST(AgentRuntime, CheckpointRoundTripAndBadFiles) {
                        saved.path);
   EXPECT_EQ(resumed.agent_steps(), steps);
   EXPECT_EQ(resumed.updates(), updates);
+}
+
+// Autosaves onto a filesystem that fills up (a 1 MB tmpfs: two generations of ~0.4 MB and the
+// third being written do not fit): the failed
+// autosave is said in the next answer's note, training goes on, and the autosave that fitted
+// stays, as the one a resume takes. The save service on the full disk answers false, in one line.
+TEST(AgentRuntime, AFullDiskFailsTheAutosaveInOneLineAndTrainingGoesOn) {
+  const auto dir = fresh_dir("full_disk");
+  fs::create_directories(dir);
+  if (std::system(("mount -t tmpfs -o size=1m tmpfs '" + dir + "' 2>/dev/null").c_str()) != 0) {
+    GTEST_SKIP() << "skipped: cannot mount a 1 MB tmpfs here (needs root with mount rights)";
+  }
+  struct Unmount {
+    std::string at;
+    ~Unmount() { (void)std::system(("umount '" + at + "'").c_str()); }
+  } unmount{dir};
+  sim::Environment env(state_env());
+  auto options = options_in(dir);
+  options.autosave_every_env_steps = 40;  // every 20 agent steps (action repeat 2)
+  AgentRuntime agent(small_config(3), describe(env), options);
+  LockStepDriver driver(env, 40);
+  std::string failure;
+  bool saved_once = false;
+  for (int i = 0; i < 600 && failure.empty(); ++i) {
+    auto d = agent.on_observation(driver.next_input());
+    ASSERT_TRUE(d.answer) << d.note;
+    if (d.note.find("autosave") != std::string::npos) failure = d.note;
+    driver.answer(d);
+    if (failure.empty() && fs::exists(dir + "/autosave/state.pt")) saved_once = true;
+  }
+  ASSERT_FALSE(failure.empty()) << "the autosaves never outgrew 1 MB";
+  EXPECT_NE(failure.find("autosave at"), std::string::npos) << failure;
+  EXPECT_NE(failure.find("No space left on device"), std::string::npos) << failure;
+  EXPECT_EQ(failure.find('\n'), std::string::npos) << failure;
+  EXPECT_TRUE(saved_once);
+  const auto steps = agent.agent_steps();
+  driver.run(agent, 30);                       // training goes on
+  EXPECT_GE(agent.agent_steps(), steps + 28);  // an episode start stores no transition
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos)
+        << "a half-written checkpoint was left: " << entry.path();
+  }
+  EXPECT_EQ(core::checkpoint_to_resume(dir + "/autosave"), dir + "/autosave");
+  auto service = agent.save_checkpoint(dir + "/manual", true);
+  EXPECT_FALSE(service.success);
+  EXPECT_NE(service.message.find("No space left on device"), std::string::npos) << service.message;
+  EXPECT_EQ(service.message.find('\n'), std::string::npos) << service.message;
 }
 
 TEST(AgentRuntime, PlannerParametersAreCheckedAndApplyFromTheNextAction) {
