@@ -8,7 +8,11 @@ prospec_source_install
 cd "$PROSPEC_ROOT/build/prospec"
 # Test binaries are built by the tests target of catkin; build them with both cores.
 cmake --build . --target tests -- -j"${PROSPEC_JOBS:-$(nproc)}"
-ctest --output-on-failure --no-tests=error --timeout 900 "$@"
+status=0
+ctest --output-on-failure --no-tests=error --timeout 900 "$@" || status=$?
+# CTest counts a gtest whose cases called GTEST_SKIP as passed: say each skip and its reason.
+python3 "$here/list_skipped.py" "$PROSPEC_ROOT/build/prospec/test_results/prospec" || true
+[ "$status" -eq 0 ] || exit "$status"
 # The ThreadSanitizer build of the agent and its tests (a separate build, ~10 min on 2 cores).
 if [ "${PROSPEC_SKIP_TSAN:-0}" != 1 ]; then
   bash "$here/test_tsan.sh"

@@ -56,6 +56,14 @@ std::map<std::string, double> train(Agent& agent, ToyPixels& env, int steps) {
   return stats;
 }
 
+// Latents from two passes of the encoder (a batch of one and a batch of several, or the agent's
+// and a direct call) agree to float rounding, not bit for bit: batched and single kernels sum
+// in different orders (libtorch 2.6 on Debian 13 differed beyond allclose's default atol of
+// 1e-8 on latents near 0). 1e-5 is the bound the actions of the same passes are held to.
+bool same_latent(const torch::Tensor& a, const torch::Tensor& b) {
+  return torch::allclose(a, b, /*rtol=*/1e-5, /*atol=*/1e-5);
+}
+
 TEST(ProSpecIntegrationTest, AuxiliaryLossTrainsDynamicsAndPlannerActs) {
   Agent agent(prospec_config(), toy_agent_spec(0));
   ASSERT_NE(agent.learner().auxiliary(), nullptr);
@@ -102,9 +110,9 @@ TEST(ProSpecIntegrationTest, EvaluationActsWithThePolicyOrThePlanner) {
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(policy.action[i], mean[i].item<double>(), 1e-6);
   // Each result carries the latent it acted from: the encoder's (the plan's z_0 when planned).
   ASSERT_TRUE(policy.latent.defined());
-  EXPECT_TRUE(torch::allclose(policy.latent, z[0]));
-  EXPECT_TRUE(torch::allclose(planned.latent, z[0]));
-  EXPECT_TRUE(torch::allclose(planned.plan->latents[0][0], z[0]));
+  EXPECT_TRUE(same_latent(policy.latent, z[0]));
+  EXPECT_TRUE(same_latent(planned.latent, z[0]));
+  EXPECT_TRUE(same_latent(planned.plan->latents[0][0], z[0]));
 }
 
 // Several streams (simulators) acted on at once: each keeps its own frame stack, and the batched
@@ -130,8 +138,8 @@ TEST(ProSpecIntegrationTest, SeveralStreamsActInOneBatch) {
   }
   const auto planned = agent.act({{0, true, true}, {2, true, true}});
   ASSERT_TRUE(planned[0].plan && planned[1].plan);
-  EXPECT_TRUE(torch::allclose(planned[0].plan->latents[0][0], alone0.latent));
-  EXPECT_TRUE(torch::allclose(planned[1].plan->latents[0][0], alone2.latent));
+  EXPECT_TRUE(same_latent(planned[0].plan->latents[0][0], alone0.latent));
+  EXPECT_TRUE(same_latent(planned[1].plan->latents[0][0], alone2.latent));
   for (int i = 0; i < 2; ++i) {  // candidate 0's first action: the stream's policy mean
     EXPECT_NEAR(planned[1].plan->actions[0][0][i].item<double>(), alone2.action[i], 1e-5);
   }
