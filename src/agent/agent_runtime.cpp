@@ -563,6 +563,10 @@ AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& ta
   }
   m.wanted_k = m.config.prospec.planner_candidates;
   m.wanted_t = m.config.prospec.planner_horizon;
+  // The live ceilings never refuse what the run was started with (a run started with k = 64
+  // could not be set back to 64 under the default ceiling of 32).
+  m.options.max_planner_candidates = std::max(m.options.max_planner_candidates, m.wanted_k);
+  m.options.max_planner_horizon = std::max(m.options.max_planner_horizon, m.wanted_t);
   std::filesystem::create_directories(options.run_dir);
   m.stats = std::make_unique<RunStatistics>(
       (std::filesystem::path(options.run_dir) / "training_stats.csv").string(),

@@ -316,6 +316,15 @@ TEST(AgentRuntime, PlannerParametersAreCheckedAndApplyFromTheNextAction) {
   }
   EXPECT_EQ(chosen, 1);
   EXPECT_EQ(d.cq.size(), 5u);
+
+  // A run started above the live ceiling (32 by default) may be set back to what it started
+  // with, and no higher.
+  auto wide = small_config(5);
+  wide.prospec.planner_candidates = 64;
+  AgentRuntime started_wide(wide, describe(env), options_in(fresh_dir("planner_wide")));
+  EXPECT_TRUE(started_wide.set_planner_params(3, 2).success);
+  EXPECT_TRUE(started_wide.set_planner_params(64, 2).success);
+  EXPECT_FALSE(started_wide.set_planner_params(65, 2).success);
 }
 
 TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {

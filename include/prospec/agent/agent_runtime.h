@@ -51,7 +51,7 @@ struct RuntimeOptions {
   int64_t autosave_every_env_steps = 0;        // 0 = off; writes run_dir/autosave
   bool autosave_replay = true;                 // a real resume needs the replay
   bool save_on_shutdown = true;                // autosave once more in shutdown()
-  int max_planner_candidates = 32;             // set_planner_params refuses more
+  int max_planner_candidates = 32;  // set_planner_params refuses more (or the config's k/t)
   int max_planner_horizon = 32;
   bool probe = true;  // train and use the probe head (imagined trajectories)
   int probe_hidden = 128;
