@@ -26,10 +26,11 @@ std::unique_ptr<LearnerSchedule> schedule(Counting& c, LearnerScheduleOptions o)
       0);
 }
 
-// Waits up to a second for `pred`.
+// Waits for `pred`, bounded at 30 s: it returns as soon as `pred` holds, and a loaded 2-core
+// machine (ctest -j2 beside builds) has been seen to need more than the 1 s this waited before.
 template <class Pred>
 bool eventually(Pred pred) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (!pred()) {
     if (std::chrono::steady_clock::now() > until) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
