@@ -66,6 +66,17 @@ void expect_ema(const std::vector<torch::Tensor>& target_before, const torch::nn
   }
 }
 
+// `n` more updates of both learners, then every learnable tensor of the two is the same.
+void expect_same_after_updates(Agent& plain, Agent& other, int n) {
+  for (int i = 0; i < n; ++i) {
+    plain.learner().update(100);
+    other.learner().update(100);
+  }
+  const auto a = plain.learner().state_tensors(), b = other.learner().state_tensors();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "tensor " << i;
+}
+
 // An update abandoned through the flag (a stop that must not wait) changes nothing: weights,
 // optimiser state, the update count and every random stream are as before it, so the next
 // update is the one an uninterrupted learner makes.
@@ -86,12 +97,7 @@ TEST(LearnerAbandon, AnAbandonedUpdateChangesNothingAndTheNextIsAsIfItNeverStart
   ASSERT_EQ(before.size(), after.size());
   for (size_t i = 0; i < before.size(); ++i) EXPECT_TRUE(torch::equal(before[i], after[i])) << i;
   abandoning.abandon_flag().store(false);
-  for (int i = 0; i < 3; ++i) {
-    plain.learner().update(100);
-    abandoning.learner().update(100);
-  }
-  const auto a = plain.learner().state_tensors(), b = abandoning.learner().state_tensors();
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "tensor " << i;
+  expect_same_after_updates(plain, abandoning, 3);
 }
 
 // The flag raised from another thread at times spread over an update's length, as a signal
@@ -130,12 +136,7 @@ TEST(LearnerAbandon, AbandonedAtAnyPointTheRunGoesOnAsIfUninterrupted) {
     ASSERT_EQ(plain.learner().update_count(), abandoning.learner().update_count());
   }
   EXPECT_GT(abandoned, 0) << "no update was abandoned: the test says nothing";
-  for (int i = 0; i < 2; ++i) {
-    plain.learner().update(100);
-    abandoning.learner().update(100);
-  }
-  const auto a = plain.learner().state_tensors(), b = abandoning.learner().state_tensors();
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "tensor " << i;
+  expect_same_after_updates(plain, abandoning, 2);
 }
 
 // Table 14: the target encoder every update (EMA 0.05), the Q targets every 2 (EMA 0.01).
