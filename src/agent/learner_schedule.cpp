@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "prospec/core/updates_due.h"
+
 namespace prospec::agent {
 
 LearnerMode parse_learner_mode(const std::string& name) {
@@ -27,9 +29,8 @@ LearnerSchedule::LearnerSchedule(const LearnerScheduleOptions& options,
 LearnerSchedule::~LearnerSchedule() { learner_->stop(); }
 
 int64_t LearnerSchedule::updates_due(int64_t agent_steps) const {
-  const int64_t start = options_.first_update_agent_steps;
-  if (agent_steps < start) return 0;
-  return (agent_steps - start + 1) * options_.updates_per_step;
+  return core::updates_due(agent_steps, options_.first_update_agent_steps,
+                           options_.updates_per_step);
 }
 
 bool LearnerSchedule::overlapping() const {

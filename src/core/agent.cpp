@@ -4,6 +4,7 @@
 
 #include "prospec/core/config_field.h"
 #include "prospec/core/error_text.h"
+#include "prospec/core/updates_due.h"
 
 namespace prospec::core {
 namespace {
@@ -191,13 +192,13 @@ bool Agent::ready_to_update() const {
 std::map<std::string, double> Agent::update() {
   if (!ready_to_update()) return {};
   const auto p = progress();
-  // The updates due after the transitions stored, counted as agent::LearnerSchedule counts
-  // them: updates_per_step per agent step from the first update on. That is updates_per_step
+  // The updates due after the transitions stored (updates_due.h, as agent::LearnerSchedule
+  // counts them): updates_per_step
   // per call, and one more after a resume from a checkpoint written when an update had been
   // abandoned (a stop); at most 2 x updates_per_step per call, so a resume with a larger
   // updates_per_step catches up gradually.
   const int64_t per_step = config_.sac.updates_per_step;
-  const int64_t due = (p.agent_steps - config_.first_update_agent_steps() + 1) * per_step;
+  const int64_t due = updates_due(p.agent_steps, config_.first_update_agent_steps(), per_step);
   std::map<std::string, double> stats;
   for (int64_t i = 0; i < 2 * per_step && learner_->update_count() < due; ++i) {
     stats = learner_->update(p.env_steps);
