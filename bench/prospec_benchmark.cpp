@@ -84,15 +84,17 @@ AgentSpec walker_spec() {  // walker: 24-d state, 6-d action
   return spec;
 }
 
-// --set overrides, applied after each measurement's own (e.g. system.encoder_precision=bf16).
-std::vector<std::string> g_overrides;
+// --profile files and --set overrides, applied after each measurement's own (e.g.
+// system.encoder_precision=bf16).
+std::vector<std::string> g_profiles, g_overrides;
 
 Config make_config(bool pixels, std::vector<std::string> overrides) {
   Config config = parse_config("");
   overrides.push_back("replay.capacity=4000");
   if (!pixels) overrides.push_back("env.observation=state");
-  overrides.insert(overrides.end(), g_overrides.begin(), g_overrides.end());
   apply_overrides(config, overrides);
+  for (const auto& profile : g_profiles) apply_profile_file(config, profile);
+  apply_overrides(config, g_overrides);
   return config;
 }
 
@@ -373,6 +375,77 @@ void update_benchmark(bool pixels, int reps) {
   breakdown(pixels, reps);
 }
 
+// ----- 3. a state update at the configured sizes, part by part -----
+
+// Where a full ProSpec state update's time goes beyond plain SAC's, at the batch and cycle
+// sizes of the config (--profile config/profiles/cpu_state.yaml: what the state grids run).
+// Issue 28's target is a full run <= 2x plain SAC's wall time. Learner::update variants and
+// the objective's parts (forward + backward each) run interleaved.
+void update_parts(int reps) {
+  const auto spec = walker_spec();
+  const std::vector<std::pair<const char*, std::vector<std::string>>> variants = {
+      {"SAC only",
+       {"prospec.planner_enabled=false", "prospec.prediction_loss=false",
+        "prospec.cycle_loss=false"}},
+      {"+ prediction (ProSpec-NC)", {"prospec.cycle_loss=false"}},
+      {"full ProSpec", {}},
+  };
+  std::vector<std::unique_ptr<Learner>> learners;
+  std::vector<std::function<void()>> calls;
+  for (const auto& variant : variants) {
+    learners.push_back(std::make_unique<Learner>(make_config(false, variant.second), spec));
+    fill_replay(learners.back()->replay(), 1500, 500);
+    auto* learner = learners.back().get();
+    calls.emplace_back([learner] { (void)learner->update(0); });
+  }
+  const auto config = make_config(false, {});
+  const int64_t b = config.sac.batch_size, u = config.prospec.prediction_steps;
+  const int64_t latent = config.network.latent_dim, actions = spec.action_dim;
+  const auto shape = observation_shape(config, spec);
+  const auto compute = encoder_compute(config.system);
+  Encoder target_encoder(config.network, shape, compute);
+  auto dynamics = make_latent_dynamics(config.prospec, latent, actions);
+  ProSpecObjective objective(config.prospec, dynamics, latent, actions, config.system.seed);
+  torch::optim::Adam optimizer(objective.parameters(), torch::optim::AdamOptions(1e-4));
+  SequenceBatch batch;
+  batch.first_obs = torch::randn({b, spec.state_dim});
+  batch.future_obs = torch::randn({b, u, spec.state_dim});
+  batch.actions = torch::rand({b, u, actions}) * 2 - 1;
+  batch.rewards = torch::zeros({b, u});
+  batch.valid = torch::ones({b, u});
+  const auto z = torch::tanh(torch::randn({b, latent})).requires_grad_(true);
+  std::map<std::string, double> stats;
+  auto* flow = dynamic_cast<FlowDynamics*>(dynamics.get());
+  calls.emplace_back(
+      [&] { objective.prediction_loss(z, batch, *target_encoder, stats).backward(); });
+  calls.emplace_back([&] { objective.cycle_loss(z, batch, *target_encoder, stats).backward(); });
+  calls.emplace_back([&] { objective.loss(z, batch, *target_encoder, 0, stats).backward(); });
+  calls.emplace_back([&] {
+    if (flow) flow->orthogonal_weight().sum().backward();
+  });
+  calls.emplace_back([&] {
+    torch::nn::utils::clip_grad_norm_(objective.parameters(), 10.0);
+    optimizer.step();
+  });
+  calls.emplace_back([&] { objective.update_targets(); });
+  const auto ms = interleaved_medians(calls, 3, reps);
+  std::printf("state update parts, batch %lld, cycle %lld starts x M = %lld, t = %lld, U = %lld:\n",
+              static_cast<long long>(b), static_cast<long long>(config.prospec.cycle_batch),
+              static_cast<long long>(config.prospec.virtual_trajectories),
+              static_cast<long long>(config.prospec.cycle_horizon), static_cast<long long>(u));
+  for (size_t i = 0; i < variants.size(); ++i) {
+    std::printf("  Learner::update %-26s median %7.2f ms", variants[i].first, ms[i]);
+    if (i > 0) std::printf("  (%.2fx SAC)", ms[i] / ms[0]);
+    std::printf("\n");
+  }
+  const char* parts[] = {"prediction loss fwd+bwd",      "cycle loss fwd+bwd",
+                         "whole auxiliary loss fwd+bwd", "orthogonal weight W fwd+bwd",
+                         "aux clip + Adam step",         "heads' EMA target update"};
+  for (size_t i = 0; i < std::size(parts); ++i) {
+    std::printf("  %-40s median %7.2f ms\n", parts[i], ms[variants.size() + i]);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -386,8 +459,14 @@ int main(int argc, char** argv) {
                  "(repeatable)");
   app.add_flag("--no-pixel-updates", no_pixel_updates, "skip the pixel update benchmark");
   app.add_flag("--cpu-time", use_cpu_time, "time by thread CPU time, not the wall clock");
-  bool acting_only = false;
+  bool acting_only = false, parts_only = false;
   app.add_flag("--acting-only", acting_only, "acting and planning only (no update benchmark)");
+  app.add_option("--profile", g_profiles,
+                 "partial config for every measurement, e.g. config/profiles/cpu_state.yaml "
+                 "(repeatable, before --set)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--update-parts", parts_only,
+               "only the state update part by part, at the configured sizes (with --profile)");
   CLI11_PARSE(app, argc, argv);
   const bool pixel_updates = !no_pixel_updates;
   keep_freed_memory_in_process();            // as prospec_train and prospec_agent run
@@ -395,6 +474,10 @@ int main(int argc, char** argv) {
   torch::set_num_threads(threads);
   torch::manual_seed(1);
   std::printf("threads %d, %s\n", threads, use_cpu_time ? "thread CPU time" : "wall clock");
+  if (parts_only) {
+    update_parts(quick ? 20 : 100);
+    return 0;
+  }
   const int act_reps = quick ? 50 : 300;
   acting_benchmark(false, act_reps);
   acting_benchmark(true, quick ? 20 : 100);

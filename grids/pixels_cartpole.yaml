@@ -6,7 +6,7 @@ obs: pixels
 profile: config/profiles/cpu_pixels.yaml
 tasks: [cartpole_swingup]
 seeds: [1, 2, 3]
-set: [train.total_env_steps=100000]
+set: [train.total_env_steps=100000, train.checkpoint_every_env_steps=5000]
 variants:
   prospec: []
   prospec_np: [prospec.planner_enabled=false]

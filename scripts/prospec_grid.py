@@ -173,6 +173,14 @@ def find_trainer(explicit):
     raise GridError("prospec_train not found: build it (scripts/build.sh) or pass --trainer")
 
 
+def run_environment():
+    """os.environ as scripts/env.sh completes it (OpenBLAS's kernels by the CPU's instruction
+    sets: without it OpenBLAS may pick older ones, a state ProSpec update ~20 % slower here)."""
+    listing = subprocess.run(["bash", "-c", f'. "{ROOT}/scripts/env.sh" && env -0'],
+                             check=True, capture_output=True).stdout
+    return dict(item.split("=", 1) for item in listing.decode().split("\0") if "=" in item)
+
+
 def format_duration(seconds):
     if seconds is None or not math.isfinite(seconds):
         return "?"
@@ -197,7 +205,7 @@ def run_grid(args):
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
 
-    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    env = dict(run_environment(), OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
     start = time.time()
     # Capped as report_progress caps them (a run may end a little past its budget, mid-episode).
     done_steps_start = sum(min(last_env_steps(r["dir"]), total_env_steps(r)) for r in runs)

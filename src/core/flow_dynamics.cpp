@@ -77,11 +77,12 @@ torch::Tensor FlowDynamics::orthogonal_weight() {
 
 std::pair<torch::Tensor, torch::Tensor> FlowDynamics::scale_and_shift(torch::nn::Sequential& net,
                                                                       const torch::Tensor& input) {
-  const auto out = net->forward(input);
-  const int64_t n = out.size(1) / 2;
+  // One split rather than two narrows: the backward joins the halves once instead of padding
+  // each with zeros and adding (the flow's steps are many small operations).
+  const auto halves = net->forward(input).chunk(2, 1);
   // Soft clamp of the log-scale to (-b, b), the identity near 0 (documented in algorithm.md).
-  const auto log_scale = scale_bound_ * torch::tanh(out.narrow(1, 0, n) / scale_bound_);
-  return {log_scale, out.narrow(1, n, n)};
+  const auto log_scale = scale_bound_ * torch::tanh(halves[0] / scale_bound_);
+  return {log_scale, halves[1]};
 }
 
 torch::Tensor FlowDynamics::project(const torch::Tensor& z, const torch::Tensor& weight) const {
@@ -96,15 +97,16 @@ torch::Tensor FlowDynamics::unproject(const torch::Tensor& z_proj,
 
 torch::Tensor FlowDynamics::couple(const torch::Tensor& z_proj, const torch::Tensor& a) {
   auto [sc2, t2] = scale_and_shift(action_coupling_, z_proj);
-  const auto y1 = a * torch::exp(sc2) + t2;
+  const auto y1 = torch::addcmul(t2, a, torch::exp(sc2));  // a * exp(sc2) + t2
   auto [sc1, t1] = scale_and_shift(latent_coupling_, y1);
-  const auto y2 = z_proj * torch::exp(sc1) + t1;
+  const auto y2 = torch::addcmul(t1, z_proj, torch::exp(sc1));
   return torch::cat({y1, y2}, 1);
 }
 
 std::pair<torch::Tensor, torch::Tensor> FlowDynamics::uncouple(const torch::Tensor& z_next) {
-  const auto y1 = z_next.narrow(1, 0, action_dim_);
-  const auto y2 = z_next.narrow(1, action_dim_, projected_dim_);
+  const auto parts = z_next.split_with_sizes({action_dim_, projected_dim_}, 1);
+  const auto& y1 = parts[0];
+  const auto& y2 = parts[1];
   auto [sc1, t1] = scale_and_shift(latent_coupling_, y1);
   const auto z_proj = (y2 - t1) * torch::exp(-sc1);
   auto [sc2, t2] = scale_and_shift(action_coupling_, z_proj);

@@ -16,18 +16,16 @@
 namespace prospec::core {
 namespace {
 
-namespace F = torch::nn::functional;
-
 torch::nn::Sequential two_layer_head(int64_t in, int64_t hidden, int64_t out) {
   return torch::nn::Sequential(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
                                torch::nn::Linear(hidden, out));
 }
 
-// Each row scaled to unit L2 norm (BYOL's cosine). One named options object: GCC 14 warns
-// (-Wmaybe-uninitialized, inside libtorch 2.6's header) about a temporary's unset `out` member.
+// Each row scaled to unit L2 norm (BYOL's cosine), x / max(|x|, 1e-12) as F::normalize has it,
+// written as x * rsqrt(max(|x|^2, 1e-24)): normalize's backward through its broadcast division
+// took ~1 ms of a state update at 640 rows (docs/BENCHMARKS.md, "State update parts").
 torch::Tensor unit_rows(const torch::Tensor& x) {
-  static const auto kRows = F::NormalizeFuncOptions().dim(1);
-  return F::normalize(x, kRows);
+  return x * x.square().sum(1, /*keepdim=*/true).clamp_min(1e-24).rsqrt();
 }
 
 void require(bool condition, const std::string& message) {
@@ -107,44 +105,58 @@ void ProSpecObjective::check_batch(const torch::Tensor& z_online,
           "batch.valid must be [B, >= " + std::to_string(u) + "]");
 }
 
+int64_t ProSpecObjective::prediction_rows(const torch::Tensor& z_online) const {
+  // The first prediction_batch rows (0 = all): the SAC batch is a uniform replay sample.
+  return config_.prediction_batch > 0
+             ? std::min<int64_t>(config_.prediction_batch, z_online.size(0))
+             : z_online.size(0);
+}
+
 torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
                                                 const SequenceBatch& batch,
                                                 EncoderImpl& target_encoder,
                                                 std::map<std::string, double>& stats) {
   check_batch(z_online, batch);
-  // The first prediction_batch rows (0 = all): the SAC batch is a uniform replay sample.
-  const int64_t b = config_.prediction_batch > 0
-                        ? std::min<int64_t>(config_.prediction_batch, z_online.size(0))
-                        : z_online.size(0);
+  const int64_t b = prediction_rows(z_online);
   const int64_t u = config_.prediction_steps;
-  const auto z_start = z_online.narrow(0, 0, b);
   // Imagined z_1..z_U from the online latent and the replayed actions (eq. 2).
   const auto imagined =
-      dynamics_->rollout(z_start, batch.actions.narrow(0, 0, b).narrow(1, 0, u)).narrow(1, 1, u);
+      dynamics_->rollout(z_online.narrow(0, 0, b), batch.actions.narrow(0, 0, b).narrow(1, 0, u))
+          .narrow(1, 1, u);
+  return prediction_from(imagined, batch, target_encoder, stats);
+}
+
+torch::Tensor ProSpecObjective::prediction_from(const torch::Tensor& imagined,
+                                                const SequenceBatch& batch,
+                                                EncoderImpl& target_encoder,
+                                                std::map<std::string, double>& stats) {
+  const int64_t b = imagined.size(0);
+  const int64_t u = config_.prediction_steps;
   const auto predicted =
       unit_rows(heads_->online(imagined.reshape({b * u, latent_dim_}))).reshape({b, u, -1});
-  // Targets: EMA encoder + EMA projection of the real o_1..o_U, one SAC-sized batch per step so
-  // the memory stays that of one encoder pass.
-  const bool consistency = config_.latent_consistency_weight > 0;
-  std::vector<torch::Tensor> targets, target_latents;
+  // Targets: EMA encoder + EMA projection of the real o_1..o_U, the encoder one step at a time
+  // (pixels: in chunks, so the memory stays that of one encoder pass), the projection at once.
+  torch::Tensor targets, target_latents;
   {
     torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> latents;
     for (int64_t step = 0; step < u; ++step) {
-      const auto z_target =
-          target_latent(target_encoder, batch.future_obs.narrow(0, 0, b).select(1, step));
-      targets.push_back(unit_rows(heads_->target(z_target)));
-      if (consistency) target_latents.push_back(z_target);
+      latents.push_back(
+          target_latent(target_encoder, batch.future_obs.narrow(0, 0, b).select(1, step)));
     }
+    target_latents = torch::stack(latents, 1);  // [B, U, D]
+    targets =
+        unit_rows(heads_->target(target_latents.reshape({b * u, latent_dim_}))).reshape({b, u, -1});
   }
-  const auto cosine = (predicted * torch::stack(targets, 1)).sum(2);  // [B, U]
+  const auto cosine = (predicted * targets).sum(2);  // [B, U]
   const auto valid = batch.valid.narrow(0, 0, b).narrow(1, 0, u).to(cosine.dtype());
   // Eq. 4 up to a constant: sum over steps of (1 - cos), mean over the batch.
   auto loss = ((1 - cosine) * valid).sum(1).mean();
   stats["prospec/pred_loss"] = loss.item<double>();
   stats["prospec/pred_cosine"] = ((cosine * valid).sum() / valid.sum().clamp_min(1)).item<double>();
-  if (consistency) {
+  if (config_.latent_consistency_weight > 0) {
     // Beside eq. 4 (latent_consistency_weight, not the paper's): z_hat_u itself on f_m(o_u).
-    const auto mse = (imagined - torch::stack(target_latents, 1)).pow(2).mean(2);  // [B, U]
+    const auto mse = (imagined - target_latents).pow(2).mean(2);  // [B, U]
     const auto term = (mse * valid).sum(1).mean();
     stats["prospec/latent_consistency"] = term.item<double>();
     loss = loss + config_.latent_consistency_weight * term;
@@ -155,8 +167,10 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
 torch::Tensor ProSpecObjective::target_latent(EncoderImpl& target_encoder,
                                               const torch::Tensor& obs) {
   torch::NoGradGuard no_grad;
-  // In chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of 64).
-  return encode_in_chunks(target_encoder, obs, kTargetEncoderChunk);
+  // Pixels in chunks of rows (one 512-frame pass took ~7 s here, well under 1 s in chunks of
+  // 64); a state encoder in one pass.
+  return encode_in_chunks(target_encoder, obs,
+                          target_encoder.shape().pixels ? kTargetEncoderChunk : 0);
 }
 
 torch::Tensor ProSpecObjective::projected_target(EncoderImpl& target_encoder,
@@ -165,23 +179,38 @@ torch::Tensor ProSpecObjective::projected_target(EncoderImpl& target_encoder,
   return unit_rows(heads_->target(target_latent(target_encoder, obs)));
 }
 
-torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
-                                           const SequenceBatch& batch, EncoderImpl& target_encoder,
-                                           std::map<std::string, double>& stats) {
+ProSpecObjective::CycleStart ProSpecObjective::cycle_start(const torch::Tensor& z_online) {
   require(z_online.defined() && z_online.dim() == 2 && z_online.size(1) == latent_dim_,
           "z_online must be [B, " + std::to_string(latent_dim_) + "]");
   // The SAC batch is already a uniform sample of the replay: its first rows are a random subset.
-  const int64_t starts = std::min<int64_t>(config_.cycle_batch, z_online.size(0));
+  CycleStart start;
+  start.starts = std::min<int64_t>(config_.cycle_batch, z_online.size(0));
+  const int64_t m = config_.virtual_trajectories;
+  start.z0 = z_online.narrow(0, 0, start.starts).repeat({m, 1});  // [M * n, D], row r: r % n
+  // torch::rand locks the generator itself. Drawn on the CPU: same actions on every device.
+  start.actions = (torch::rand({m * start.starts, config_.cycle_horizon, action_dim_},
+                               cycle_generator_, torch::kFloat) *
+                       2 -
+                   1)
+                      .to(start.z0.device(), start.z0.scalar_type());  // uniform over [-1, 1]^A
+  return start;
+}
+
+torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
+                                           const SequenceBatch& batch, EncoderImpl& target_encoder,
+                                           std::map<std::string, double>& stats) {
+  const auto start = cycle_start(z_online);
+  const auto forward = dynamics_->rollout(start.z0, start.actions);  // z_0 .. z_t
+  return cycle_from(start, forward, batch, target_encoder, stats);
+}
+
+torch::Tensor ProSpecObjective::cycle_from(const CycleStart& start, const torch::Tensor& forward,
+                                           const SequenceBatch& batch, EncoderImpl& target_encoder,
+                                           std::map<std::string, double>& stats) {
   const int64_t m = config_.virtual_trajectories;
   const int64_t t = config_.cycle_horizon;
-  const auto z0 = z_online.narrow(0, 0, starts).repeat({m, 1});  // [M * n, D], row r = start r % n
-  // torch::rand locks the generator itself. Drawn on the CPU: same actions on every device.
-  const auto actions =
-      (torch::rand({m * starts, t, action_dim_}, cycle_generator_, torch::kFloat) * 2 - 1)
-          .to(z0.device(), z0.scalar_type());            // uniform over [-1, 1]^A
-  const auto forward = dynamics_->rollout(z0, actions);  // z_0 .. z_t
   auto [backward, recovered] = dynamics_->inverse_rollout(forward.select(1, t), t);
-  const auto action_mse = (recovered - actions).pow(2).mean();
+  const auto action_mse = (recovered - start.actions).pow(2).mean();
   // d of eq. 10's latent part over the t pairs that differ (z_t is shared by construction); it
   // is the loss with latent_mse and, reported in both modes, how far the chain leaves z's row
   // space.
@@ -190,9 +219,9 @@ torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
   if (config_.cycle_distance == "projected") {
     // The recovered start latent against the real o_0 through the BYOL heads: with an exact
     // inverse the latent MSE only sees z's part outside W's row space (docs/algorithm.md sec. 3).
-    require(batch.first_obs.defined() && batch.first_obs.size(0) >= starts,
+    require(batch.first_obs.defined() && batch.first_obs.size(0) >= start.starts,
             "the projected cycle distance needs batch.first_obs (o_0) for its start rows");
-    const auto target = projected_target(target_encoder, batch.first_obs.narrow(0, 0, starts))
+    const auto target = projected_target(target_encoder, batch.first_obs.narrow(0, 0, start.starts))
                             .repeat({m, 1});  // the same row order as z0
     const auto predicted = unit_rows(heads_->online(backward.select(1, 0)));
     distance = (1 - (predicted * target).sum(1)).mean();
@@ -217,10 +246,37 @@ torch::Tensor ProSpecObjective::loss(const torch::Tensor& z_online, const Sequen
                                      EncoderImpl& target_encoder, int64_t env_steps,
                                      std::map<std::string, double>& stats) {
   auto total = torch::zeros({}, z_online.options());
-  if (config_.prediction_loss) {
+  if (config_.prediction_loss && config_.cycle_loss) {
+    // Both losses from one forward rollout: the prediction's start rows with the replayed
+    // actions and the cycle's virtual trajectories with theirs go through h as one batch (the
+    // rows are independent; shorter action sequences are padded with zeros and their extra
+    // steps dropped). Half the small operations of two rollouts, the same losses to float
+    // rounding as prediction_loss() and cycle_loss() apart (test/core/prospec_objective_test).
+    check_batch(z_online, batch);
+    const int64_t b = prediction_rows(z_online);
+    const int64_t u = config_.prediction_steps;
+    const int64_t t = config_.cycle_horizon;
+    const int64_t h = std::max(u, t);
+    const auto start = cycle_start(z_online);
+    auto padded = [h](const torch::Tensor& actions) {
+      const int64_t missing = h - actions.size(1);
+      if (missing == 0) return actions;
+      return torch::cat(
+          {actions, torch::zeros({actions.size(0), missing, actions.size(2)}, actions.options())},
+          1);
+    };
+    const auto joint = dynamics_->rollout(
+        torch::cat({z_online.narrow(0, 0, b), start.z0}),
+        torch::cat({padded(batch.actions.narrow(0, 0, b).narrow(1, 0, u)), padded(start.actions)}));
+    const auto imagined = joint.narrow(0, 0, b).narrow(1, 1, u);
+    const auto forward = joint.narrow(0, b, start.z0.size(0)).narrow(1, 0, t + 1);
+    total = total + config_.lambda_pred * prediction_from(imagined, batch, target_encoder, stats);
+    const double weight = cycle_weight(env_steps);
+    stats["prospec/lambda_c"] = weight;
+    total = total + weight * cycle_from(start, forward, batch, target_encoder, stats);
+  } else if (config_.prediction_loss) {
     total = total + config_.lambda_pred * prediction_loss(z_online, batch, target_encoder, stats);
-  }
-  if (config_.cycle_loss) {
+  } else if (config_.cycle_loss) {
     const double weight = cycle_weight(env_steps);
     stats["prospec/lambda_c"] = weight;
     total = total + weight * cycle_loss(z_online, batch, target_encoder, stats);

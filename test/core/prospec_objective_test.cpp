@@ -8,8 +8,11 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "prospec/core/flow_dynamics.h"
+#include "prospec/core/generators.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/prospec_factory.h"
 #include "prospec/core/prospec_objective.h"
@@ -135,6 +138,65 @@ TEST(ProSpecObjectiveTest, FullLossTrainsEncoderDynamicsAndHeadsOnly) {
   EXPECT_GT(stats.at("prospec/cycle_loss"), 0);
   EXPECT_NEAR(stats.at("prospec/aux_loss"),
               stats.at("prospec/pred_loss") + stats.at("prospec/cycle_loss"), 1e-4);
+}
+
+// loss() runs both losses' forward rollouts as one batch; it must give what the two losses
+// computed apart give, value and gradients, whichever of U and t is longer (the shorter side's
+// actions are padded) and with fewer prediction rows than SAC rows.
+TEST(ProSpecObjectiveTest, JointRolloutGivesTheLossesAndGradientsOfThePartsApart) {
+  for (auto [u, t, prediction_batch] : {std::tuple{5, 6, 0}, {5, 3, 10}, {4, 4, 0}}) {
+    SCOPED_TRACE("U " + std::to_string(u) + ", t " + std::to_string(t));
+    auto config = small_config();
+    config.prediction_steps = u;
+    config.cycle_horizon = t;
+    config.prediction_batch = prediction_batch;
+    config.lambda_pred = 0.7;
+    config.lambda_c = 1.3;
+    torch::manual_seed(3);
+    Fixture f(config);
+    {
+      // Off the identity start (zero output layers), so that every path carries a gradient.
+      torch::NoGradGuard no_grad;
+      for (auto& p : f.prospec().dynamics().parameters()) p.add_(0.1 * torch::randn_like(p));
+    }
+    auto batch = random_batch();
+    batch.first_obs = f.obs;
+    auto params = f.objective->parameters();
+    for (auto& p : f.encoder->parameters()) params.push_back(p);
+    auto generator = f.objective->random_generators().front();  // a handle on the stream
+    const auto generator_before = generator_state(generator);
+    auto run = [&](bool joint) {
+      for (auto& p : params) p.mutable_grad() = torch::Tensor();
+      set_generator_state(generator, generator_before);
+      std::map<std::string, double> stats;
+      const auto z = f.encoder->forward(f.obs);
+      torch::Tensor loss;
+      if (joint) {
+        loss = f.objective->loss(z, batch, *f.target_encoder, 1000, stats);
+      } else {
+        loss =
+            config.lambda_pred * f.prospec().prediction_loss(z, batch, *f.target_encoder, stats) +
+            config.lambda_c * f.prospec().cycle_loss(z, batch, *f.target_encoder, stats);
+      }
+      loss.backward();
+      std::vector<torch::Tensor> grads{loss.detach()};
+      for (auto& p : params)
+        grads.push_back(p.grad().defined() ? p.grad().clone() : torch::Tensor());
+      return grads;
+    };
+    const auto apart = run(false);
+    const auto joint = run(true);
+    ASSERT_EQ(apart.size(), joint.size());
+    EXPECT_GT(apart[0].item<double>(), 0.1);
+    for (size_t i = 0; i < apart.size(); ++i) {
+      ASSERT_TRUE(apart[i].defined()) << "tensor " << i;
+      ASSERT_TRUE(joint[i].defined()) << "tensor " << i;
+      EXPECT_GT(apart[i].abs().sum().item<double>(), 0) << "tensor " << i << " has no gradient";
+      EXPECT_TRUE(torch::allclose(joint[i], apart[i], 1e-4, 1e-6))
+          << "tensor " << i << ": max difference "
+          << (joint[i] - apart[i]).abs().max().item<double>();
+    }
+  }
 }
 
 TEST(ProSpecObjectiveTest, LatentMseCycleLossAloneTrainsEncoderAndDynamicsNotHeads) {

@@ -81,6 +81,21 @@ class ProSpecObjective : public AuxiliaryObjective {
   PredictionHeadsImpl& heads() { return *heads_; }
 
  private:
+  // The cycle loss's start latents (cycle_batch rows of z_online, each M times) and their
+  // random actions [M * n, t, A], drawn from the cycle generator.
+  struct CycleStart {
+    int64_t starts = 0;  // n
+    torch::Tensor z0, actions;
+  };
+  CycleStart cycle_start(const torch::Tensor& z_online);
+  int64_t prediction_rows(const torch::Tensor& z_online) const;
+  // The two losses from their forward rollouts: `imagined` z_hat_1..z_hat_U [b, U, D];
+  // `forward` z_0..z_t of the cycle's trajectories [M * n, t + 1, D].
+  torch::Tensor prediction_from(const torch::Tensor& imagined, const SequenceBatch& batch,
+                                EncoderImpl& target_encoder, std::map<std::string, double>& stats);
+  torch::Tensor cycle_from(const CycleStart& start, const torch::Tensor& forward,
+                           const SequenceBatch& batch, EncoderImpl& target_encoder,
+                           std::map<std::string, double>& stats);
   void check_batch(const torch::Tensor& z_online, const SequenceBatch& batch) const;
   // f_m(obs) and normalize(g_m(f_m(obs))) without gradient: the target sides of the losses.
   torch::Tensor target_latent(EncoderImpl& target_encoder, const torch::Tensor& obs);
