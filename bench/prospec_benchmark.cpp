@@ -1,10 +1,10 @@
 // prospec_benchmark: what the ProSpec components cost on this CPU (docs/BENCHMARKS.md,
 // "ProSpec components").
 //   1. One action at batch 1 through ActingModel::act (encoder + policy, or encoder + planner):
-//      plain policy vs planner (k=3, t=6) and (k=9, t=3), pixels and state, each on the libtorch
-//      networks and on FastActing (system.fast_acting), all interleaved; also plan() alone on
-//      both paths, and what this CPU streams (read bandwidth, DenseLayer's GEMV rate) against
-//      the bytes of weights one plan reads.
+//      plain policy vs planner (k=3, t=6), (k=9, t=3) and (k=32, t=6), pixels and state, each on
+//      the libtorch networks and on FastActing (system.fast_acting), all interleaved; also plan()
+//      alone on both paths, and what this CPU streams (read bandwidth, DenseLayer's GEMV rate)
+//      against the bytes of weights one plan reads.
 //   2. One Learner::update() at batch 512 without the ProSpec losses, with the prediction loss,
 //      with prediction + cycle loss (pixels and state), and where the extra time goes: the
 //      target encoder on the U future observations, the rest of the prediction loss, the cycle
@@ -137,6 +137,7 @@ void acting_benchmark(bool pixels, int reps) {
       {"plain policy", {"prospec.planner_enabled=false"}},
       {"planner k=3 t=6", {"prospec.planner_candidates=3", "prospec.planner_horizon=6"}},
       {"planner k=9 t=3", {"prospec.planner_candidates=9", "prospec.planner_horizon=3"}},
+      {"planner k=32 t=6", {"prospec.planner_candidates=32", "prospec.planner_horizon=6"}},
   };
   std::vector<std::unique_ptr<ActingModel>> models;
   std::vector<std::function<void()>> calls;

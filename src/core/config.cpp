@@ -85,6 +85,9 @@ void check_prospec_combinations(const ProSpecConfig& c) {
           "prospec.cycle_distance",
           "'projected' needs prediction_loss: it compares through the prediction loss's heads g, "
           "q and g_m (enable it or use 'latent_mse')");
+  require(c.latent_consistency_steps <= c.prediction_steps, "prospec.latent_consistency_steps",
+          "must be <= prediction_steps (" + std::to_string(c.prediction_steps) +
+              "): the term covers steps the prediction loss imagines");
 }
 
 YAML::Node parse_yaml(const std::string& text) {

@@ -133,6 +133,8 @@ std::vector<ConfigField> make_fields() {
   p.add("planner_enabled", &ProSpecConfig::planner_enabled, any_value());
   p.add("planner_candidates", &ProSpecConfig::planner_candidates, within(1, kMaxPlannerCandidates));
   p.add("planner_horizon", &ProSpecConfig::planner_horizon, within(0, kMaxPlannerHorizon));
+  p.add("planner_candidate_temperature", &ProSpecConfig::planner_candidate_temperature,
+        within(0, 100));
   p.add("planner_rollout_policy", &ProSpecConfig::planner_rollout_policy,
         one_of({"sample", "mean"}));
   p.add("dynamics", &ProSpecConfig::dynamics, one_of({"flow", "mlp"}), kMustMatch);
@@ -146,6 +148,10 @@ std::vector<ConfigField> make_fields() {
   p.add("projection_target_tau", &ProSpecConfig::projection_target_tau, within(0, 1));
   p.add("prediction_batch", &ProSpecConfig::prediction_batch, within(0, 1 << 20));
   p.add("latent_consistency_weight", &ProSpecConfig::latent_consistency_weight, within(0, 1e6));
+  p.add("latent_consistency_gradient", &ProSpecConfig::latent_consistency_gradient,
+        one_of({"encoder", "dynamics"}));
+  p.add("latent_consistency_decay", &ProSpecConfig::latent_consistency_decay, within(1e-6, 1));
+  p.add("latent_consistency_steps", &ProSpecConfig::latent_consistency_steps, within(0, 64));
   p.add("cycle_loss", &ProSpecConfig::cycle_loss, any_value(), kMustMatch);
   p.add("lambda_c", &ProSpecConfig::lambda_c, within(0, 1e6));
   p.add("cycle_batch", &ProSpecConfig::cycle_batch, within(1, 1 << 20));

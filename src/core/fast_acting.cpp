@@ -113,7 +113,9 @@ std::vector<PlanResult> FastActing::plan_batch(const ProspectivePlanner& planner
   // First actions, as ProspectivePlanner draws them: in evaluation candidate 0 is the mean and
   // only the other k - 1 get noise; the trunk runs once per stream for its k copies of z.
   const int64_t noisy = deterministic ? k - 1 : k;
-  const auto noise = noisy > 0 ? randn(n * noisy, a, gen) : torch::Tensor();
+  auto noise = noisy > 0 ? randn(n * noisy, a, gen) : torch::Tensor();
+  // The temperature scales the std: tanh(mu + (T eps) std), the same draws.
+  if (noisy > 0 && planner.temperature() != 1.0) noise.mul_(planner.temperature());
   for (int64_t s = 0; s < n; ++s) {
     actor_.sample_repeated(z0 + s * dim, k,
                            noisy > 0 ? noise.data_ptr<float>() + s * noisy * a : nullptr,

@@ -121,8 +121,9 @@ std::pair<torch::Tensor, torch::Tensor> ActorImpl::forward(const torch::Tensor& 
   return {out[0], log_std};
 }
 
-PolicySample ActorImpl::sample(const torch::Tensor& z, OptionalGenerator gen) {
+PolicySample ActorImpl::sample(const torch::Tensor& z, OptionalGenerator gen, double noise_scale) {
   auto [mu, log_std] = forward(z);
+  if (noise_scale != 1.0) log_std = log_std + std::log(noise_scale);
   auto noise =
       torch::randn(mu.sizes(), gen, torch::TensorOptions().dtype(mu.dtype())).to(mu.device());
   auto u = mu + noise * log_std.exp();

@@ -34,7 +34,8 @@ std::unique_ptr<AuxiliaryObjective> make_prospec_objective(const ProSpecConfig& 
 ProspectivePlanner make_prospective_planner(const ProSpecConfig& config, double discount) {
   validate(config);
   return ProspectivePlanner(config.planner_candidates, config.planner_horizon, discount,
-                            parse_rollout_policy(config.planner_rollout_policy));
+                            parse_rollout_policy(config.planner_rollout_policy),
+                            config.planner_candidate_temperature);
 }
 
 }  // namespace prospec::core

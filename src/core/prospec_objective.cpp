@@ -123,10 +123,11 @@ torch::Tensor ProSpecObjective::prediction_loss(const torch::Tensor& z_online,
   const auto imagined =
       dynamics_->rollout(z_online.narrow(0, 0, b), batch.actions.narrow(0, 0, b).narrow(1, 0, u))
           .narrow(1, 1, u);
-  return prediction_from(imagined, batch, target_encoder, stats);
+  return prediction_from(z_online.narrow(0, 0, b), imagined, batch, target_encoder, stats);
 }
 
-torch::Tensor ProSpecObjective::prediction_from(const torch::Tensor& imagined,
+torch::Tensor ProSpecObjective::prediction_from(const torch::Tensor& z_start,
+                                                const torch::Tensor& imagined,
                                                 const SequenceBatch& batch,
                                                 EncoderImpl& target_encoder,
                                                 std::map<std::string, double>& stats) {
@@ -155,13 +156,33 @@ torch::Tensor ProSpecObjective::prediction_from(const torch::Tensor& imagined,
   stats["prospec/pred_loss"] = loss.item<double>();
   stats["prospec/pred_cosine"] = ((cosine * valid).sum() / valid.sum().clamp_min(1)).item<double>();
   if (config_.latent_consistency_weight > 0) {
-    // Beside eq. 4 (latent_consistency_weight, not the paper's): z_hat_u itself on f_m(o_u).
-    const auto mse = (imagined - target_latents).pow(2).mean(2);  // [B, U]
-    const auto term = (mse * valid).sum(1).mean();
+    const auto term = latent_consistency(z_start, imagined, target_latents, valid, batch);
     stats["prospec/latent_consistency"] = term.item<double>();
     loss = loss + config_.latent_consistency_weight * term;
   }
   return loss;
+}
+
+torch::Tensor ProSpecObjective::latent_consistency(const torch::Tensor& z_start,
+                                                   const torch::Tensor& imagined,
+                                                   const torch::Tensor& target_latents,
+                                                   const torch::Tensor& valid,
+                                                   const SequenceBatch& batch) {
+  // Beside eq. 4 (not the paper's): z_hat_u itself on f_m(o_u), over the first s steps, step u
+  // weighted decay^u.
+  const int64_t b = z_start.size(0);
+  const int64_t s = config_.latent_consistency_steps > 0 ? config_.latent_consistency_steps
+                                                         : config_.prediction_steps;
+  torch::Tensor predicted = imagined.narrow(1, 0, s);
+  if (config_.latent_consistency_gradient == "dynamics") {
+    // Its own rollout from the detached start: eq. 4's rollout keeps the encoder's gradient.
+    predicted = dynamics_->rollout(z_start.detach(), batch.actions.narrow(0, 0, b).narrow(1, 0, s))
+                    .narrow(1, 1, s);
+  }
+  const auto weights =
+      torch::pow(config_.latent_consistency_decay, torch::arange(s, valid.options()));  // [s]
+  const auto mse = (predicted - target_latents.narrow(1, 0, s)).pow(2).mean(2);         // [B, s]
+  return (mse * valid.narrow(1, 0, s) * weights).sum(1).mean();
 }
 
 torch::Tensor ProSpecObjective::target_latent(EncoderImpl& target_encoder,
@@ -270,7 +291,8 @@ torch::Tensor ProSpecObjective::loss(const torch::Tensor& z_online, const Sequen
         torch::cat({padded(batch.actions.narrow(0, 0, b).narrow(1, 0, u)), padded(start.actions)}));
     const auto imagined = joint.narrow(0, 0, b).narrow(1, 1, u);
     const auto forward = joint.narrow(0, b, start.z0.size(0)).narrow(1, 0, t + 1);
-    total = total + config_.lambda_pred * prediction_from(imagined, batch, target_encoder, stats);
+    total = total + config_.lambda_pred * prediction_from(z_online.narrow(0, 0, b), imagined, batch,
+                                                          target_encoder, stats);
     const double weight = cycle_weight(env_steps);
     stats["prospec/lambda_c"] = weight;
     total = total + weight * cycle_from(start, forward, batch, target_encoder, stats);

@@ -40,12 +40,17 @@ RolloutPolicy parse_rollout_policy(const std::string& name) {
                               "'");
 }
 
-ProspectivePlanner::ProspectivePlanner(int k, int horizon, double discount, RolloutPolicy rollout)
-    : k_(k), horizon_(horizon), discount_(discount), rollout_(rollout) {
+ProspectivePlanner::ProspectivePlanner(int k, int horizon, double discount, RolloutPolicy rollout,
+                                       double temperature)
+    : k_(k), horizon_(horizon), discount_(discount), rollout_(rollout), temperature_(temperature) {
   check_params(k, horizon);
   if (!(discount > 0 && discount <= 1)) {
     throw std::invalid_argument("ProspectivePlanner: discount must be in (0, 1], got " +
                                 std::to_string(discount));
+  }
+  if (!(temperature >= 0 && std::isfinite(temperature))) {
+    throw std::invalid_argument("ProspectivePlanner: temperature must be finite and >= 0, got " +
+                                std::to_string(temperature));
   }
 }
 
@@ -77,18 +82,18 @@ std::vector<PlanResult> ProspectivePlanner::plan_batch(const torch::Tensor& z, A
   const int64_t n = z.size(0), k = k_, dim = z.size(1);
   const auto candidates = z.repeat_interleave(k, 0);  // [N k, D], stream-major
 
-  // First actions (eq. 32): k draws from pi(z_t) per stream. In evaluation candidate 0 is the
-  // policy mean, so k = 1 is exactly the deterministic policy.
+  // First actions (eq. 32): k draws from pi(z_t) per stream, the std scaled by the temperature.
+  // In evaluation candidate 0 is the policy mean, so k = 1 is exactly the deterministic policy.
   torch::Tensor first;
   if (deterministic) {
     first = actor.mean_action(z).unsqueeze(1);  // [N, 1, A]
     if (k > 1) {
-      auto drawn = actor.sample(z.repeat_interleave(k - 1, 0), gen).action;
+      auto drawn = actor.sample(z.repeat_interleave(k - 1, 0), gen, temperature_).action;
       first = torch::cat({first, drawn.reshape({n, k - 1, -1})}, 1);
     }
     first = first.reshape({n * k, -1});
   } else {
-    first = actor.sample(candidates, gen).action;
+    first = actor.sample(candidates, gen, temperature_).action;
   }
 
   // Imagined steps j = 1..t through the dynamics; the policy picks a_j at each imagined z_j.

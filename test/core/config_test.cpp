@@ -207,6 +207,10 @@ TEST(ConfigTest, BadProSpecValuesNameTheKey) {
       {"{prediction_loss: false, planner_enabled: false, cycle_distance: projected}",
        "prospec.cycle_distance"},
       {"prediction_batch: -1", "prospec.prediction_batch"},
+      {"latent_consistency_gradient: critic", "prospec.latent_consistency_gradient"},
+      {"latent_consistency_decay: 0", "prospec.latent_consistency_decay"},
+      {"latent_consistency_decay: 1.5", "prospec.latent_consistency_decay"},
+      {"{prediction_steps: 3, latent_consistency_steps: 4}", "prospec.latent_consistency_steps"},
       {"cycle_rampup_end: 50000", "prospec.cycle_rampup_end_env_steps"},  // the old name
   };
   for (const auto& [yaml, key] : cases) {

@@ -107,6 +107,24 @@ TEST(FastActingTest, PlansAsTheLibtorchPlannerDoes) {
   EXPECT_EQ(differing_best, 0) << "of " << plans << " plans";
 }
 
+// With a candidate temperature other than 1 (issue 26) and more candidates (k = 32).
+TEST(FastActingTest, PlansAsTheLibtorchPlannerDoesWithACandidateTemperature) {
+  torch::manual_seed(22);
+  Networks n(128);
+  int differing_best = 0, plans = 0;
+  for (auto [k, temperature] : {std::tuple{5, 2.0}, {32, 0.5}, {3, 0.0}}) {
+    const ProspectivePlanner planner(k, 3, 0.99, RolloutPolicy::kSample, temperature);
+    for (int trial = 0; trial < 6; ++trial) {
+      const auto z = torch::tanh(2 * torch::randn({1, kLatent}));
+      for (bool deterministic : {false, true}) {
+        differing_best += !expect_same_plan(n, planner, z, deterministic, 200 + trial);
+        ++plans;
+      }
+    }
+  }
+  EXPECT_EQ(differing_best, 0) << "of " << plans << " plans";
+}
+
 TEST(FastActingTest, PlansAsTheLibtorchPlannerDoesAtTable14Sizes) {
   torch::manual_seed(22);
   Networks n(1024);  // Table 14: actor and critic 1024 wide

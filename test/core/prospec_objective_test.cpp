@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -341,8 +343,10 @@ TEST(ProSpecObjectiveTest, PredictionLossIsOneMinusCosineSummedOverSteps) {
 // Row by row, without the objective's batching: z_hat_u = h^u(z, a_0..a_{u-1}) and the target
 // encoder's f_m(o_u), term(z_hat_u, f_m(o_u)) summed over u = 1..U, then the mean over rows.
 template <typename Term>
-double mean_over_rows_of_summed_steps(Fixture& f, const torch::Tensor& z,
-                                      const SequenceBatch& batch, Term term) {
+// Step u's term weighted step_weight(u) (0 leaves the step out).
+double mean_over_rows_of_summed_steps(
+    Fixture& f, const torch::Tensor& z, const SequenceBatch& batch, Term term,
+    const std::function<double(int64_t)>& step_weight = [](int64_t) { return 1.0; }) {
   torch::NoGradGuard no_grad;
   double total = 0;
   for (int64_t n = 0; n < kBatch; ++n) {
@@ -350,6 +354,7 @@ double mean_over_rows_of_summed_steps(Fixture& f, const torch::Tensor& z,
     for (int64_t u = 0; u < kSteps; ++u) {
       latent = f.dynamics->forward(latent, batch.actions.narrow(0, n, 1).select(1, u));
       total +=
+          step_weight(u) *
           term(latent, f.target_encoder->forward(batch.future_obs.narrow(0, n, 1).select(1, u)));
     }
   }
@@ -408,6 +413,89 @@ TEST(ProSpecObjectiveTest, LatentConsistencyAddsTheImaginedLatentsMseToEq4) {
                          .item<double>();
   EXPECT_DOUBLE_EQ(eq4, plain_stats.at("prospec/pred_loss"));
   EXPECT_EQ(plain_stats.count("prospec/latent_consistency"), 0u);
+}
+
+// latent_consistency_decay rho and latent_consistency_steps s: step u's term weighted rho^u,
+// only the first s steps (recomputed from the parts as above).
+TEST(ProSpecObjectiveTest, LatentConsistencyDecayAndStepsWeightTheSteps) {
+  torch::manual_seed(19);
+  auto config = small_config();
+  config.cycle_loss = false;
+  config.latent_consistency_weight = 2.0;
+  config.latent_consistency_decay = 0.5;
+  config.latent_consistency_steps = 3;
+  Fixture f(config);
+  const auto batch = random_batch();
+  std::map<std::string, double> stats;
+  const auto z = f.encoder->forward(f.obs).detach();
+  const double loss =
+      f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>();
+  const double expected = mean_over_rows_of_summed_steps(
+      f, z, batch,
+      [](const torch::Tensor& z_hat, const torch::Tensor& z_target) {
+        return (z_hat - z_target).pow(2).mean().item<double>();
+      },
+      [](int64_t u) { return u < 3 ? std::pow(0.5, static_cast<double>(u)) : 0.0; });
+  EXPECT_GT(expected, 0.01);
+  EXPECT_NEAR(stats.at("prospec/latent_consistency"), expected, 1e-4);
+  EXPECT_NEAR(loss, stats.at("prospec/pred_loss") + 2.0 * expected, 1e-4);
+}
+
+// Where the latent-consistency term's gradient goes: the difference it makes to each module's
+// gradient (the same initial weights with and without the term). "encoder": the online encoder
+// and the dynamics; "dynamics": the dynamics only. Never the heads or the target encoder.
+TEST(ProSpecObjectiveTest, LatentConsistencyGradientReachesTheModulesItsModeNames) {
+  const auto batch = random_batch();
+  auto gradients = [&batch](const ProSpecConfig& config) {
+    torch::manual_seed(23);
+    Fixture f(config);
+    {
+      // Off the identity start (zero output layers), so that every path carries a gradient.
+      torch::NoGradGuard no_grad;
+      for (auto& p : f.prospec().dynamics().parameters()) p.add_(0.1 * torch::randn_like(p));
+    }
+    std::map<std::string, double> stats;
+    f.prospec()
+        .prediction_loss(f.encoder->forward(f.obs), batch, *f.target_encoder, stats)
+        .backward();
+    std::map<std::string, std::vector<torch::Tensor>> out;
+    auto grads = [](torch::nn::Module& m) {
+      std::vector<torch::Tensor> g;
+      for (const auto& p : m.parameters()) {
+        g.push_back(p.grad().defined() ? p.grad().clone() : torch::zeros_like(p));
+      }
+      return g;
+    };
+    out["encoder"] = grads(*f.encoder);
+    out["dynamics"] = grads(*f.dynamics);
+    out["heads"] = grads(f.prospec().heads());
+    out["target_encoder"] = grads(*f.target_encoder);
+    return out;
+  };
+  auto differs = [](const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+    double most = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      most = std::max(most, (a[i] - b[i]).abs().max().item<double>());
+    }
+    return most;
+  };
+  auto config = small_config();
+  config.cycle_loss = false;
+  const auto without = gradients(config);
+  config.latent_consistency_weight = 1.0;
+  for (const std::string mode : {"encoder", "dynamics"}) {
+    SCOPED_TRACE(mode);
+    config.latent_consistency_gradient = mode;
+    const auto with = gradients(config);
+    EXPECT_GT(differs(with.at("dynamics"), without.at("dynamics")), 1e-4);
+    if (mode == "encoder") {
+      EXPECT_GT(differs(with.at("encoder"), without.at("encoder")), 1e-4);
+    } else {
+      EXPECT_EQ(differs(with.at("encoder"), without.at("encoder")), 0.0);
+    }
+    EXPECT_EQ(differs(with.at("heads"), without.at("heads")), 0.0);
+    EXPECT_EQ(differs(with.at("target_encoder"), without.at("target_encoder")), 0.0);
+  }
 }
 
 TEST(ProSpecObjectiveTest, CycleLossCanBeDrivenDown) {

@@ -177,14 +177,40 @@ TEST(ProspectivePlannerTest, ParamsChangeBetweenActionsAndBadValuesChangeNothing
   EXPECT_THROW(parse_rollout_policy("greedy"), std::invalid_argument);
 }
 
+// The candidate temperature T scales the std of the first actions' Gaussian: from the same
+// draws, atanh(first action) - mu is T times that of the policy's sample; T = 0 gives the mean.
+// Evaluation's candidate 0 stays the mean at any T.
+TEST(ProspectivePlannerTest, CandidateTemperatureScalesTheFirstActionsSpread) {
+  torch::manual_seed(7);
+  Fixture f;
+  torch::NoGradGuard no_grad;
+  const auto mu = f.actor->forward(f.z).first;  // [1, A]
+  auto offsets = [&](double temperature, bool deterministic) {
+    ProspectivePlanner planner(5, 2, kGamma, RolloutPolicy::kSample, temperature);
+    const auto r = planner.plan(f.z, *f.actor, *f.critic, f.dynamics, deterministic, generator(9));
+    return torch::atanh(r.actions.select(1, 0).clamp(-1 + 1e-6, 1 - 1e-6)) - mu;  // [k, A]
+  };
+  const auto policy = offsets(1.0, false), wide = offsets(2.5, false);
+  EXPECT_GT(policy.abs().max().item<double>(), 0.05);
+  EXPECT_LT((wide - 2.5 * policy).abs().max().item<double>(), 1e-3);
+  EXPECT_LT(offsets(0.0, false).abs().max().item<double>(), 1e-4);  // every candidate the mean
+  const auto evaluated = offsets(2.5, true);
+  EXPECT_LT(evaluated[0].abs().max().item<double>(), 1e-4);
+  EXPECT_GT(evaluated.narrow(0, 1, 4).abs().max().item<double>(), 0.05);
+  EXPECT_THROW(ProspectivePlanner(3, 6, kGamma, RolloutPolicy::kSample, -1), std::invalid_argument);
+}
+
 TEST(ProspectivePlannerTest, FactoryUsesTheConfig) {
   ProSpecConfig config;
   auto planner = make_prospective_planner(config, 0.99);
   EXPECT_EQ(planner.candidates(), 3);  // Table 14 k
   EXPECT_EQ(planner.horizon(), 6);     // Table 14 t
   EXPECT_EQ(planner.rollout(), RolloutPolicy::kSample);
+  EXPECT_EQ(planner.temperature(), 1.0);
   config.planner_rollout_policy = "mean";
+  config.planner_candidate_temperature = 2.0;
   EXPECT_EQ(make_prospective_planner(config, 0.99).rollout(), RolloutPolicy::kMean);
+  EXPECT_EQ(make_prospective_planner(config, 0.99).temperature(), 2.0);
 }
 
 }  // namespace

@@ -70,7 +70,10 @@ class ActorImpl : public torch::nn::Module {
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& z);
   // Reparameterised sample; the Gaussian noise is drawn on the CPU from `gen` (a CPU generator)
   // and moved to z's device, so the same seed gives the same actions on every device.
-  PolicySample sample(const torch::Tensor& z, OptionalGenerator gen = kNoGenerator);
+  // noise_scale T scales the Gaussian's std (the planner's candidate temperature; 1 = the
+  // policy); log_prob is that of the scaled Gaussian.
+  PolicySample sample(const torch::Tensor& z, OptionalGenerator gen = kNoGenerator,
+                      double noise_scale = 1.0);
   torch::Tensor mean_action(const torch::Tensor& z);  // tanh(mean), the deterministic policy
   int64_t action_dim() const { return action_dim_; }
   double log_std_min() const { return log_std_min_; }

@@ -19,6 +19,11 @@ struct ProSpecConfig {
   // How the policy picks the actions of imagined steps j >= 1: "sample" (Algorithm 1:
   // a ~ pi(z_hat)) or "mean" (the tanh-squashed mean, as the authors' release does).
   std::string planner_rollout_policy = "sample";
+  // Spread of the candidates' first actions (issue 26; 1 = Algorithm 1's policy samples): each
+  // is tanh(mu + T * std * eps), the policy's Gaussian with its std scaled by T. T > 1 makes
+  // the k candidates differ more than k policy samples do, T = 0 makes them all the mean.
+  // Evaluation's candidate 0 stays the policy mean.
+  double planner_candidate_temperature = 1.0;
 
   // --- Latent dynamics h (eqs. 2-3, 19-22) ---
   std::string dynamics = "flow";  // "flow" (FDM) | "mlp" (ProSpec-MLP ablation, C.1)
@@ -43,6 +48,16 @@ struct ProSpecConfig {
   // consistency), so that the planner's critic scores imagined latents from the distribution it
   // was trained on (docs/algorithm.md sec. 2, BENCHMARKS "What the planner's choices are worth").
   double latent_consistency_weight = 0.0;
+  // Where the latent-consistency term's gradient goes (issue 26): "encoder" = through z_hat's
+  // start latent into the online encoder as well as into the dynamics (as eq. 4's does);
+  // "dynamics" = the start latent detached, so the term trains h alone and the representation
+  // is shaped by SAC and the paper's losses only. The target side never has a gradient.
+  std::string latent_consistency_gradient = "encoder";
+  // Step u's term (u = 0 for z_hat_1) weighted latent_consistency_decay^u (TD-MPC2: 0.5);
+  // 1 = every step alike.
+  double latent_consistency_decay = 1.0;
+  // Imagined steps the term covers, from the first: 0 = all U (prediction_steps); at most U.
+  int latent_consistency_steps = 0;
 
   // --- Cycle-consistency loss (eqs. 7-10, Algorithm 2) ---
   bool cycle_loss = true;         // false = ProSpec-NC ablation

@@ -89,10 +89,15 @@ class ProSpecObjective : public AuxiliaryObjective {
   };
   CycleStart cycle_start(const torch::Tensor& z_online);
   int64_t prediction_rows(const torch::Tensor& z_online) const;
-  // The two losses from their forward rollouts: `imagined` z_hat_1..z_hat_U [b, U, D];
-  // `forward` z_0..z_t of the cycle's trajectories [M * n, t + 1, D].
-  torch::Tensor prediction_from(const torch::Tensor& imagined, const SequenceBatch& batch,
-                                EncoderImpl& target_encoder, std::map<std::string, double>& stats);
+  // The two losses from their forward rollouts: `imagined` z_hat_1..z_hat_U [b, U, D] from
+  // `z_start` [b, D]; `forward` z_0..z_t of the cycle's trajectories [M * n, t + 1, D].
+  torch::Tensor prediction_from(const torch::Tensor& z_start, const torch::Tensor& imagined,
+                                const SequenceBatch& batch, EncoderImpl& target_encoder,
+                                std::map<std::string, double>& stats);
+  // The latent-consistency term (latent_consistency_*): targets f_m(o_u) [b, U, D], valid [b, U].
+  torch::Tensor latent_consistency(const torch::Tensor& z_start, const torch::Tensor& imagined,
+                                   const torch::Tensor& target_latents, const torch::Tensor& valid,
+                                   const SequenceBatch& batch);
   torch::Tensor cycle_from(const CycleStart& start, const torch::Tensor& forward,
                            const SequenceBatch& batch, EncoderImpl& target_encoder,
                            std::map<std::string, double>& stats);

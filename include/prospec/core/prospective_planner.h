@@ -30,9 +30,10 @@ struct PlanResult {
 class ProspectivePlanner {
  public:
   // Throws std::invalid_argument for k outside [1, kMaxPlannerCandidates], horizon outside
-  // [0, kMaxPlannerHorizon] or discount outside (0, 1].
+  // [0, kMaxPlannerHorizon], discount outside (0, 1] or a negative temperature (the
+  // candidates' first actions' std scale, prospec.planner_candidate_temperature).
   ProspectivePlanner(int k, int horizon, double discount,
-                     RolloutPolicy rollout = RolloutPolicy::kSample);
+                     RolloutPolicy rollout = RolloutPolicy::kSample, double temperature = 1.0);
 
   // Changes k and t between two actions. Validates first: throws std::invalid_argument and
   // leaves the planner unchanged on bad values.
@@ -42,10 +43,12 @@ class ProspectivePlanner {
   int horizon() const { return horizon_; }
   double discount() const { return discount_; }
   RolloutPolicy rollout() const { return rollout_; }
+  double temperature() const { return temperature_; }
 
   // z [1, D] (the encoded current observation). Candidate 0 is the policy mean when
-  // `deterministic` (evaluation), otherwise every candidate is a policy sample; with k = 1 the
-  // result is exactly the plain policy's action (same draw as actor.sample(z, gen)). Runs
+  // `deterministic` (evaluation), otherwise every candidate is a policy sample (its std scaled
+  // by the temperature); with k = 1 and temperature 1 the result is exactly the plain policy's
+  // action (same draw as actor.sample(z, gen)). Runs
   // under torch::NoGradGuard: it trains nothing. `gen` (CPU generator) drives every draw;
   // without it the global generator is used.
   PlanResult plan(const torch::Tensor& z, ActorImpl& actor, CriticImpl& critic,
@@ -62,6 +65,7 @@ class ProspectivePlanner {
   int horizon_;
   double discount_;
   RolloutPolicy rollout_;
+  double temperature_;
 };
 
 }  // namespace prospec::core
