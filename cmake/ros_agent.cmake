@@ -14,6 +14,7 @@ add_library(prospec_agent_runtime STATIC
   src/agent/learner_schedule.cpp
   src/agent/evaluation_schedule.cpp
   src/agent/candidate_trajectories.cpp
+  src/agent/decision.cpp
   src/agent/probe_head.cpp
   src/agent/probe_visualiser.cpp
   src/agent/imagination_check.cpp

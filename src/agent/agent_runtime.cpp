@@ -437,8 +437,8 @@ struct AgentRuntime::Impl {
     refused.stream = stream;
     refused.seq = seq;
     break_segment(stream);
-    refused.note =
-        "refused observation " + std::to_string(seq) + stream_label(stream) + ": " + problem;
+    refused.notes = {{NoteKind::kRefused, "refused observation " + std::to_string(seq) +
+                                              stream_label(stream) + ": " + problem}};
     refused.answer = true;
     refused.action = core::neutral_action(task);
     sequence.remember_answer(seq, refused.action);
@@ -472,7 +472,7 @@ struct AgentRuntime::Impl {
       for (size_t i = 0; i < inputs.size(); ++i) {
         out[i].stream = inputs[i].stream;
         out[i].seq = inputs[i].seq;
-        out[i].note = "refused: " + *problem;
+        out[i].notes = {{NoteKind::kRefused, "refused: " + *problem}};
       }
       return out;
     }
@@ -491,13 +491,17 @@ struct AgentRuntime::Impl {
       }
       auto admission = s.sequence.admit(in.seq, in.first);
       stamp = in.stamp;
-      std::string note = admission.note.empty() ? "" : admission.note + stream_label(in.stream);
+      std::vector<DecisionNote> notes;
+      if (!admission.note.empty()) {
+        notes.push_back({NoteKind::kStream, admission.note + stream_label(in.stream)});
+      }
       // The updates started after the previous answer finish before this step is stored.
       if (!storing) learner->before_storing(agent_steps());
       storing = true;
       if (auto bad_reward = reward_problem(in)) {
-        note = "observation " + std::to_string(in.seq) + stream_label(in.stream) + ": " +
-               *bad_reward + ": transition dropped, new segment";
+        notes = {{NoteKind::kDropped, "observation " + std::to_string(in.seq) +
+                                          stream_label(in.stream) + ": " + *bad_reward +
+                                          ": transition dropped, new segment"}};
         admission.continues = false;
       }
       if (admission.continues) {
@@ -506,14 +510,14 @@ struct AgentRuntime::Impl {
         begin_segment(in);
       }
       if (autosave_failure) {
-        note += (note.empty() ? "" : "; ") + *autosave_failure;
+        notes.push_back({NoteKind::kAutosave, *autosave_failure});
         autosave_failure.reset();
       }
       s.step_targets_valid = admission.continues && probe != nullptr;
       if (in.last) finish_episode(in.stream);
       out[i].stream = in.stream;
       out[i].seq = in.seq;
-      out[i].note = note;
+      out[i].notes = std::move(notes);
       acting[i] = true;
       training = training || !s.episode.evaluation;
     }
@@ -527,7 +531,7 @@ struct AgentRuntime::Impl {
     const auto failure = learner->error();
     for (size_t i = 0; i < inputs.size(); ++i) {
       if (!acting[i]) continue;
-      if (failure) out[i].note += (out[i].note.empty() ? "" : "; ") + *failure;
+      if (failure) out[i].notes.push_back({NoteKind::kLearner, *failure});
       streams[inputs[i].stream].sequence.remember_answer(out[i].seq, out[i].action);
     }
     return out;
@@ -599,7 +603,7 @@ std::vector<Decision> AgentRuntime::on_observations(const std::vector<AgentInput
     for (size_t i = 0; i < inputs.size(); ++i) {
       out[i].stream = inputs[i].stream;
       out[i].seq = inputs[i].seq;
-      out[i].note = "the agent is shutting down";
+      out[i].notes = {{NoteKind::kRefused, "the agent is shutting down"}};
     }
     return out;
   }
@@ -612,7 +616,8 @@ Decision AgentRuntime::refuse(uint64_t seq, const std::string& problem, int stre
     Decision d;
     d.stream = stream;
     d.seq = seq;
-    d.note = "refused observation " + std::to_string(seq) + ": no stream " + std::to_string(stream);
+    d.notes = {{NoteKind::kRefused, "refused observation " + std::to_string(seq) + ": no stream " +
+                                        std::to_string(stream)}};
     return d;
   }
   return impl_->refusal(stream, seq, problem);

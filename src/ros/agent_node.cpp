@@ -352,15 +352,28 @@ void AgentNode::spin(const std::function<bool()>& stop_requested) {
            static_cast<unsigned long>(runtime_->agent_steps()), saved.c_str());
 }
 
-void AgentNode::report_note(const std::string& note) {
+void AgentNode::report_notes(const agent::Decision& d) {
   // One throttle per kind (each macro call site throttles on its own), so a burst of one kind
   // does not hide another.
-  if (note.rfind("refused", 0) == 0) {
-    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", note.c_str());
-  } else if (note.rfind("dropped", 0) == 0) {
-    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", note.c_str());
-  } else {
-    ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", note.c_str());
+  for (const auto& note : d.notes) {
+    const char* text = note.text.c_str();
+    switch (note.kind) {
+      case agent::NoteKind::kRefused:
+        ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", text);
+        break;
+      case agent::NoteKind::kDropped:
+        ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", text);
+        break;
+      case agent::NoteKind::kStream:
+        ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", text);
+        break;
+      case agent::NoteKind::kAutosave:
+        ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", text);
+        break;
+      case agent::NoteKind::kLearner:
+        ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", text);
+        break;
+    }
   }
 }
 
@@ -504,7 +517,7 @@ void AgentNode::act_on(const std::vector<int>& streams) {
         // Unusable as data, but a lock-step simulator waits for an answer: the runtime breaks
         // the episode segment and answers with a neutral action.
         auto d = runtime_->refuse(msg->seq, *problem, i);
-        if (!d.note.empty()) report_note(d.note);
+        report_notes(d);
         if (d.answer) answer(i, *msg, d.action);
         continue;
       }
@@ -542,7 +555,7 @@ void AgentNode::act_on(const std::vector<int>& streams) {
       if (d.answer) answer(d.stream, msg, d.action);
       continue;
     }
-    if (!d.note.empty()) report_note(d.note);
+    report_notes(d);
     if (d.answer) answer(d.stream, msg, d.action);
     if (d.stream != 0) continue;
     // Stream 0's camera image on its own topic, for rviz's Image display.

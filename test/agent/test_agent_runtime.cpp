@@ -88,7 +88,7 @@ class LockStepDriver {
     std::vector<double> actions;
     for (int i = 0; i < n; ++i) {
       auto d = agent.on_observation(next_input());
-      EXPECT_TRUE(d.answer) << d.note;
+      EXPECT_TRUE(d.answer) << d.note();
       actions.insert(actions.end(), d.action.begin(), d.action.end());
       answer(d);
     }
@@ -260,8 +260,8 @@ TEST(AgentRuntime, AFullDiskFailsTheAutosaveInOneLineAndTrainingGoesOn) {
   bool saved_once = false;
   for (int i = 0; i < 600 && failure.empty(); ++i) {
     auto d = agent.on_observation(driver.next_input());
-    ASSERT_TRUE(d.answer) << d.note;
-    if (d.note.find("autosave") != std::string::npos) failure = d.note;
+    ASSERT_TRUE(d.answer) << d.note();
+    if (d.has_note(NoteKind::kAutosave)) failure = d.note();
     driver.answer(d);
     if (failure.empty() && fs::exists(dir + "/autosave/state.pt")) saved_once = true;
   }
@@ -339,7 +339,8 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   wrong.state.pop_back();
   auto d = agent.on_observation(wrong);
   EXPECT_TRUE(d.answer);  // answered, so a lock-step simulator does not stall
-  EXPECT_NE(d.note.find("state has"), std::string::npos) << d.note;
+  EXPECT_NE(d.note().find("state has"), std::string::npos) << d.note();
+  EXPECT_TRUE(d.has_note(NoteKind::kRefused));
   EXPECT_EQ(agent.agent_steps(), steps);  // nothing stored
 
   // The refused one comes again (the simulator republishes what it had no answer to): the
@@ -356,20 +357,23 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   old.seq = 3;
   d = agent.on_observation(old);
   EXPECT_TRUE(d.answer);
-  EXPECT_NE(d.note.find("re-synchronised (seq 3 after"), std::string::npos) << d.note;
+  EXPECT_NE(d.note().find("re-synchronised (seq 3 after"), std::string::npos) << d.note();
+  EXPECT_TRUE(d.has_note(NoteKind::kStream));
   EXPECT_EQ(agent.agent_steps(), steps);
 
   auto nan_reward = driver.next_input();
   nan_reward.reward = NAN;
   d = agent.on_observation(nan_reward);
   EXPECT_TRUE(d.answer);
-  EXPECT_NE(d.note.find("reward"), std::string::npos);
+  EXPECT_NE(d.note().find("reward"), std::string::npos);
+  ASSERT_EQ(d.notes.size(), 1u);
+  EXPECT_EQ(d.notes[0].kind, NoteKind::kDropped);
   EXPECT_EQ(agent.agent_steps(), steps);  // the transition was dropped
   driver.answer(d);
 
   d = agent.on_observation(driver.next_input());  // continues the new segment
   EXPECT_TRUE(d.answer);
-  EXPECT_TRUE(d.note.empty()) << d.note;
+  EXPECT_TRUE(d.note().empty()) << d.note();
   EXPECT_EQ(agent.agent_steps(), steps + 1);
   driver.answer(d);
 
@@ -378,7 +382,8 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   LockStepDriver restarted(env2, 1000);
   d = agent.on_observation(restarted.next_input());
   EXPECT_TRUE(d.answer);
-  EXPECT_NE(d.note.find("restarted"), std::string::npos) << d.note;
+  EXPECT_NE(d.note().find("restarted"), std::string::npos) << d.note();
+  EXPECT_TRUE(d.has_note(NoteKind::kStream));
   restarted.answer(d);
   restarted.run(agent, 5);
   EXPECT_EQ(agent.agent_steps(), steps + 1 + 5);
@@ -392,7 +397,7 @@ TEST(AgentRuntime, BadAndOutOfOrderObservationsAreHandled) {
   d = agent.on_observation(restarted.next_input());
   EXPECT_TRUE(d.answer);
   EXPECT_FALSE(d.repeated);
-  EXPECT_NE(d.note.find("re-synchronised"), std::string::npos) << d.note;
+  EXPECT_NE(d.note().find("re-synchronised"), std::string::npos) << d.note();
   restarted.answer(d);
   const auto before = agent.agent_steps();
   restarted.run(agent, 4);
@@ -417,7 +422,7 @@ TEST(AgentRuntime, AnObservationAnsweredLastGetsTheSameAnswerAndChangesNothing) 
     EXPECT_TRUE(again.repeated);
     EXPECT_EQ(again.seq, in.seq);
     EXPECT_EQ(again.action, first.action);  // a fresh draw would differ
-    EXPECT_TRUE(again.note.empty()) << again.note;
+    EXPECT_TRUE(again.note().empty()) << again.note();
   }
   agent.settle();
   EXPECT_EQ(agent.agent_steps(), steps);
@@ -426,7 +431,7 @@ TEST(AgentRuntime, AnObservationAnsweredLastGetsTheSameAnswerAndChangesNothing) 
   const auto next = agent.on_observation(driver.next_input());
   EXPECT_TRUE(next.answer);
   EXPECT_FALSE(next.repeated);
-  EXPECT_TRUE(next.note.empty()) << next.note;
+  EXPECT_TRUE(next.note().empty()) << next.note();
   EXPECT_EQ(agent.agent_steps(), steps + 1);
 }
 
@@ -559,7 +564,7 @@ TEST(AgentRuntime, WithoutOverlapEveryAnswerComesAfterItsUpdates) {
   for (int i = 0; i < 60; ++i) {
     auto in = driver.next_input();
     auto d = agent.on_observation(in);
-    ASSERT_TRUE(d.answer) << d.note;
+    ASSERT_TRUE(d.answer) << d.note();
     // No settle(): the updates ran before the answer. The episode's last observation is not
     // acted on, so its update comes with the next observation.
     if (!in.last) {
@@ -579,7 +584,7 @@ TEST(AgentRuntime, AsynchronousUpdatesNeverPassTheCap) {
   LockStepDriver driver(env, 40);
   for (int i = 0; i < 100; ++i) {
     auto d = agent.on_observation(driver.next_input());
-    ASSERT_TRUE(d.answer) << d.note;
+    ASSERT_TRUE(d.answer) << d.note();
     EXPECT_LE(agent.updates(), agent.agent_steps() / 2) << i;
     driver.answer(d);
   }
@@ -604,7 +609,7 @@ Played play(AgentRuntime& agent, LockStepDriver& driver, int n) {
   for (int i = 0; i < n; ++i) {
     p.inputs.push_back(driver.next_input());
     p.decisions.push_back(agent.on_observation(p.inputs.back()));
-    EXPECT_TRUE(p.decisions.back().answer) << p.decisions.back().note;
+    EXPECT_TRUE(p.decisions.back().answer) << p.decisions.back().note();
     driver.answer(p.decisions.back());
   }
   return p;
@@ -697,7 +702,7 @@ StreamsRecord two_stream_run(uint64_t seed, const std::string& dir, int rounds) 
     EXPECT_EQ(decisions.size(), 2u);
     for (int s = 0; s < 2; ++s) {
       const auto& d = decisions[s];
-      EXPECT_TRUE(d.answer) << d.note;
+      EXPECT_TRUE(d.answer) << d.note();
       EXPECT_EQ(d.stream, s);
       r.actions[s].insert(r.actions[s].end(), d.action.begin(), d.action.end());
       r.planned += d.cq.empty() ? 0 : 1;
@@ -759,7 +764,7 @@ TEST(AgentRuntime, AStreamThatLeavesHoldsNothingAndRejoins) {
   const auto steps_before = agent.agent_steps();
   for (int i = 0; i < 100; ++i) {
     auto d = agent.on_observation(d0.next_input());
-    EXPECT_TRUE(d.answer) << d.note;
+    EXPECT_TRUE(d.answer) << d.note();
     d0.answer(d);
   }
   EXPECT_GT(agent.agent_steps(), steps_before);
@@ -772,7 +777,7 @@ TEST(AgentRuntime, AStreamThatLeavesHoldsNothingAndRejoins) {
   const auto steps_rejoin = agent.agent_steps();
   for (int i = 0; i < 10; ++i) {
     auto decisions = agent.on_observations({d0.next_input(), d1b.next_input()});
-    EXPECT_TRUE(decisions[0].answer && decisions[1].answer) << decisions[1].note;
+    EXPECT_TRUE(decisions[0].answer && decisions[1].answer) << decisions[1].note();
     d0.answer(decisions[0]);
     d1b.answer(decisions[1]);
   }
@@ -793,11 +798,12 @@ TEST(AgentRuntime, ObservationsNamingAStreamBadlyAreRefused) {
   auto decisions = agent.on_observations({outside});
   ASSERT_EQ(decisions.size(), 1u);
   EXPECT_FALSE(decisions[0].answer);
-  EXPECT_NE(decisions[0].note.find("names stream 2, but the agent has 2"), std::string::npos)
-      << decisions[0].note;
+  EXPECT_NE(decisions[0].note().find("names stream 2, but the agent has 2"), std::string::npos)
+      << decisions[0].note();
   decisions = agent.on_observations({in, in});
   EXPECT_FALSE(decisions[0].answer || decisions[1].answer);
-  EXPECT_NE(decisions[0].note.find("stream 0 given twice"), std::string::npos);
+  EXPECT_NE(decisions[0].note().find("stream 0 given twice"), std::string::npos);
+  EXPECT_TRUE(decisions[0].has_note(NoteKind::kRefused));
   EXPECT_EQ(agent.agent_steps(), 0u);
   // Nothing was taken: the same observation is still new.
   auto d = agent.on_observation(in);

@@ -24,6 +24,7 @@
 
 #include "prospec/agent/agent_input.h"
 #include "prospec/agent/candidate_trajectories.h"
+#include "prospec/agent/decision.h"
 #include "prospec/agent/imagination_check.h"
 #include "prospec/agent/learner_schedule.h"
 #include "prospec/agent/training_stats.h"
@@ -64,25 +65,6 @@ struct RuntimeOptions {
   std::string probe_body;
   int64_t eval_every_env_steps = -1;  // -1: config train.eval_every_env_steps; 0 = never
   int eval_episodes = -1;             // -1: config train.eval_episodes
-};
-
-struct Decision {
-  bool answer = false;  // publish `action` as the answer to `seq` of `stream`
-  int stream = 0;
-  uint64_t seq = 0;
-  std::vector<double> action;
-  std::string note;       // non-empty: why the observation was refused or handled specially
-  bool repeated = false;  // the observation answered last, again: the same answer, nothing else
-  bool evaluation = false;
-  bool random = false;                          // an initial uniform random step
-  std::vector<CandidateTrajectory> candidates;  // the planner's tracks (stream 0, with probe)
-  // Imagined tracks whose t steps have now all been observed, each beside the true track.
-  std::vector<RealisedTrack> realised;
-  std::vector<double> cq;
-  double latency_ms = 0;  // observation in -> action out, inside the runtime (with any wait
-                          // for the learner in reproducible mode)
-  double act_ms = 0;      // the acting copy alone: encoder + planner (or policy), the whole
-                          // batched pass this action came from
 };
 
 struct ServiceResult {

@@ -122,7 +122,7 @@ class AgentNode {
   void act_on(const std::vector<int>& streams);
   void answer(int stream, const prospec::Observation& msg, const std::vector<double>& action);
   void neutral_answer(int stream, const prospec::Observation& msg);
-  void report_note(const std::string& note);
+  void report_notes(const agent::Decision& d);  // each note under its kind's throttle
   bool on_save(prospec::SaveCheckpoint::Request& req, prospec::SaveCheckpoint::Response& res);
   bool on_load(prospec::LoadCheckpoint::Request& req, prospec::LoadCheckpoint::Response& res);
   bool on_set_planner(prospec::SetPlannerParams::Request& req,
