@@ -34,7 +34,8 @@ install(TARGETS prospec_agent_runtime
 # ROS-free tests of the runtime (driven by sim::Environment, state observations).
 # The runtime's parts alone, one file per part (no torch in these tests).
 prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
-  test/agent/test_observation_sequencer.cpp test/agent/test_learner_schedule.cpp
+  test/agent/test_observation_sequencer.cpp test/agent/test_observation_rounds.cpp
+  test/agent/test_learner_schedule.cpp
   test/agent/test_evaluation_schedule.cpp test/agent/test_imagination_check.cpp
   test/agent/test_run_statistics.cpp
   LIBS prospec_agent_runtime)

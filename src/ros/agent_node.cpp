@@ -305,6 +305,9 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   private_nh_.setParam("busy_until", 0.0);
   busy_timer_ =
       service_nh_.createWallTimer(ros::WallDuration(0.5), &AgentNode::on_busy_timer, this);
+  rounds_ = std::make_unique<agent::ObservationRounds<prospec::Observation::ConstPtr>>(
+      static_cast<int>(streams_.size()), options_.runtime.mode == agent::LearnerMode::kReproducible,
+      options_.stream_timeout, kMaxPending);
   // Subscribed last: the simulators' latched observations may arrive at once.
   for (size_t i = 0; i < streams_.size(); ++i) connect_stream(*streams_[i], static_cast<int>(i));
 }
@@ -442,23 +445,16 @@ void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation cons
       return;
     }
   }
-  if (!s.present) {
+  const auto offered = rounds_->offer(stream, msg->seq, msg, ros::WallTime::now().toSec());
+  if (offered.rejoined) {
     ROS_INFO("prospec_agent: simulator %s is back (observation %lu): it rejoins the rounds",
              s.name.c_str(), static_cast<unsigned long>(msg->seq));
-    s.present = true;
   }
-  if (!s.pending.empty() && s.pending.back()->seq == msg->seq) {
-    s.pending.back() = msg;  // a re-send of one still waiting: the same observation
-  } else {
-    if (s.pending.empty()) s.pending_since = ros::WallTime::now();
-    if (s.pending.size() >= kMaxPending) {
-      ROS_WARN_THROTTLE(2.0,
-                        "prospec_agent: %zu observations of %s wait for their round: "
-                        "dropping the oldest",
-                        s.pending.size(), s.name.c_str());
-      s.pending.pop_front();
-    }
-    s.pending.push_back(msg);
+  if (offered.dropped > 0) {
+    ROS_WARN_THROTTLE(2.0,
+                      "prospec_agent: %zu observations of %s wait for their round: "
+                      "dropping the oldest",
+                      offered.dropped, s.name.c_str());
   }
   act_when_ready();
 }
@@ -469,37 +465,16 @@ void AgentNode::act_when_ready() {
 }
 
 bool AgentNode::act_on_round() {
-  std::vector<int> ready;
-  bool complete = true;
-  ros::WallTime oldest = ros::WallTime::now();
-  for (size_t i = 0; i < streams_.size(); ++i) {
-    const auto& s = *streams_[i];
-    if (!s.pending.empty()) {
-      ready.push_back(static_cast<int>(i));
-      oldest = std::min(oldest, s.pending_since);
-    } else if (s.present) {
-      complete = false;
-    }
+  auto round = rounds_->next_round(ros::WallTime::now().toSec());
+  if (!round) return false;
+  for (int i : round->left) {
+    runtime_->stream_left(i);
+    ROS_WARN(
+        "prospec_agent: no observation from simulator %s for %.1f s: the other "
+        "simulators go on without it until it publishes again",
+        streams_[i]->name.c_str(), options_.stream_timeout);
   }
-  if (ready.empty()) return false;
-  if (streams_.size() > 1 && options_.runtime.mode == agent::LearnerMode::kReproducible &&
-      !complete) {
-    // A round takes one observation of every stream, so that the order of replay additions
-    // and updates is fixed by the streams' seqs, not by arrival. One that stays silent is left
-    // out (its simulator died or hangs) and the others go on.
-    if ((ros::WallTime::now() - oldest).toSec() < options_.stream_timeout) return false;
-    for (size_t i = 0; i < streams_.size(); ++i) {
-      auto& s = *streams_[i];
-      if (!s.pending.empty() || !s.present) continue;
-      s.present = false;
-      runtime_->stream_left(static_cast<int>(i));
-      ROS_WARN(
-          "prospec_agent: no observation from simulator %s for %.1f s: the other "
-          "simulators go on without it until it publishes again",
-          s.name.c_str(), options_.stream_timeout);
-    }
-  }
-  act_on(ready);
+  act_on(round->streams);
   return true;
 }
 
@@ -507,10 +482,7 @@ void AgentNode::act_on(const std::vector<int>& streams) {
   std::vector<agent::AgentInput> inputs;
   std::vector<prospec::Observation::ConstPtr> messages;
   for (int i : streams) {
-    auto& s = *streams_[i];
-    auto msg = std::move(s.pending.front());
-    s.pending.pop_front();
-    s.pending_since = ros::WallTime::now();  // the next one, if any, waits from now
+    auto msg = rounds_->take(i, ros::WallTime::now().toSec());
     agent::AgentInput input;
     if (auto problem = to_agent_input(*msg, input)) {
       if (options_.config.pixels()) {

@@ -32,7 +32,6 @@
 #include <ros/ros.h>
 
 #include <atomic>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -46,6 +45,7 @@
 #include "prospec/SaveCheckpoint.h"
 #include "prospec/SetPlannerParams.h"
 #include "prospec/agent/agent_runtime.h"
+#include "prospec/agent/observation_rounds.h"
 #include "prospec/agent/progress_report.h"
 #include "prospec/core/config.h"
 #include "prospec/ros/agent_conversions.h"
@@ -94,8 +94,8 @@ class AgentNode {
   std::atomic<bool>& abandon_flag() { return runtime_->abandon_flag(); }
 
  private:
-  // One simulator feeding the agent: its topics, who may publish on them, its last answer (the
-  // lock-step safety net) and the observation waiting for the next round.
+  // One simulator feeding the agent: its topics, who may publish on them and its last answer
+  // (the lock-step safety net). Its observations wait for their round in rounds_.
   static constexpr size_t kMaxPending = 100;  // per stream (lock-step sends one or two)
   struct Stream {
     std::string name;  // the simulator ("" : the node's own topics)
@@ -105,12 +105,6 @@ class AgentNode {
     std::optional<prospec::Action> last_answer;  // under answer_mutex_
     ros::WallTime last_answer_time;
     bool resent = false;
-    // Taken, not yet acted on, in arrival order (the acting thread): a simulator may publish
-    // more than one before it is answered (an episode's last observation, then the next one's
-    // first), and each must enter its round.
-    std::deque<prospec::Observation::ConstPtr> pending;
-    ros::WallTime pending_since;  // when the front began to wait
-    bool present = true;          // in the rounds (reproducible mode)
   };
 
   void connect_stream(Stream& stream, int index);
@@ -143,6 +137,10 @@ class AgentNode {
   agent::TaskDescription task_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
   std::vector<std::unique_ptr<Stream>> streams_;
+  // Taken, not yet acted on (the acting thread): a simulator may publish more than one before
+  // it is answered (an episode's last observation, then the next one's first), and each must
+  // enter its round.
+  std::unique_ptr<agent::ObservationRounds<prospec::Observation::ConstPtr>> rounds_;
   ros::Publisher marker_pub_, realised_pub_, stats_pub_, camera_pub_;
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
   ros::WallTimer stats_timer_, progress_timer_, resend_timer_, busy_timer_;
