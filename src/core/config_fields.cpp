@@ -1,6 +1,7 @@
 // The list of configuration keys: what each may hold and whether a checkpoint fixes it. Defaults
 // and meanings are in config.h and prospec_config.h, beside the members.
 #include "prospec/core/config_field.h"
+#include "prospec/task_names.h"
 
 namespace prospec::core {
 namespace {
@@ -42,11 +43,8 @@ std::vector<ConfigField> make_fields() {
   std::vector<ConfigField> fields;
 
   SectionFields<EnvConfig> env(fields, "env", &Config::env);
-  // The names of prospec::sim::task_names() (the core does not link the simulator).
   env.add("task", &EnvConfig::task,
-          one_of({"walker_stand", "walker_walk", "walker_run", "cartpole_swingup", "finger_spin",
-                  "reacher_easy", "cheetah_run", "ball_in_cup_catch"}),
-          kMustMatch);
+          one_of(std::vector<std::string>(kTaskNames.begin(), kTaskNames.end())), kMustMatch);
   env.add("action_repeat", &EnvConfig::action_repeat, at_least(1));
   env.add("observation", &EnvConfig::observation, one_of({"pixels", "state"}), kMustMatch);
   env.add("render_size", &EnvConfig::render_size, within(16, 512), kMustMatch);

@@ -8,13 +8,12 @@
 #include "prospec/sim/finger_spin_task.h"
 #include "prospec/sim/reacher_task.h"
 #include "prospec/sim/walker_task.h"
+#include "prospec/task_names.h"
 
 namespace prospec::sim {
 
 const std::vector<std::string>& task_names() {
-  static const std::vector<std::string> names = {
-      "walker_stand", "walker_walk",  "walker_run",  "cartpole_swingup",
-      "finger_spin",  "reacher_easy", "cheetah_run", "ball_in_cup_catch"};
+  static const std::vector<std::string> names(kTaskNames.begin(), kTaskNames.end());
   return names;
 }
 

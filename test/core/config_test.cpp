@@ -7,6 +7,7 @@
 
 #include "prospec/core/config.h"
 #include "prospec/core/config_field.h"
+#include "prospec/task_names.h"
 
 namespace prospec::core {
 namespace {
@@ -254,6 +255,16 @@ TEST(ConfigTest, ShippedConfigsParseWithTheirActionRepeats) {
     EXPECT_EQ(c.env.action_repeat, repeat) << task;
   }
   EXPECT_THROW(parse_config("env: {task: finger_turn_hard}"), ConfigError);
+}
+
+// Every task of the one list (task_names.h) is a valid env.task and has its shipped config.
+TEST(ConfigTest, EveryTaskHasItsConfigFile) {
+  const std::string dir = std::string(PROSPEC_SOURCE_DIR) + "/config/";
+  for (const auto name : kTaskNames) {
+    const std::string task(name);
+    EXPECT_EQ(load_config_file(dir + task + ".yaml").env.task, task);
+    EXPECT_NO_THROW(parse_config("env: {task: " + task + "}")) << task;
+  }
 }
 
 }  // namespace

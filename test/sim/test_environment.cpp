@@ -10,8 +10,22 @@
 #include <random>
 #include <stdexcept>
 
+#include "prospec/sim/task.h"
+#include "prospec/task_names.h"
+
 namespace prospec::sim {
 namespace {
+
+// The registry makes every task of the one list (task_names.h), each under its own name.
+TEST(TaskRegistry, MakesEveryListedTaskUnderItsName) {
+  ASSERT_EQ(task_names().size(), kTaskNames.size());
+  for (const auto& name : task_names()) {
+    const auto task = make_task(name);
+    ASSERT_NE(task, nullptr) << name;
+    EXPECT_EQ(task->name(), name);
+  }
+  EXPECT_THROW(make_task("finger_turn_hard"), std::invalid_argument);
+}
 
 EnvironmentOptions state_only(const std::string& task) {
   EnvironmentOptions o;
