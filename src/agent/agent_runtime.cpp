@@ -136,14 +136,6 @@ struct AgentRuntime::Impl {
   Impl(const core::Config& c, const TaskDescription& t, const RuntimeOptions& o)
       : config(c), task(t), options(o) {}
 
-  int64_t eval_every() const {
-    return options.eval_every_env_steps >= 0 ? options.eval_every_env_steps
-                                             : config.train.eval_every_env_steps;
-  }
-  int eval_count() const {
-    return options.eval_episodes >= 0 ? options.eval_episodes : config.train.eval_episodes;
-  }
-
   int64_t agent_steps() const { return agent->progress().agent_steps; }
 
   int64_t one_update() {  // the learner thread
@@ -206,8 +198,9 @@ struct AgentRuntime::Impl {
 
   // The schedules start after `env_steps_now` (a resumed run does not repeat a milestone).
   void reschedule(int64_t env_steps_now) {
-    evaluations.emplace(eval_every(), eval_count(), config.evaluation_protocol_plans(),
-                        config.prospec.planner_enabled, env_steps_now);
+    evaluations.emplace(config.train.eval_every_env_steps, config.train.eval_episodes,
+                        config.evaluation_protocol_plans(), config.prospec.planner_enabled,
+                        env_steps_now);
     autosaves = Milestone(options.autosave_every_env_steps, env_steps_now);
   }
 

@@ -18,8 +18,8 @@
 namespace prospec::ros_bridge {
 namespace {
 
-// Launch-file conveniences (task, obs, seed, device, k, t) become config overrides, applied
-// after the config file and before ~overrides.
+// Launch-file conveniences (task, obs, seed, device, k, t, the evaluation schedule) become
+// config overrides, applied after the config file and before ~overrides.
 std::vector<std::string> convenience_overrides(const ros::NodeHandle& nh) {
   std::vector<std::string> out;
   auto text = [&](const char* param, const char* key) {
@@ -38,6 +38,12 @@ std::vector<std::string> convenience_overrides(const ros::NodeHandle& nh) {
   number("seed", "system.seed");
   number("k", "prospec.planner_candidates");
   number("t", "prospec.planner_horizon");
+  // The evaluation schedule, -1 (config/agent.yaml's default): the config's own.
+  for (const auto& [param, key] : {std::pair{"eval_every_env_steps", "train.eval_every_env_steps"},
+                                   {"eval_episodes", "train.eval_episodes"}}) {
+    const int value = checked_param(nh, param, -1, -1);
+    if (value >= 0) out.push_back(std::string(key) + "=" + std::to_string(value));
+  }
   return out;
 }
 
@@ -65,8 +71,6 @@ agent::RuntimeOptions read_runtime_options(const ros::NodeHandle& nh) {
   o.probe_batch = checked_param(nh, "probe_batch", o.probe_batch, 1);
   o.probe_every_updates = checked_param(nh, "probe_every_updates", o.probe_every_updates, 1);
   nh.param<std::string>("probe_body", o.probe_body, o.probe_body);
-  o.eval_every_env_steps = checked_param(nh, "eval_every_env_steps", -1, -1);
-  o.eval_episodes = checked_param(nh, "eval_episodes", -1, -1);
   return o;
 }
 

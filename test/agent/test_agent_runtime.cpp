@@ -441,9 +441,9 @@ TEST(AgentRuntime, EvaluationEpisodesNeitherLearnNorStore) {
   auto config = small_config(4);
   ASSERT_TRUE(config.prospec.planner_enabled);
   ASSERT_FALSE(config.train.eval_with_planner);
+  config.train.eval_every_env_steps = 80;  // 40 agent steps (action repeat 2): after episode 2
+  config.train.eval_episodes = 1;
   RuntimeOptions o = options_in(fresh_dir("eval"));
-  o.eval_every_env_steps = 80;  // 40 agent steps (action repeat 2): after episode 2
-  o.eval_episodes = 1;
   sim::Environment env(state_env());
   AgentRuntime agent(config, describe(env), o);
   LockStepDriver driver(env, 20);
@@ -498,10 +498,11 @@ std::vector<std::vector<std::string>> eval_rows(const std::string& run_dir) {
 TEST(AgentRuntime, EvalCsvHasEachEvaluationAndFollowsALoad) {
   const auto dir = fresh_dir("eval_csv");
   RuntimeOptions o = options_in(dir);
-  o.eval_every_env_steps = 80;
-  o.eval_episodes = 1;
+  auto config = small_config(6);
+  config.train.eval_every_env_steps = 80;
+  config.train.eval_episodes = 1;
   sim::Environment env(state_env());
-  AgentRuntime agent(small_config(6), describe(env), o);
+  AgentRuntime agent(config, describe(env), o);
   LockStepDriver driver(env, 20);
   auto run_until_rows = [&](size_t n) {
     for (int i = 0; i < 600 && eval_rows(dir).size() < n; ++i) driver.run(agent, 1);
@@ -743,8 +744,8 @@ TEST(AgentRuntime, AStreamThatLeavesHoldsNothingAndRejoins) {
   auto config = small_config(5);
   RuntimeOptions o = options_in(fresh_dir("streams_leave"));
   o.streams = 2;
-  o.eval_every_env_steps = 120;  // 60 agent steps of both streams: after 30 rounds
-  o.eval_episodes = 1;
+  config.train.eval_every_env_steps = 120;  // 60 agent steps of both streams: after 30 rounds
+  config.train.eval_episodes = 1;
   sim::Environment env0(state_env()), env1(state_env());
   AgentRuntime agent(config, describe(env0), o);
   LockStepDriver d0(env0, 20, 0, 11), d1(env1, 20, 1, 12);

@@ -63,8 +63,6 @@ struct RuntimeOptions {
   // moving body first: walker / cheetah torso, cartpole cart, finger distal, reacher finger,
   // ball_in_cup ball).
   std::string probe_body;
-  int64_t eval_every_env_steps = -1;  // -1: config train.eval_every_env_steps; 0 = never
-  int eval_episodes = -1;             // -1: config train.eval_episodes
 };
 
 struct ServiceResult {
