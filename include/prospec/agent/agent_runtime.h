@@ -54,7 +54,11 @@ struct RuntimeOptions {
   bool save_on_shutdown = true;                // autosave once more in shutdown()
   int max_planner_candidates = 32;  // set_planner_params refuses more (or the config's k/t)
   int max_planner_horizon = 32;
-  bool probe = true;  // train and use the probe head (imagined trajectories)
+  // Train and use the probe head (imagined trajectories in rviz, the imagination check). Its
+  // targets are stored with every replay step, so the runtime runs with
+  // replay.store_body_positions on whatever the config says (its checkpoints record the config
+  // as run, with it on).
+  bool probe = true;
   int probe_hidden = 128;
   double probe_lr = 1e-3;
   int probe_batch = 64;
