@@ -18,6 +18,7 @@ add_library(prospec_agent_runtime STATIC
   src/agent/probe_head.cpp
   src/agent/probe_visualiser.cpp
   src/agent/imagination_check.cpp
+  src/agent/imagination_probe.cpp
   src/agent/training_stats.cpp
   src/agent/run_statistics.cpp
   src/agent/progress_report.cpp
@@ -37,6 +38,7 @@ prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
   test/agent/test_observation_sequencer.cpp test/agent/test_observation_rounds.cpp
   test/agent/test_learner_schedule.cpp
   test/agent/test_evaluation_schedule.cpp test/agent/test_imagination_check.cpp
+  test/agent/test_imagination_probe.cpp
   test/agent/test_run_statistics.cpp
   LIBS prospec_agent_runtime)
 prospec_add_gtest(test_agent_runtime SOURCES test/agent/test_agent_runtime.cpp

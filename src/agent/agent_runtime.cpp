@@ -11,9 +11,9 @@
 #include <optional>
 
 #include "prospec/agent/evaluation_schedule.h"
+#include "prospec/agent/imagination_probe.h"
 #include "prospec/agent/observation_sequencer.h"
 #include "prospec/agent/probe_head.h"
-#include "prospec/agent/probe_visualiser.h"
 #include "prospec/agent/run_statistics.h"
 #include "prospec/core/agent.h"
 #include "prospec/core/checkpoint.h"
@@ -102,8 +102,7 @@ struct AgentRuntime::Impl {
   TaskDescription task;
   RuntimeOptions options;
   std::unique_ptr<core::Agent> agent;
-  std::unique_ptr<ProbeVisualiser> probe;         // null without the probe
-  std::unique_ptr<ImaginationCheck> imagination;  // null without the probe
+  std::unique_ptr<ImaginationProbe> probe;        // null without the probe
   std::unique_ptr<RunStatistics> stats;           // made once the config is known to fit
   std::unique_ptr<core::EvaluationLog> eval_log;  // run_dir/eval.csv (acting thread)
 
@@ -114,8 +113,6 @@ struct AgentRuntime::Impl {
     bool running = false;  // an episode started and has not reached 'last'
     std::vector<double> prev_action;
     double episode_return = 0;
-    std::vector<float> step_targets;  // the probe's targets of the current step
-    bool step_targets_valid = false;  // ... and they are real (no velocity at a segment's start)
   };
 
   // The acting thread's state, under acting_mutex.
@@ -177,8 +174,8 @@ struct AgentRuntime::Impl {
     o.seed = config.system.seed;
     o.body_index = probe_body_index(task, options.probe_body);
     o.control_timestep = task.control_timestep;
-    probe = std::make_unique<ProbeVisualiser>(o);
-    imagination = std::make_unique<ImaginationCheck>(
+    probe = std::make_unique<ImaginationProbe>(
+        o, static_cast<int>(streams.size()),
         [this](const Latent& z0, const std::vector<std::vector<double>>& actions) {
           auto z = torch::from_blob(const_cast<float*>(z0.data()),
                                     {static_cast<int64_t>(z0.size())}, torch::kFloat32);
@@ -215,11 +212,7 @@ struct AgentRuntime::Impl {
     core::AgentObservation obs;
     if (config.pixels()) obs.image = in.image;
     obs.state = in.state;
-    if (probe) {
-      auto& targets = streams[in.stream].step_targets;
-      targets = probe->targets(in, segment_start);
-      obs.extras = targets;
-    }
+    if (probe) obs.extras = probe->step_targets(in, segment_start);
     return obs;
   }
 
@@ -250,7 +243,7 @@ struct AgentRuntime::Impl {
 
   void break_segment(int stream) {
     streams[stream].sequence.break_segment();
-    if (imagination && stream == 0) imagination->break_segment();
+    if (probe) probe->break_segment(stream);
   }
 
   void break_all_segments() {
@@ -265,7 +258,7 @@ struct AgentRuntime::Impl {
       s.episode_return = 0;
       s.running = true;
     }
-    if (imagination && in.stream == 0) imagination->break_segment();
+    if (probe) probe->break_segment(in.stream);
     auto obs = replay_observation(in, true);
     s.episode.evaluation ? agent->begin_evaluation_episode(obs, in.stream)
                          : agent->begin_episode(obs, in.stream);
@@ -329,24 +322,14 @@ struct AgentRuntime::Impl {
   // The probe's held-out error and the imagination check, from this step's real latent: the
   // one the action was chosen from, or (initial random actions) the acting encoder's now.
   void check_imagination(const AgentInput& in, const core::ActResult* result, Decision& d) {
-    if (!imagination || in.stream != 0) return;
-    const auto& s = streams[0];
-    const auto& step_targets = s.step_targets;
-    const bool planned = result && result->plan;
-    const bool sample_probe = s.step_targets_valid && probe_held_out(0);
-    if (!planned && !sample_probe && !imagination->waiting()) return;
-    const Latent latent =
-        to_latent(result && result->latent.defined() ? result->latent : agent->latent_now());
-    if (sample_probe) {
-      imagination->probe_sample(probe->decode(latent),
-                                {step_targets[0], step_targets[1], step_targets[2]});
-    }
-    const std::vector<Point3>* chosen = nullptr;
-    for (const auto& c : d.candidates) {
-      if (c.chosen) chosen = &c.points;
-    }
-    d.realised = imagination->record(probe->body_position(in), latent,
-                                     in.last ? std::vector<double>{} : d.action, chosen);
+    if (!probe) return;
+    probe->check(
+        in, result && result->plan, probe_held_out(in.stream),
+        [&] {
+          return to_latent(result && result->latent.defined() ? result->latent
+                                                              : agent->latent_now());
+        },
+        d);
   }
 
   // Acts on the inputs marked in `acting` (taken and stored already), one batched pass for all
@@ -395,9 +378,7 @@ struct AgentRuntime::Impl {
         d.action = result->action;
         if (result->plan) {
           d.cq = to_doubles(result->plan->cq);
-          if (probe && in.stream == 0) {
-            d.candidates = probe->tracks(*result->plan, d.cq, probe->body_position(in));
-          }
+          if (probe) d.candidates = probe->tracks(in, *result->plan, d.cq);
         }
       }
       check_imagination(in, result, d);
@@ -506,7 +487,7 @@ struct AgentRuntime::Impl {
         notes.push_back({NoteKind::kAutosave, *autosave_failure});
         autosave_failure.reset();
       }
-      s.step_targets_valid = admission.continues && probe != nullptr;
+      if (probe) probe->set_step_targets_valid(in.stream, admission.continues);
       if (in.last) finish_episode(in.stream);
       out[i].stream = in.stream;
       out[i].seq = in.seq;
@@ -737,7 +718,7 @@ TrainingStatsRecord AgentRuntime::report(bool log_csv) {
   auto& m = *impl_;
   ImaginationErrors errors;
   errors.probe = NAN;
-  if (m.imagination) errors = m.imagination->take_errors();
+  if (m.probe) errors = m.probe->take_errors();
   return m.stats->report(m.learner->updates(), errors, log_csv);
 }
 
