@@ -383,32 +383,45 @@ TEST(ProSpecObjectiveTest, PredictionLossEqualsTheCosineOfHeadsAndTargetsCompute
   EXPECT_NEAR(loss, expected, 1e-4);
 }
 
-// latent_consistency_weight w adds w x sum_u mean_D (z_hat_u - f_m(o_u))^2 (mean over the batch)
-// to eq. 4, recomputed here from the parts; w = 0 leaves eq. 4 alone.
-TEST(ProSpecObjectiveTest, LatentConsistencyAddsTheImaginedLatentsMseToEq4) {
-  torch::manual_seed(9);
-  auto config = small_config();
+// The latent-consistency term of `config` (weight w, decay rho, s steps) against the parts
+// recomputed row by row: w x sum over u < s of rho^u mean_D (z_hat_u - f_m(o_u))^2, mean over
+// the batch, added to eq. 4.
+void expect_consistency_term(ProSpecConfig config, uint64_t seed) {
+  torch::manual_seed(seed);
   config.cycle_loss = false;
-  config.latent_consistency_weight = 0.5;
   Fixture f(config);
   const auto batch = random_batch();
   std::map<std::string, double> stats;
   const auto z = f.encoder->forward(f.obs).detach();
   const double loss =
       f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>();
+  const int64_t s = config.latent_consistency_steps > 0 ? config.latent_consistency_steps : kSteps;
   const double expected = mean_over_rows_of_summed_steps(
-      f, z, batch, [](const torch::Tensor& z_hat, const torch::Tensor& z_target) {
+      f, z, batch,
+      [](const torch::Tensor& z_hat, const torch::Tensor& z_target) {
         return (z_hat - z_target).pow(2).mean().item<double>();
+      },
+      [&](int64_t u) {
+        return u < s ? std::pow(config.latent_consistency_decay, static_cast<double>(u)) : 0.0;
       });
   EXPECT_GT(expected, 0.01);
   EXPECT_NEAR(stats.at("prospec/latent_consistency"), expected, 1e-4);
-  EXPECT_NEAR(loss, stats.at("prospec/pred_loss") + 0.5 * expected, 1e-4);
+  EXPECT_NEAR(loss, stats.at("prospec/pred_loss") + config.latent_consistency_weight * expected,
+              1e-4);
+}
 
+// latent_consistency_weight w adds the term to eq. 4; w = 0 leaves eq. 4 alone.
+TEST(ProSpecObjectiveTest, LatentConsistencyAddsTheImaginedLatentsMseToEq4) {
+  auto config = small_config();
+  config.latent_consistency_weight = 0.5;
+  expect_consistency_term(config, 9);
+
+  config.cycle_loss = false;
   config.latent_consistency_weight = 0;
   Fixture plain(config);
   std::map<std::string, double> plain_stats;
   const double eq4 = plain.prospec()
-                         .prediction_loss(plain.encoder->forward(plain.obs), batch,
+                         .prediction_loss(plain.encoder->forward(plain.obs), random_batch(),
                                           *plain.target_encoder, plain_stats)
                          .item<double>();
   EXPECT_DOUBLE_EQ(eq4, plain_stats.at("prospec/pred_loss"));
@@ -416,29 +429,13 @@ TEST(ProSpecObjectiveTest, LatentConsistencyAddsTheImaginedLatentsMseToEq4) {
 }
 
 // latent_consistency_decay rho and latent_consistency_steps s: step u's term weighted rho^u,
-// only the first s steps (recomputed from the parts as above).
+// only the first s steps.
 TEST(ProSpecObjectiveTest, LatentConsistencyDecayAndStepsWeightTheSteps) {
-  torch::manual_seed(19);
   auto config = small_config();
-  config.cycle_loss = false;
   config.latent_consistency_weight = 2.0;
   config.latent_consistency_decay = 0.5;
   config.latent_consistency_steps = 3;
-  Fixture f(config);
-  const auto batch = random_batch();
-  std::map<std::string, double> stats;
-  const auto z = f.encoder->forward(f.obs).detach();
-  const double loss =
-      f.prospec().prediction_loss(z, batch, *f.target_encoder, stats).item<double>();
-  const double expected = mean_over_rows_of_summed_steps(
-      f, z, batch,
-      [](const torch::Tensor& z_hat, const torch::Tensor& z_target) {
-        return (z_hat - z_target).pow(2).mean().item<double>();
-      },
-      [](int64_t u) { return u < 3 ? std::pow(0.5, static_cast<double>(u)) : 0.0; });
-  EXPECT_GT(expected, 0.01);
-  EXPECT_NEAR(stats.at("prospec/latent_consistency"), expected, 1e-4);
-  EXPECT_NEAR(loss, stats.at("prospec/pred_loss") + 2.0 * expected, 1e-4);
+  expect_consistency_term(config, 19);
 }
 
 // Where the latent-consistency term's gradient goes: the difference it makes to each module's

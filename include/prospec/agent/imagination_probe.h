@@ -17,15 +17,9 @@
 #include "prospec/agent/imagination_check.h"
 #include "prospec/agent/probe_visualiser.h"
 
-namespace prospec::core {
-class Learner;
-struct PlanResult;
-}  // namespace prospec::core
-
 namespace prospec::agent {
 
-class ProbeHead;
-
+// (core::Learner, core::PlanResult and ProbeHead are declared by probe_visualiser.h.)
 class ImaginationProbe {
  public:
   // One step-target slot per stream; `imagine` rolls the acting copy's dynamics.
