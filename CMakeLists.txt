@@ -115,6 +115,20 @@ function(prospec_add_gtest name)
   endif()
 endfunction()
 
+# prospec_add_rostest(<name> TEST <file.test> SOURCES ... [LIBS ...] [NODES ...]): a rostest
+# with its own gtest node <name>, built from SOURCES with LIBS, ROS and the project's warnings;
+# it runs after the message targets and the NODES it launches (mujoco_sim, prospec_agent) are
+# built. Registered only with CATKIN_ENABLE_TESTING (the callers check it).
+function(prospec_add_rostest name)
+  cmake_parse_arguments(ARG "" "TEST" "SOURCES;LIBS;NODES" ${ARGN})
+  add_rostest_gtest(${name} ${ARG_TEST} ${ARG_SOURCES})
+  if(TARGET ${name})
+    target_link_libraries(${name} ${ARG_LIBS} ${catkin_LIBRARIES})
+    target_compile_options(${name} PRIVATE ${PROSPEC_WARNINGS})
+    add_dependencies(${name} ${${PROJECT_NAME}_EXPORTED_TARGETS} ${ARG_NODES})
+  endif()
+endfunction()
+
 # The package itself must stay clean for catkin: catkin_lint exits non-zero on any error.
 if(PROSPEC_HAVE_ROS)
   find_program(CATKIN_LINT catkin_lint)

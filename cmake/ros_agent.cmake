@@ -74,20 +74,12 @@ install(TARGETS prospec_agent RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
 
 # rostest: simulator + agent over ROS (state observations, the tiny test config).
 if(CATKIN_ENABLE_TESTING)
-  add_rostest_gtest(agent_test_node test/ros/agent_node.test test/ros/agent_test_node.cpp)
-  if(TARGET agent_test_node)
-    target_link_libraries(agent_test_node ${catkin_LIBRARIES})
-    target_compile_options(agent_test_node PRIVATE ${PROSPEC_WARNINGS})
-    add_dependencies(agent_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim prospec_agent)
-  endif()
+  prospec_add_rostest(agent_test_node TEST test/ros/agent_node.test
+    SOURCES test/ros/agent_test_node.cpp NODES mujoco_sim prospec_agent)
   # Two same-seed pairs side by side: identical actions and returns (reproducible mode).
-  add_rostest_gtest(agent_reproducible_test_node test/ros/agent_reproducible.test
-    test/ros/agent_reproducible_test_node.cpp)
+  prospec_add_rostest(agent_reproducible_test_node TEST test/ros/agent_reproducible.test
+    SOURCES test/ros/agent_reproducible_test_node.cpp NODES mujoco_sim prospec_agent)
   if(TARGET agent_reproducible_test_node)
-    target_link_libraries(agent_reproducible_test_node ${catkin_LIBRARIES})
-    target_compile_options(agent_reproducible_test_node PRIVATE ${PROSPEC_WARNINGS})
-    add_dependencies(agent_reproducible_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
-      prospec_agent)
     # Its negative control: the same pairs with free-running learners must differ.
     add_rostest(test/ros/agent_async_differs.test DEPENDENCIES agent_reproducible_test_node)
     # Two simulators feeding each agent (issue 13): the same seeds give the same run in
@@ -97,32 +89,14 @@ if(CATKIN_ENABLE_TESTING)
       DEPENDENCIES agent_reproducible_test_node)
   endif()
   # Stray observations and actions from a foreign node against a real lock-step run (issue 12).
-  add_rostest_gtest(agent_fuzz_test_node test/ros/agent_fuzz.test
-    test/ros/agent_fuzz_test_node.cpp)
-  if(TARGET agent_fuzz_test_node)
-    target_link_libraries(agent_fuzz_test_node prospec_sim ${catkin_LIBRARIES})
-    target_compile_options(agent_fuzz_test_node PRIVATE ${PROSPEC_WARNINGS})
-    add_dependencies(agent_fuzz_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
-      prospec_agent)
-  endif()
+  prospec_add_rostest(agent_fuzz_test_node TEST test/ros/agent_fuzz.test
+    SOURCES test/ros/agent_fuzz_test_node.cpp LIBS prospec_sim NODES mujoco_sim prospec_agent)
   # train.launch's simulator killed mid-episode: it respawns, the agent goes on (issue 12).
-  add_rostest_gtest(sim_restart_test_node test/ros/sim_restart.test
-    test/ros/sim_restart_test_node.cpp)
-  if(TARGET sim_restart_test_node)
-    target_link_libraries(sim_restart_test_node ${catkin_LIBRARIES})
-    target_compile_options(sim_restart_test_node PRIVATE ${PROSPEC_WARNINGS})
-    add_dependencies(sim_restart_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
-      prospec_agent)
-  endif()
+  prospec_add_rostest(sim_restart_test_node TEST test/ros/sim_restart.test
+    SOURCES test/ros/sim_restart_test_node.cpp NODES mujoco_sim prospec_agent)
   # Two simulators, one killed mid-run: the other goes on, the killed one rejoins (issue 13).
-  add_rostest_gtest(sims_restart_test_node test/ros/sims_restart.test
-    test/ros/sims_restart_test_node.cpp)
-  if(TARGET sims_restart_test_node)
-    target_link_libraries(sims_restart_test_node ${catkin_LIBRARIES})
-    target_compile_options(sims_restart_test_node PRIVATE ${PROSPEC_WARNINGS})
-    add_dependencies(sims_restart_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim
-      prospec_agent)
-  endif()
+  prospec_add_rostest(sims_restart_test_node TEST test/ros/sims_restart.test
+    SOURCES test/ros/sims_restart_test_node.cpp NODES mujoco_sim prospec_agent)
   # SIGINT / SIGTERM to the agent under roslaunch end it in time with a loadable autosave, and
   # its progress lines reach a redirected stdout as they happen (issue 12).
   add_test(NAME agent_signal_test

@@ -43,16 +43,11 @@ prospec_add_gtest(publisher_filter_test SOURCES test/ros/publisher_filter_test.c
   LIBS prospec_ros_common)
 if(CATKIN_ENABLE_TESTING)
   # rostest comes with the catkin components found in CMakeLists.txt
-  add_rostest_gtest(sim_test_node test/ros/sim_node.test test/ros/sim_test_node.cpp)
-  target_link_libraries(sim_test_node prospec_ros_sim gtest_main)
-  target_compile_options(sim_test_node PRIVATE ${PROSPEC_WARNINGS})
-  add_dependencies(sim_test_node ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim)
+  prospec_add_rostest(sim_test_node TEST test/ros/sim_node.test
+    SOURCES test/ros/sim_test_node.cpp LIBS prospec_ros_sim gtest_main NODES mujoco_sim)
   add_rostest(test/ros/sim_robot_state_publisher.test DEPENDENCIES sim_test_node)
-  add_rostest_gtest(sim_test_free_running test/ros/sim_free_running.test
-    test/ros/sim_test_free_running.cpp)
-  target_link_libraries(sim_test_free_running prospec_ros_sim gtest_main)
-  target_compile_options(sim_test_free_running PRIVATE ${PROSPEC_WARNINGS})
-  add_dependencies(sim_test_free_running ${${PROJECT_NAME}_EXPORTED_TARGETS} mujoco_sim)
+  prospec_add_rostest(sim_test_free_running TEST test/ros/sim_free_running.test
+    SOURCES test/ros/sim_test_free_running.cpp LIBS prospec_ros_sim gtest_main NODES mujoco_sim)
 else()
   message(STATUS "prospec: CATKIN_ENABLE_TESTING is off, the simulator's rostests are not registered")
 endif()
