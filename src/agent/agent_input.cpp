@@ -12,7 +12,7 @@ std::string count_problem(const char* what, size_t got, size_t expected) {
 
 }  // namespace
 
-std::optional<std::string> check_input(const AgentInput& input, const TaskDescription& task,
+std::optional<std::string> check_input(const AgentInput& input, const core::TaskDescription& task,
                                        bool need_image) {
   if (need_image) {
     if (input.image_width != task.image_width || input.image_height != task.image_height) {

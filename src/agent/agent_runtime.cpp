@@ -39,7 +39,7 @@ void use_torch_threads(int threads) {
   }
 }
 
-void check_fit(const core::Config& config, const TaskDescription& task) {
+void check_fit(const core::Config& config, const core::TaskDescription& task) {
   if (config.env.task != task.task) {
     throw std::invalid_argument("config env.task is '" + config.env.task +
                                 "' but the simulator runs '" + task.task + "'");
@@ -75,7 +75,7 @@ void check_options(const RuntimeOptions& options) {
 }
 
 // The index of the body the probe decodes among the simulator's bodies.
-int probe_body_index(const TaskDescription& task, const std::string& name) {
+int probe_body_index(const core::TaskDescription& task, const std::string& name) {
   if (task.body_names.empty())
     throw std::invalid_argument("probe: the simulator reports no bodies (set probe: false)");
   auto it = name.empty() ? task.body_names.begin()
@@ -99,7 +99,7 @@ std::vector<double> to_doubles(const torch::Tensor& t) {
 
 struct AgentRuntime::Impl {
   core::Config config;
-  TaskDescription task;
+  core::TaskDescription task;
   RuntimeOptions options;
   std::unique_ptr<core::Agent> agent;
   std::unique_ptr<ImaginationProbe> probe;        // null without the probe
@@ -130,7 +130,7 @@ struct AgentRuntime::Impl {
   // Last: its thread runs one_update(), which uses the members above.
   std::unique_ptr<LearnerSchedule> learner;
 
-  Impl(const core::Config& c, const TaskDescription& t, const RuntimeOptions& o)
+  Impl(const core::Config& c, const core::TaskDescription& t, const RuntimeOptions& o)
       : config(c), task(t), options(o) {}
 
   int64_t agent_steps() const { return agent->progress().agent_steps; }
@@ -521,7 +521,7 @@ struct AgentRuntime::Impl {
   }
 };
 
-AgentRuntime::AgentRuntime(const core::Config& config, const TaskDescription& task,
+AgentRuntime::AgentRuntime(const core::Config& config, const core::TaskDescription& task,
                            const RuntimeOptions& options, const std::string& resume)
     : impl_(std::make_unique<Impl>(config, task, options)) {
   auto& m = *impl_;

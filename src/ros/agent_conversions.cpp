@@ -44,8 +44,8 @@ std::optional<std::string> to_agent_input(const prospec::Observation& msg, agent
   return std::nullopt;
 }
 
-agent::TaskDescription to_task_description(const prospec::DescribeTask::Response& res) {
-  agent::TaskDescription t;
+core::TaskDescription to_task_description(const prospec::DescribeTask::Response& res) {
+  core::TaskDescription t;
   t.task = res.task;
   t.image_width = static_cast<int>(res.image_width);
   t.image_height = static_cast<int>(res.image_height);

@@ -145,8 +145,8 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
 
 namespace {
 
-agent::TaskDescription describe_task(ros::NodeHandle& nh, const std::string& service,
-                                     double timeout) {
+core::TaskDescription describe_task(ros::NodeHandle& nh, const std::string& service,
+                                    double timeout) {
   auto client = nh.serviceClient<prospec::DescribeTask>(service);
   ROS_INFO("prospec_agent: waiting for the simulator's %s service",
            nh.resolveName(service).c_str());
@@ -181,7 +181,7 @@ std::vector<std::string> observation_publishers(const std::string& simulator,
 }
 
 // Two simulators feed one agent only if they run the same task the same way.
-void check_same_task(const agent::TaskDescription& first, const agent::TaskDescription& other,
+void check_same_task(const core::TaskDescription& first, const core::TaskDescription& other,
                      const std::string& name) {
   if (other.task != first.task || other.action_dim != first.action_dim ||
       other.state_dim != first.state_dim || other.action_repeat != first.action_repeat ||

@@ -7,7 +7,7 @@
 namespace prospec::ros_bridge {
 
 prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
-                                           const sim::EnvironmentSpec& spec,
+                                           const core::TaskDescription& spec,
                                            const std::string& world_frame,
                                            const std::string& camera_frame) {
   auto msg = boost::make_shared<prospec::Observation>();
@@ -41,7 +41,7 @@ prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
   return msg;
 }
 
-void fill_describe_response(const sim::EnvironmentSpec& spec, bool lock_step,
+void fill_describe_response(const core::TaskDescription& spec, bool lock_step,
                             prospec::DescribeTask::Response& res) {
   res.task = spec.task;
   res.image_width = static_cast<uint32_t>(spec.image_width);

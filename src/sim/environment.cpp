@@ -49,7 +49,7 @@ std::string default_model_dir() {
 
 struct Environment::Impl {
   EnvironmentOptions options;
-  EnvironmentSpec spec;
+  core::TaskDescription spec;
   std::unique_ptr<Task> task;
   std::string model_path;
   mjModel* model = nullptr;
@@ -144,7 +144,7 @@ Environment::Environment(const EnvironmentOptions& options) : impl_(std::make_un
   e.physics_steps_per_env_step = e.task->physics_steps_per_env_step();
   e.env_steps_per_episode = e.task->env_steps_per_episode();
 
-  EnvironmentSpec& s = e.spec;
+  core::TaskDescription& s = e.spec;
   s.task = options.task;
   s.action_dim = e.model->nu;
   for (int i = 0; i < e.model->nu; ++i) {
@@ -169,7 +169,7 @@ Environment::Environment(const EnvironmentOptions& options) : impl_(std::make_un
 
 Environment::~Environment() = default;
 
-const EnvironmentSpec& Environment::spec() const { return impl_->spec; }
+const core::TaskDescription& Environment::spec() const { return impl_->spec; }
 
 TimeStep Environment::reset(std::optional<uint64_t> seed) {
   Impl& e = *impl_;

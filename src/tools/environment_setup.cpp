@@ -15,7 +15,7 @@ sim::EnvironmentOptions environment_options(const core::Config& config) {
   return o;
 }
 
-core::AgentSpec agent_spec(const sim::EnvironmentSpec& spec, const core::Config& config) {
+core::AgentSpec agent_spec(const core::TaskDescription& spec, const core::Config& config) {
   return core::agent_spec(
       spec, config.replay.store_body_positions ? 3 * int64_t(spec.body_names.size()) : 0);
 }

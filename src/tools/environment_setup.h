@@ -14,7 +14,7 @@ sim::EnvironmentOptions environment_options(const core::Config& config);
 
 // The agent's view of the environment, with the bodies' positions as replay extras when
 // replay.store_body_positions.
-core::AgentSpec agent_spec(const sim::EnvironmentSpec& spec, const core::Config& config);
+core::AgentSpec agent_spec(const core::TaskDescription& spec, const core::Config& config);
 
 // The frame, the state and (with `extras`) the bodies' world positions of one step.
 core::AgentObservation agent_observation(const sim::TimeStep& ts, bool extras);

@@ -21,8 +21,8 @@
 namespace prospec::agent {
 namespace {
 
-TaskDescription walker_like() {
-  TaskDescription t;
+core::TaskDescription walker_like() {
+  core::TaskDescription t;
   t.task = "walker_walk";
   t.image_width = 4;
   t.image_height = 2;

@@ -35,7 +35,7 @@ core::Config small_config(uint64_t seed) {
 }
 
 // The simulator's description of its task is the runtime's (one type: core::TaskDescription).
-TaskDescription describe(const sim::Environment& env) { return env.spec(); }
+core::TaskDescription describe(const sim::Environment& env) { return env.spec(); }
 
 std::string fresh_dir(const std::string& name) {
   auto dir = fs::temp_directory_path() / ("prospec_agent_test_" + name);

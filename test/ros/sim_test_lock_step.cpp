@@ -37,7 +37,7 @@ TEST(LockStepGate, AcceptsOnlyTheAnswerToTheLatestObservationOnce) {
 }
 
 TEST(ActionProblem, LengthAndFiniteness) {
-  sim::EnvironmentSpec spec;
+  core::TaskDescription spec;
   spec.task = "walker_walk";
   spec.action_dim = 2;
   spec.action_low = {-1, -1};

@@ -13,9 +13,6 @@
 
 namespace prospec::agent {
 
-// The task as the simulator describes it (DescribeTask service).
-using TaskDescription = core::TaskDescription;
-
 // One observation (one agent step) of the environment.
 struct AgentInput {
   int stream = 0;    // which simulator (0 .. RuntimeOptions::streams - 1)
@@ -36,7 +33,7 @@ struct AgentInput {
 // Checks image size, state length, body count and that every number is finite. A non-finite
 // reward is reported separately (reward_problem) because the observation itself may still
 // start a new episode segment.
-std::optional<std::string> check_input(const AgentInput& input, const TaskDescription& task,
+std::optional<std::string> check_input(const AgentInput& input, const core::TaskDescription& task,
                                        bool need_image);
 std::optional<std::string> reward_problem(const AgentInput& input);
 

@@ -93,7 +93,7 @@ class AgentRuntime {
   // Throws std::invalid_argument (naming the problem) when the config does not fit the task,
   // core::ConfigError on a bad config, core::CheckpointError when `resume` (a checkpoint
   // directory, or empty) cannot be loaded.
-  AgentRuntime(const core::Config& config, const TaskDescription& task,
+  AgentRuntime(const core::Config& config, const core::TaskDescription& task,
                const RuntimeOptions& options, const std::string& resume = "");
   ~AgentRuntime();
   AgentRuntime(const AgentRuntime&) = delete;

@@ -25,7 +25,7 @@ namespace prospec::ros_bridge {
 // their padding when step > 3 * width.
 std::optional<std::string> to_agent_input(const prospec::Observation& msg, agent::AgentInput& out);
 
-agent::TaskDescription to_task_description(const prospec::DescribeTask::Response& res);
+core::TaskDescription to_task_description(const prospec::DescribeTask::Response& res);
 
 struct MarkerStyle {
   std::string frame = "world";

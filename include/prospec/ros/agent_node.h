@@ -134,7 +134,7 @@ class AgentNode {
   AgentNodeOptions options_;
   ros::NodeHandle nh_, private_nh_, service_nh_;
   ros::CallbackQueue service_queue_;
-  agent::TaskDescription task_;
+  core::TaskDescription task_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
   std::vector<std::unique_ptr<Stream>> streams_;
   // Taken, not yet acted on (the acting thread): a simulator may publish more than one before

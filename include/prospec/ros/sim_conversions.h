@@ -12,11 +12,11 @@ namespace prospec::ros_bridge {
 // Moves the state and image out of `ts` (no pixel copy). The stamp is the sim time; the
 // header's frame is `world_frame` (body_positions), the image's `camera_frame`.
 prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
-                                           const sim::EnvironmentSpec& spec,
+                                           const core::TaskDescription& spec,
                                            const std::string& world_frame,
                                            const std::string& camera_frame);
 
-void fill_describe_response(const sim::EnvironmentSpec& spec, bool lock_step,
+void fill_describe_response(const core::TaskDescription& spec, bool lock_step,
                             prospec::DescribeTask::Response& res);
 
 }  // namespace prospec::ros_bridge

@@ -46,9 +46,9 @@ class LockStepGate {
 
 // "" when `values` is a valid action for `spec` (right length, all finite), else why not.
 // Out-of-bound values are valid: the Environment clips them.
-std::string action_problem(const std::vector<float>& values, const sim::EnvironmentSpec& spec);
+std::string action_problem(const std::vector<float>& values, const core::TaskDescription& spec);
 
 // True when some value lies outside the spec's bounds (it will be clipped).
-bool action_out_of_bounds(const std::vector<float>& values, const sim::EnvironmentSpec& spec);
+bool action_out_of_bounds(const std::vector<float>& values, const core::TaskDescription& spec);
 
 }  // namespace prospec::ros_bridge

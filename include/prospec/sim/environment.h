@@ -39,10 +39,6 @@ struct EnvironmentOptions {
   std::string model_dir;
 };
 
-// What the environment tells an agent about its task (image sizes 0 when !render, body_names
-// name TimeStep::body_positions): the plain type the agent side shares, no torch in it.
-using EnvironmentSpec = core::TaskDescription;
-
 struct TimeStep {
   std::vector<float> state;         // proprioceptive, DMC layout
   std::vector<uint8_t> image;       // H*W*3 rgb8, row-major, top row first; empty if !render
@@ -76,7 +72,9 @@ class Environment {
   Environment(const Environment&) = delete;
   Environment& operator=(const Environment&) = delete;
 
-  const EnvironmentSpec& spec() const;
+  // What the environment tells an agent about its task (image sizes 0 when !render,
+  // body_names name TimeStep::body_positions): the one task type of every layer.
+  const core::TaskDescription& spec() const;
 
   // Starts a new episode. With a seed, the random stream restarts from it (std::mt19937_64,
   // seeded with EnvironmentOptions::seed at construction; draws through the standard library's
