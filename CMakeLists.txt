@@ -52,6 +52,7 @@ set(PROSPEC_HAVE_ROS OFF)
 if(PROSPEC_WITH_ROS)
   find_package(catkin QUIET COMPONENTS
     roscpp std_msgs rosgraph_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
+    trajectory_msgs message_filters diagnostic_updater diagnostic_msgs image_transport dynamic_reconfigure
     tf2 tf2_ros message_generation rostest)
   if(catkin_FOUND)
     set(PROSPEC_HAVE_ROS ON)
@@ -63,10 +64,13 @@ if(PROSPEC_HAVE_ROS)
   add_service_files(FILES ResetEpisode.srv DescribeTask.srv SaveCheckpoint.srv
     LoadCheckpoint.srv SetPlannerParams.srv GetPlannerParams.srv)
   generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+  # The agent's live settings (rqt_reconfigure): prospec/AgentConfig.h.
+  generate_dynamic_reconfigure_options(cfg/Agent.cfg)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES prospec_sim prospec_core
     CATKIN_DEPENDS roscpp std_msgs rosgraph_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
+      trajectory_msgs message_filters diagnostic_updater diagnostic_msgs image_transport dynamic_reconfigure
       tf2 tf2_ros message_runtime)
   include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
   set(PROSPEC_BIN_DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -10,6 +10,9 @@ endif()
 add_library(prospec_agent_runtime STATIC
   src/agent/agent_input.cpp
   src/agent/observation_sequencer.cpp
+  src/agent/observation_assembler.cpp
+  src/agent/image_conversion.cpp
+  src/agent/agent_health.cpp
   src/agent/background_learner.cpp
   src/agent/learner_schedule.cpp
   src/agent/evaluation_schedule.cpp
@@ -36,6 +39,8 @@ install(TARGETS prospec_agent_runtime
 # The runtime's parts alone, one file per part (no torch in these tests).
 prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
   test/agent/test_observation_sequencer.cpp test/agent/test_observation_rounds.cpp
+  test/agent/test_observation_assembler.cpp test/agent/test_image_conversion.cpp
+  test/agent/test_agent_health.cpp
   test/agent/test_learner_schedule.cpp
   test/agent/test_evaluation_schedule.cpp test/agent/test_imagination_check.cpp
   test/agent/test_imagination_probe.cpp
@@ -60,7 +65,8 @@ target_include_directories(prospec_ros_agent SYSTEM PUBLIC ${catkin_INCLUDE_DIRS
 target_link_libraries(prospec_ros_agent PUBLIC prospec_agent_runtime prospec_core
   prospec_ros_common ${catkin_LIBRARIES})
 target_compile_options(prospec_ros_agent PRIVATE ${PROSPEC_WARNINGS})
-add_dependencies(prospec_ros_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+add_dependencies(prospec_ros_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS}
+  ${PROJECT_NAME}_gencfg)
 # The node's message conversions alone (no master).
 prospec_add_gtest(agent_conversions_test SOURCES test/ros/agent_conversions_test.cpp
   LIBS prospec_ros_agent)
@@ -71,6 +77,21 @@ target_compile_options(prospec_agent PRIVATE ${PROSPEC_WARNINGS})
 add_dependencies(prospec_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS prospec_agent RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
+
+# The observation_assembler node: the agent on a robot's standard topics (camera, joint states,
+# reward; ObservationAssembler and convert_image in the runtime library do the work).
+add_library(prospec_ros_assembler STATIC src/ros/observation_assembler_node.cpp)
+target_include_directories(prospec_ros_assembler PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(prospec_ros_assembler SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(prospec_ros_assembler PUBLIC prospec_agent_runtime prospec_ros_common
+  ${catkin_LIBRARIES})
+target_compile_options(prospec_ros_assembler PRIVATE ${PROSPEC_WARNINGS})
+add_dependencies(prospec_ros_assembler ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+add_executable(observation_assembler src/nodes/observation_assembler_main.cpp)
+target_link_libraries(observation_assembler prospec_ros_assembler ${catkin_LIBRARIES})
+target_compile_options(observation_assembler PRIVATE ${PROSPEC_WARNINGS})
+install(TARGETS observation_assembler RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
 
 # rostest: simulator + agent over ROS (state observations, the tiny test config).
 if(CATKIN_ENABLE_TESTING)
@@ -97,6 +118,14 @@ if(CATKIN_ENABLE_TESTING)
   # Two simulators, one killed mid-run: the other goes on, the killed one rejoins (issue 13).
   prospec_add_rostest(sims_restart_test_node TEST test/ros/sims_restart.test
     SOURCES test/ros/sims_restart_test_node.cpp NODES mujoco_sim prospec_agent)
+  # observation_assembler against a robot played by the test node: pairing, conversion, rewards,
+  # episodes and resets, bad samples, silent topics, the action relay (issue 30).
+  prospec_add_rostest(assembler_test_node TEST test/ros/assembler.test
+    SOURCES test/ros/assembler_test_node.cpp NODES observation_assembler)
+  # robot_example.launch learns cartpole from state through the assembler (issue 30).
+  prospec_add_rostest(assembler_learning_test_node TEST test/ros/assembler_learning.test
+    SOURCES test/ros/assembler_learning_test_node.cpp NODES mujoco_sim prospec_agent
+    observation_assembler)
   # SIGINT / SIGTERM to the agent under roslaunch end it in time with a loadable autosave, and
   # its progress lines reach a redirected stdout as they happen (issue 12).
   add_test(NAME agent_signal_test

@@ -1,19 +1,23 @@
 # ros_sim component: the mujoco_sim node (thin ROS plumbing over prospec_sim). Catkin only.
 
-# Shared by both nodes: who may publish to them (caller id filter) and its parameter.
+# Shared by the nodes: who may publish to them (caller id filter) and its parameter, the
+# DescribeTask service <-> core::TaskDescription.
 add_library(prospec_ros_common STATIC
   src/ros/publisher_filter.cpp
-  src/ros/name_list_param.cpp)
+  src/ros/name_list_param.cpp
+  src/ros/task_description_conversions.cpp)
 target_include_directories(prospec_ros_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(prospec_ros_common SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(prospec_ros_common PUBLIC ${catkin_LIBRARIES})
 target_compile_options(prospec_ros_common PRIVATE ${PROSPEC_WARNINGS})
 set_target_properties(prospec_ros_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_dependencies(prospec_ros_common ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 add_library(prospec_ros_sim
   src/ros/sim_lock_step.cpp
   src/ros/sim_conversions.cpp
+  src/ros/sim_health.cpp
   src/ros/sim_node.cpp)
 target_include_directories(prospec_ros_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -39,6 +43,7 @@ install(TARGETS mujoco_sim prospec_sim_responder RUNTIME DESTINATION ${PROSPEC_B
 
 # Tests.
 prospec_add_gtest(sim_test_lock_step SOURCES test/ros/sim_test_lock_step.cpp LIBS prospec_ros_sim)
+prospec_add_gtest(sim_health_test SOURCES test/ros/sim_health_test.cpp LIBS prospec_ros_sim)
 prospec_add_gtest(publisher_filter_test SOURCES test/ros/publisher_filter_test.cpp
   LIBS prospec_ros_common)
 if(CATKIN_ENABLE_TESTING)

@@ -24,7 +24,9 @@ PACKAGES=(
   build-essential cmake git pkg-config clang-format
   ros-base ros-core-dev libroscpp-dev catkin python3-roslaunch python3-rostest
   librostest-dev ros-message-generation libstd-msgs-dev libsensor-msgs-dev
-  libvisualization-msgs-dev libgeometry-msgs-dev libstd-srvs-dev
+  libvisualization-msgs-dev libgeometry-msgs-dev libstd-srvs-dev libtrajectory-msgs-dev
+  libmessage-filters-dev libdiagnostic-updater-dev libdiagnostic-msgs-dev
+  libimage-transport-dev libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   libtf2-dev libtf2-ros-dev libtf2-geometry-msgs-dev liburdfdom-dev
   ros-robot-state-publisher librobot-state-publisher-dev
   libmujoco-dev libqhull-dev

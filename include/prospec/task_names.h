@@ -1,7 +1,8 @@
 #pragma once
-// The tasks prospec has (DMC-100k's six plus walker stand and run): the one list that the
-// config's env.task check (core) and the simulator's task registry (sim/task.h) both read.
-// Header-only and dependency-free: the core does not link the simulator.
+// The tasks prospec simulates (DMC-100k's six plus walker stand and run): the one list the
+// simulator's task registry (sim/task.h) and the tests of the shipped config/<task>.yaml read.
+// (The config's env.task takes any name: a robot's task is none of these.) Header-only and
+// dependency-free: the core does not link the simulator.
 
 #include <array>
 #include <string_view>

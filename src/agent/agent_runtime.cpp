@@ -734,6 +734,8 @@ uint64_t AgentRuntime::agent_steps() const { return impl_->stats->agent_steps();
 
 uint64_t AgentRuntime::updates() const { return impl_->learner->updates(); }
 
+std::optional<std::string> AgentRuntime::learner_error() const { return impl_->learner->error(); }
+
 void AgentRuntime::settle() {
   std::lock_guard<std::mutex> lock(impl_->acting_mutex);
   impl_->learner->settle(impl_->agent_steps());

@@ -1,5 +1,7 @@
 #include "prospec/core/config_field.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -39,6 +41,13 @@ std::string words_text(const std::vector<std::string>& words) {
 
 std::optional<std::string> ConfigRange::problem(const ConfigValue& value) const {
   if (const auto* text = std::get_if<std::string>(&value)) {
+    if (name) {
+      const bool ok = !text->empty() && std::all_of(text->begin(), text->end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+      });
+      if (ok) return std::nullopt;
+      return "must be a name of letters, digits and '_', got '" + *text + "'";
+    }
     if (words.empty()) return std::nullopt;
     for (const auto& word : words) {
       if (word == *text) return std::nullopt;
@@ -105,6 +114,12 @@ ConfigRange positive() {
 ConfigRange one_of(std::vector<std::string> words) {
   ConfigRange r;
   r.words = std::move(words);
+  return r;
+}
+
+ConfigRange a_name() {
+  ConfigRange r;
+  r.name = true;
   return r;
 }
 

@@ -1,7 +1,6 @@
 // The list of configuration keys: what each may hold and whether a checkpoint fixes it. Defaults
 // and meanings are in config.h and prospec_config.h, beside the members.
 #include "prospec/core/config_field.h"
-#include "prospec/task_names.h"
 
 namespace prospec::core {
 namespace {
@@ -43,8 +42,10 @@ std::vector<ConfigField> make_fields() {
   std::vector<ConfigField> fields;
 
   SectionFields<EnvConfig> env(fields, "env", &Config::env);
-  env.add("task", &EnvConfig::task,
-          one_of(std::vector<std::string>(kTaskNames.begin(), kTaskNames.end())), kMustMatch);
+  // Any name: a robot's task (the observation assembler's ~task) is not one of our simulator's.
+  // A misspelt simulator task is refused where a simulator is made (sim::make_task), and the
+  // agent refuses a config whose task is not the one its simulator or robot describes.
+  env.add("task", &EnvConfig::task, a_name(), kMustMatch);
   env.add("action_repeat", &EnvConfig::action_repeat, at_least(1));
   env.add("observation", &EnvConfig::observation, one_of({"pixels", "state"}), kMustMatch);
   env.add("render_size", &EnvConfig::render_size, within(16, 512), kMustMatch);

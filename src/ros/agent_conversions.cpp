@@ -44,22 +44,6 @@ std::optional<std::string> to_agent_input(const prospec::Observation& msg, agent
   return std::nullopt;
 }
 
-core::TaskDescription to_task_description(const prospec::DescribeTask::Response& res) {
-  core::TaskDescription t;
-  t.task = res.task;
-  t.image_width = static_cast<int>(res.image_width);
-  t.image_height = static_cast<int>(res.image_height);
-  t.state_dim = static_cast<int>(res.state_dim);
-  t.action_dim = static_cast<int>(res.action_dim);
-  t.action_low.assign(res.action_low.begin(), res.action_low.end());
-  t.action_high.assign(res.action_high.begin(), res.action_high.end());
-  t.control_timestep = res.control_timestep;
-  t.action_repeat = static_cast<int>(res.action_repeat);
-  t.episode_length = static_cast<int>(res.episode_length);
-  t.body_names = res.body_names;
-  return t;
-}
-
 namespace {
 
 visualization_msgs::Marker line_strip(const std::vector<agent::Point3>& points,

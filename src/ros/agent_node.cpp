@@ -14,6 +14,7 @@
 #include "prospec/core/task_description.h"
 #include "prospec/ros/checked_param.h"
 #include "prospec/ros/name_list_param.h"
+#include "prospec/ros/task_description_conversions.h"
 
 namespace prospec::ros_bridge {
 namespace {
@@ -114,6 +115,8 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
   if (!precision.empty()) ROS_WARN("prospec_agent: %s", precision.c_str());
   o.runtime = read_runtime_options(nh);
   nh.param<std::string>("resume", o.resume, "");
+  o.health.warn_silence = checked_param(nh, "health_warn_silence", o.health.warn_silence, 0.0);
+  o.health.error_silence = checked_param(nh, "health_error_silence", o.health.error_silence, 0.0);
   nh.param<std::string>("describe_service", o.describe_service, o.describe_service);
   o.describe_timeout = checked_param(nh, "describe_timeout", o.describe_timeout, 0.0);
   o.stats_period = checked_param(nh, "stats_period", o.stats_period, 0.01);
@@ -218,7 +221,11 @@ std::string resolve_resume(const std::string& resume, const std::string& run_dir
 }  // namespace
 
 AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOptions options)
-    : options_(std::move(options)), nh_(nh), private_nh_(private_nh), service_nh_(private_nh) {
+    : options_(std::move(options)),
+      nh_(nh),
+      private_nh_(private_nh),
+      service_nh_(private_nh),
+      diagnostics_(nh, private_nh) {
   service_nh_.setCallbackQueue(&service_queue_);
   if (options_.simulators.empty()) {
     streams_.push_back(std::make_unique<Stream>());
@@ -273,13 +280,24 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   realised_pub_ =
       private_nh_.advertise<visualization_msgs::MarkerArray>("realised_trajectories", 2);
   stats_pub_ = private_nh_.advertise<prospec::TrainingStats>("training_stats", 10);
-  camera_pub_ = private_nh_.advertise<sensor_msgs::Image>("camera", 2);
+  camera_pub_ = image_transport::ImageTransport(private_nh_).advertise("camera", 2);
   save_srv_ = service_nh_.advertiseService("save_checkpoint", &AgentNode::on_save, this);
   load_srv_ = service_nh_.advertiseService("load_checkpoint", &AgentNode::on_load, this);
   set_planner_srv_ =
       service_nh_.advertiseService("set_planner_params", &AgentNode::on_set_planner, this);
   get_planner_srv_ =
       service_nh_.advertiseService("get_planner_params", &AgentNode::on_get_planner, this);
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<prospec::AgentConfig>>(
+      reconfigure_mutex_, service_nh_);
+  prospec::AgentConfig ceiling = prospec::AgentConfig::__getMax__();
+  ceiling.planner_k = options_.runtime.max_planner_candidates;  // the service's ceilings
+  ceiling.planner_t = options_.runtime.max_planner_horizon;
+  reconfigure_->setConfigMax(ceiling);
+  show_planner_params();
+  reconfigure_->setCallback(
+      [this](prospec::AgentConfig& config, uint32_t level) { on_reconfigure(config, level); });
+  diagnostics_.setHardwareID(task_.task);
+  diagnostics_.add("agent", this, &AgentNode::on_diagnostics);
   stats_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.stats_period),
                                              &AgentNode::on_stats_timer, this);
   progress_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.progress_period),
@@ -433,6 +451,7 @@ void AgentNode::on_observation(const ros::MessageEvent<prospec::Observation cons
     ROS_WARN_THROTTLE(2.0, "prospec_agent: %s", line.c_str());
     return;
   }
+  last_observation_.store(ros::WallTime::now().toSec());
   {
     // Something came after the last answer: it was not lost (answering may take long while
     // the learner catches up, which is no reason to resend).
@@ -603,10 +622,36 @@ bool AgentNode::on_set_planner(prospec::SetPlannerParams::Request& req,
   res.t = r.params.t;
   if (r.success) {
     ROS_INFO("prospec_agent: planner %s", r.message.c_str());
+    show_planner_params();
   } else {
     ROS_WARN("prospec_agent: set_planner_params %s", r.message.c_str());
   }
   return true;
+}
+
+void AgentNode::on_reconfigure(prospec::AgentConfig& config, uint32_t) {
+  const auto now = runtime_->planner_params();
+  if (config.planner_k == now.k && config.planner_t == now.t) return;  // nothing to change
+  const auto r = runtime_->set_planner_params(config.planner_k, config.planner_t);
+  if (r.success) {
+    ROS_INFO("prospec_agent: planner %s (reconfigure)", r.message.c_str());
+  } else {
+    ROS_WARN("prospec_agent: reconfigure %s", r.message.c_str());
+  }
+  config.planner_k = r.params.k;  // what holds now: a refused change shows the values kept
+  config.planner_t = r.params.t;
+}
+
+void AgentNode::show_planner_params() {
+  const auto p = runtime_->planner_params();
+  prospec::AgentConfig config;
+  {
+    boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
+    config = prospec::AgentConfig::__getDefault__();
+  }
+  config.planner_k = p.k;
+  config.planner_t = p.t;
+  reconfigure_->updateConfig(config);
 }
 
 bool AgentNode::on_get_planner(prospec::GetPlannerParams::Request&,
@@ -634,6 +679,32 @@ void AgentNode::on_busy_timer(const ros::WallTimerEvent&) {
 void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {
   auto record = runtime_->report(true);
   stats_pub_.publish(to_stats_message(record, ros::Time(record.sim_time)));
+  {
+    std::lock_guard<std::mutex> lock(health_mutex_);
+    last_stats_ = record;
+  }
+  diagnostics_.update();  // at most every ~diagnostic_period s (diagnostic_updater's own)
+}
+
+void AgentNode::on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  agent::AgentHealthInputs in;
+  {
+    std::lock_guard<std::mutex> lock(health_mutex_);
+    in.stats = last_stats_;
+  }
+  const double last = last_observation_.load();
+  if (last > 0) in.since_observation = ros::WallTime::now().toSec() - last;
+  in.learner_error = runtime_->learner_error();
+  in.random_env_steps = static_cast<double>(options_.config.sac.initial_random_env_steps);
+  in.done = options_.config.train.total_env_steps > 0 &&
+            in.stats.env_steps >= static_cast<uint64_t>(options_.config.train.total_env_steps);
+  const agent::Health h = agent::assess_agent_health(in, options_.health);
+  using diagnostic_msgs::DiagnosticStatus;
+  const auto level = h.level == agent::HealthLevel::kError  ? DiagnosticStatus::ERROR
+                     : h.level == agent::HealthLevel::kWarn ? DiagnosticStatus::WARN
+                                                            : DiagnosticStatus::OK;
+  status.summary(level, h.message);
+  for (const auto& [name, value] : h.values) status.add(name, value);
 }
 
 void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {

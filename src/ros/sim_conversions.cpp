@@ -41,21 +41,4 @@ prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
   return msg;
 }
 
-void fill_describe_response(const core::TaskDescription& spec, bool lock_step,
-                            prospec::DescribeTask::Response& res) {
-  res.task = spec.task;
-  res.image_width = static_cast<uint32_t>(spec.image_width);
-  res.image_height = static_cast<uint32_t>(spec.image_height);
-  res.image_encoding = spec.image_width > 0 ? sensor_msgs::image_encodings::RGB8 : "";
-  res.state_dim = static_cast<uint32_t>(spec.state_dim);
-  res.action_dim = static_cast<uint32_t>(spec.action_dim);
-  res.action_low.assign(spec.action_low.begin(), spec.action_low.end());
-  res.action_high.assign(spec.action_high.begin(), spec.action_high.end());
-  res.control_timestep = spec.control_timestep;
-  res.action_repeat = static_cast<uint32_t>(spec.action_repeat);
-  res.episode_length = static_cast<uint32_t>(spec.episode_length);
-  res.body_names = spec.body_names;
-  res.lock_step = lock_step;
-}
-
 }  // namespace prospec::ros_bridge

@@ -3,6 +3,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/Float64.h>
 #include <std_msgs/UInt64.h>
 
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "prospec/ros/checked_param.h"
 #include "prospec/ros/name_list_param.h"
 #include "prospec/ros/sim_conversions.h"
+#include "prospec/ros/task_description_conversions.h"
 #include "prospec/sim/task.h"
 
 namespace prospec::ros_bridge {
@@ -51,6 +53,7 @@ SimNodeOptions read_sim_node_options(const ros::NodeHandle& pnh) {
   e.image_height = checked_param(pnh, "image_height", e.image_height, 1);
   e.camera = checked_param(pnh, "camera", e.camera, 0);
   e.seed = static_cast<uint64_t>(checked_param(pnh, "seed", 0, 0));
+  e.episode_env_steps = checked_param(pnh, "episode_env_steps", 0, 0);
   pnh.param<std::string>("model_dir", e.model_dir, sim::default_model_dir());
   // Default robot_description: the URDF next to the task's MJCF (walker.xml -> walker.urdf)
   // when there is one; models without one (cartpole and the other DMC tasks for now) get their
@@ -75,6 +78,7 @@ SimNodeOptions read_sim_node_options(const ros::NodeHandle& pnh) {
   if (!(o.republish_after >= 0))
     throw std::invalid_argument("parameter ~republish_after must be >= 0 (0 = never), got " +
                                 std::to_string(o.republish_after));
+  pnh.param("standard_topics", o.standard_topics, o.standard_topics);
   return o;
 }
 
@@ -83,7 +87,8 @@ MujocoSimNode::MujocoSimNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Sim
       nh_(nh),
       private_nh_(private_nh),
       env_(options_.environment),
-      action_filter_(options_.allowed_action_publishers) {
+      action_filter_(options_.allowed_action_publishers),
+      diagnostics_(nh, private_nh) {
   if (!options_.urdf_path.empty()) {
     urdf_ = sim::UrdfKinematics::from_file(options_.urdf_path);  // throws with urdfdom's reason
     nh_.setParam("robot_description", read_file(options_.urdf_path));
@@ -99,6 +104,22 @@ MujocoSimNode::MujocoSimNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Sim
                                       ros::TransportHints().tcpNoDelay());
   reset_srv_ = private_nh_.advertiseService("reset", &MujocoSimNode::on_reset, this);
   describe_srv_ = private_nh_.advertiseService("describe", &MujocoSimNode::on_describe, this);
+  diagnostics_.setHardwareID(options_.environment.task);
+  diagnostics_.add("simulator", this, &MujocoSimNode::on_diagnostics);
+  interval_start_ = ros::WallTime::now();
+  diagnostics_timer_ = nh_.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_.update(); });
+  if (options_.standard_topics) {
+    reward_pub_ = private_nh_.advertise<std_msgs::Float64>("reward", 10);
+    if (options_.environment.render)
+      image_pub_ = image_transport::ImageTransport(private_nh_).advertise("image", 2);
+    if (!options_.lock_step) {
+      command_sub_ = private_nh_.subscribe("command", 10, &MujocoSimNode::on_command, this,
+                                           ros::TransportHints().tcpNoDelay());
+      reset_trigger_srv_ =
+          private_nh_.advertiseService("reset_trigger", &MujocoSimNode::on_reset_trigger, this);
+    }
+  }
 }
 
 void MujocoSimNode::start() {
@@ -120,26 +141,49 @@ void MujocoSimNode::start() {
   }
 }
 
-void MujocoSimNode::on_action(const ros::MessageEvent<prospec::Action const>& event) {
-  const prospec::Action::ConstPtr action = event.getConstMessage();
-  const std::string& publisher = event.getPublisherName();
+bool MujocoSimNode::take_action(const std::vector<float>& values, const std::string& what,
+                                const std::string& publisher) {
   if (!action_filter_.allows(publisher)) {
     const std::string line =  // counted whether or not the throttle prints it
-        action_filter_.refuse("action for seq " + std::to_string(action->seq), publisher,
+        action_filter_.refuse(what, publisher,
                               private_nh_.resolveName("allowed_action_publishers"));
     ROS_WARN_THROTTLE(kLogThrottleSeconds, "mujoco_sim: %s", line.c_str());
-    return;
+    return false;
   }
-  const std::string problem = action_problem(action->values, env_.spec());
+  const std::string problem = action_problem(values, env_.spec());
   if (!problem.empty()) {
-    ROS_ERROR_THROTTLE(kLogThrottleSeconds, "mujoco_sim: refused action for seq %lu: %s",
-                       static_cast<unsigned long>(action->seq), problem.c_str());
+    ROS_ERROR_THROTTLE(kLogThrottleSeconds, "mujoco_sim: refused %s: %s", what.c_str(),
+                       problem.c_str());
+    return false;
+  }
+  if (action_out_of_bounds(values, env_.spec()))
+    ROS_WARN_THROTTLE(kLogThrottleSeconds, "mujoco_sim: %s outside the bounds: clipped",
+                      what.c_str());
+  return true;
+}
+
+void MujocoSimNode::on_command(const ros::MessageEvent<std_msgs::Float64MultiArray const>& event) {
+  const auto& data = event.getConstMessage()->data;
+  std::vector<float> values(data.begin(), data.end());
+  if (!take_action(values, "command", event.getPublisherName())) return;
+  latest_action_ = std::move(values);
+}
+
+bool MujocoSimNode::on_reset_trigger(std_srvs::Trigger::Request&,
+                                     std_srvs::Trigger::Response& res) {
+  reset_and_publish(std::nullopt);
+  res.success = true;
+  res.message =
+      "reset: first observation of the new episode has seq " + std::to_string(next_seq_ - 1);
+  return true;
+}
+
+void MujocoSimNode::on_action(const ros::MessageEvent<prospec::Action const>& event) {
+  const prospec::Action::ConstPtr action = event.getConstMessage();
+  if (!take_action(action->values, "action for seq " + std::to_string(action->seq),
+                   event.getPublisherName())) {
     return;
   }
-  if (action_out_of_bounds(action->values, env_.spec()))
-    ROS_WARN_THROTTLE(kLogThrottleSeconds,
-                      "mujoco_sim: action for seq %lu outside the bounds: clipped",
-                      static_cast<unsigned long>(action->seq));
   if (!options_.lock_step) {
     latest_action_ = action->values;
     return;
@@ -183,6 +227,8 @@ void MujocoSimNode::on_republish_timer(const ros::WallTimerEvent&) {
   }
   observation_pub_.publish(latest_observation_);
   latest_published_ = ros::WallTime::now();
+  ++republished_;
+  ++interval_republished_;
 }
 
 // The agent's word that it is handling the observation (its ~busy_until, a wall time, lies
@@ -228,10 +274,17 @@ void MujocoSimNode::reset_and_publish(std::optional<uint64_t> seed) { publish(en
 
 void MujocoSimNode::publish(sim::TimeStep&& ts) {
   const ros::Time stamp(ts.sim_time);
+  latest_sim_time_ = ts.sim_time;
+  ++interval_steps_;
   if (options_.publish_clock) {
     rosgraph_msgs::Clock clock;
     clock.clock = stamp;
     clock_pub_.publish(clock);
+  }
+  if (reward_pub_ && !ts.first) {  // before joint_states: the step's reward comes first
+    std_msgs::Float64 reward;
+    reward.data = ts.reward;
+    reward_pub_.publish(reward);
   }
   if (options_.publish_tf) publish_transforms(stamp);
   const uint64_t seq = next_seq_++;
@@ -241,6 +294,8 @@ void MujocoSimNode::publish(sim::TimeStep&& ts) {
       to_observation_msg(std::move(ts), seq, env_.spec(), options_.world_frame, camera_frame_);
   latest_published_ = ros::WallTime::now();
   observation_pub_.publish(latest_observation_);
+  if (image_pub_ && image_pub_.getNumSubscribers() > 0)
+    image_pub_.publish(latest_observation_->image);
 }
 
 void MujocoSimNode::publish_transforms(const ros::Time& stamp) {
@@ -285,6 +340,29 @@ void MujocoSimNode::publish_transforms(const ros::Time& stamp) {
       if (!bodies.count(link.name)) add(link.name, link.position, link.quaternion);
   if (!transforms.empty()) tf_broadcaster_.sendTransform(transforms);
   joint_state_pub_.publish(joints);
+}
+
+void MujocoSimNode::on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  const auto now = ros::WallTime::now();
+  SimInterval in;
+  in.wall_seconds = (now - interval_start_).toSec();
+  in.sim_seconds = latest_sim_time_ - interval_sim_start_;
+  in.steps = interval_steps_;
+  in.total_instabilities = env_.instability_count();
+  in.instabilities = in.total_instabilities - interval_instabilities_start_;
+  in.republished = interval_republished_;
+  in.total_republished = republished_;
+  in.lock_step = options_.lock_step;
+  in.real_time_factor = options_.real_time_factor;
+  const SimHealth h = assess_sim_health(in);
+  status.summary(
+      h.warn ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
+      h.message);
+  for (const auto& [name, value] : h.values) status.add(name, value);
+  interval_start_ = now;
+  interval_sim_start_ = latest_sim_time_;
+  interval_steps_ = interval_republished_ = 0;
+  interval_instabilities_start_ = in.total_instabilities;
 }
 
 void MujocoSimNode::publish_instability_count() {

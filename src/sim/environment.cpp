@@ -132,6 +132,7 @@ Environment::Environment(const EnvironmentOptions& options) : impl_(std::make_un
   if (repeat < 1 || repeat > kMaxActionRepeat)
     throw std::invalid_argument("action_repeat must be in 0..1000 (0 = task default), got " +
                                 std::to_string(options.action_repeat));
+  if (options.episode_env_steps < 0) throw std::invalid_argument("episode_env_steps must be >= 0");
   const std::string dir = options.model_dir.empty() ? default_model_dir() : options.model_dir;
   e.model_path = dir + "/" + e.task->model_file();
   e.model = load_model(e.model_path);
@@ -142,7 +143,8 @@ Environment::Environment(const EnvironmentOptions& options) : impl_(std::make_un
         e.model, options.image_width, options.image_height, options.camera, options.render_backend);
   e.rng.seed(options.seed);
   e.physics_steps_per_env_step = e.task->physics_steps_per_env_step();
-  e.env_steps_per_episode = e.task->env_steps_per_episode();
+  e.env_steps_per_episode =
+      options.episode_env_steps > 0 ? options.episode_env_steps : e.task->env_steps_per_episode();
 
   core::TaskDescription& s = e.spec;
   s.task = options.task;

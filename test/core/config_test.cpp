@@ -41,8 +41,10 @@ TEST(ConfigTest, ErrorsNameTheKey) {
             std::string::npos);
   EXPECT_NE(error_of([] { parse_config("sac: {discount: 1.5}"); }).find("sac.discount"),
             std::string::npos);
-  EXPECT_NE(error_of([] { parse_config("env: {task: humanoid_walk}"); }).find("env.task"),
+  EXPECT_NE(error_of([] { parse_config("env: {task: 'walker walk'}"); }).find("env.task"),
             std::string::npos);
+  EXPECT_EQ(parse_config("env: {task: ur5_reach}").env.task, "ur5_reach")
+      << "a robot's task is any name";
   EXPECT_NE(error_of([] { parse_config("nonsense: {a: 1}"); }).find("nonsense"), std::string::npos);
   EXPECT_NE(error_of([] { parse_config("env: [1, 2]"); }).find("env"), std::string::npos);
   EXPECT_NE(error_of([] { parse_config("env: {task: [unclosed"); }).find("YAML"),
@@ -254,7 +256,8 @@ TEST(ConfigTest, ShippedConfigsParseWithTheirActionRepeats) {
     EXPECT_EQ(c.env.task, task);
     EXPECT_EQ(c.env.action_repeat, repeat) << task;
   }
-  EXPECT_THROW(parse_config("env: {task: finger_turn_hard}"), ConfigError);
+  // A task our simulator does not have is a valid env.task (a robot's); the simulator refuses
+  // it (TaskRegistry.MakesEveryListedTaskUnderItsName, test_environment.cpp).
 }
 
 // Every task of the one list (task_names.h) is a valid env.task and has its shipped config.

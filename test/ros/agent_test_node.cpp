@@ -2,14 +2,18 @@
 // simulator, answers every service with good and bad arguments correctly (and their effect
 // shows), publishes k strips of t+1 points after set_planner_params, refuses bad observations
 // with a log message and goes on running.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <regex>
+#include <tuple>
 
 #include "prospec/GetPlannerParams.h"
 #include "prospec/LoadCheckpoint.h"
@@ -127,6 +131,36 @@ TEST(AgentNode, StepsTheSimulatorAndLearns) {
   EXPECT_TRUE(std::filesystem::exists(run_dir() + "/autosave/state.pt"));
 }
 
+// /diagnostics (rqt_robot_monitor): the agent and the simulator each report a status; while the
+// pair learns neither is an error. (Each level's cause: test_agent_health.cpp, sim_health_test.)
+TEST(AgentNode, AgentAndSimulatorReportTheirHealthOnDiagnostics) {
+  std::mutex mutex;
+  std::map<std::string, diagnostic_msgs::DiagnosticStatus> seen;
+  auto sub = ros::NodeHandle().subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 50, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& array) {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const auto& status : array->status) seen[status.name] = status;
+      });
+  ASSERT_TRUE(client->wait(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return seen.count("prospec: agent") && seen.count("mujoco_sim: simulator");
+      },
+      30));
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto& agent = seen["prospec: agent"];
+  EXPECT_NE(agent.level, diagnostic_msgs::DiagnosticStatus::ERROR) << agent.message;
+  EXPECT_EQ(agent.hardware_id, "walker_walk");
+  bool has_updates = false;
+  for (const auto& kv : agent.values) has_updates |= kv.key == "updates per second";
+  EXPECT_TRUE(has_updates);
+  const auto& sim = seen["mujoco_sim: simulator"];
+  EXPECT_NE(sim.level, diagnostic_msgs::DiagnosticStatus::ERROR) << sim.message;
+  bool has_rate = false;
+  for (const auto& kv : sim.values) has_rate |= kv.key == "real-time factor";
+  EXPECT_TRUE(has_rate);
+}
+
 TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {
   prospec::GetPlannerParams get;
   get = client->call("get_planner_params", get);
@@ -151,6 +185,36 @@ TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {
   get = client->call("get_planner_params", prospec::GetPlannerParams());
   EXPECT_EQ(get.response.k, 5);
   EXPECT_EQ(get.response.t, 4);
+
+  // dynamic_reconfigure (rqt_reconfigure) sees what the service set, and what it sets the
+  // service sees; a value past the service's ceiling is not taken.
+  dynamic_reconfigure::Reconfigure reconf;  // an empty request answers the current config
+  reconf = client->call("set_parameters", reconf);
+  const auto value = [](const dynamic_reconfigure::Config& c, const std::string& name) {
+    for (const auto& p : c.ints)
+      if (p.name == name) return p.value;
+    return -1;
+  };
+  EXPECT_EQ(value(reconf.response.config, "planner_k"), 5);
+  EXPECT_EQ(value(reconf.response.config, "planner_t"), 4);
+  for (const auto& [k, t, want_k, want_t] :
+       {std::tuple{6, 4, 6, 4}, std::tuple{100000, 4, 6, 4}}) {
+    dynamic_reconfigure::Reconfigure change;
+    dynamic_reconfigure::IntParameter kp, tp;
+    kp.name = "planner_k";
+    kp.value = k;
+    tp.name = "planner_t";
+    tp.value = t;
+    change.request.config.ints = {kp, tp};
+    change = client->call("set_parameters", change);
+    EXPECT_EQ(value(change.response.config, "planner_k"), want_k) << k;
+    get = client->call("get_planner_params", prospec::GetPlannerParams());
+    EXPECT_EQ(get.response.k, want_k) << k;  // past ~max_planner_candidates: refused, kept
+    EXPECT_EQ(get.response.t, want_t);
+  }
+  set.request.k = 5;
+  set.request.t = 4;
+  ASSERT_TRUE(client->call("set_planner_params", set).response.success);
 
   client->next_markers(5);  // may still be planned with the old k, t
   auto markers = client->next_markers(10);

@@ -19,6 +19,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -135,6 +136,8 @@ class AgentRuntime {
   // Updates done so far. With overlap_updates the ones due after the last answer may still be
   // running; settle() first waits for them.
   uint64_t updates() const;
+  // Why the learner stopped, once it failed (a non-finite loss, a libtorch error); else nullopt.
+  std::optional<std::string> learner_error() const;
   void settle();
   std::string run_dir() const;
 

@@ -27,6 +27,7 @@ struct ConfigRange {
   double high = std::numeric_limits<double>::infinity();
   bool low_open = false, high_open = false;
   std::vector<std::string> words;  // empty: any string
+  bool name = false;               // a name: letters, digits and '_' only, not empty
   std::string meaning;             // e.g. "0 = no clipping"
 
   // "must be in [1, 8], got 0", or nullopt when `value` is allowed.
@@ -40,6 +41,7 @@ ConfigRange above_up_to(double low, double high);    // (low, high]
 ConfigRange from_below(double low, double high);     // [low, high)
 ConfigRange positive();                              // (0, inf)
 ConfigRange one_of(std::vector<std::string> words);  // a string from a list
+ConfigRange a_name();                                // letters, digits and '_'
 ConfigRange any_value();                             // booleans, free ranges
 
 // Whether a checkpoint written under one value can be loaded under another: kMustMatch for

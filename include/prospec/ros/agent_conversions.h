@@ -25,8 +25,6 @@ namespace prospec::ros_bridge {
 // their padding when step > 3 * width.
 std::optional<std::string> to_agent_input(const prospec::Observation& msg, agent::AgentInput& out);
 
-core::TaskDescription to_task_description(const prospec::DescribeTask::Response& res);
-
 struct MarkerStyle {
   std::string frame = "world";
   double width = 0.01;         // line width of the other candidates (m)

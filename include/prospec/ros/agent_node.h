@@ -15,9 +15,15 @@
 //                candidate started have been observed, the true probe-body track (ns "realised")
 //                beside the imagined one it answers, from the same start (ns "answered")
 //   ~training_stats  prospec/TrainingStats (also run_dir/training_stats.csv)
-//   ~camera      sensor_msgs/Image: the observation's image (only while someone listens)
+//   ~camera      sensor_msgs/Image through image_transport (raw; ~camera/compressed and the
+//                others where their plugins are installed): the observation's image (only while
+//                someone listens)
+//   /diagnostics the agent's health (agent/agent_health.h: OK, WARN, ERROR and why), for
+//                rqt_robot_monitor; ~health_warn_silence / ~health_error_silence set the limits
 // Services (private, node name prospec: /prospec/...): save_checkpoint, load_checkpoint,
-//   set_planner_params, get_planner_params.
+//   set_planner_params, get_planner_params; and dynamic_reconfigure's (rqt_reconfigure):
+//   planner_k and planner_t (cfg/Agent.cfg), the same settings as set_planner_params, with the
+//   same ceilings; a change through either shows in the other.
 // Who may publish observations: the node that answered the stream's describe service (found
 // from the master's system state), plus the nodes in ~allowed_observation_publishers (node
 // names, resolved in the node's namespace; "*" = anyone, e.g. a real robot driver). Others are
@@ -28,6 +34,9 @@
 // action is being computed; the learner has its own std::thread inside the runtime.
 #pragma once
 
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <image_transport/image_transport.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
@@ -39,11 +48,13 @@
 #include <string>
 
 #include "prospec/Action.h"
+#include "prospec/AgentConfig.h"
 #include "prospec/GetPlannerParams.h"
 #include "prospec/LoadCheckpoint.h"
 #include "prospec/Observation.h"
 #include "prospec/SaveCheckpoint.h"
 #include "prospec/SetPlannerParams.h"
+#include "prospec/agent/agent_health.h"
 #include "prospec/agent/agent_runtime.h"
 #include "prospec/agent/observation_rounds.h"
 #include "prospec/agent/progress_report.h"
@@ -69,7 +80,8 @@ struct AgentNodeOptions {
   // Simulator node names (e.g. "sim0/mujoco_sim"), one stream each; empty: one stream on the
   // node's own (remapped) observation/action topics and describe_service.
   std::vector<std::string> simulators;
-  double stream_timeout = 5.0;  // s (wall): reproducible rounds wait this long for a stream
+  double stream_timeout = 5.0;     // s (wall): reproducible rounds wait this long for a stream
+  agent::HealthThresholds health;  // ~health_warn_silence, ~health_error_silence (s, wall)
 };
 
 // Reads the private parameters (documented in config/agent.yaml and launch/agent.launch):
@@ -123,7 +135,10 @@ class AgentNode {
                       prospec::SetPlannerParams::Response& res);
   bool on_get_planner(prospec::GetPlannerParams::Request& req,
                       prospec::GetPlannerParams::Response& res);
+  void on_reconfigure(prospec::AgentConfig& config, uint32_t level);
+  void show_planner_params();  // the runtime's k and t into the reconfigure server
   void on_stats_timer(const ros::WallTimerEvent&);
+  void on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);  // agent_health.h
   void on_progress_timer(const ros::WallTimerEvent&);
   void on_resend_timer(const ros::WallTimerEvent&);
   // While an observation is being handled (a reproducible round waits for its updates), ~busy_until
@@ -134,6 +149,11 @@ class AgentNode {
   AgentNodeOptions options_;
   ros::NodeHandle nh_, private_nh_, service_nh_;
   ros::CallbackQueue service_queue_;
+  // /diagnostics: the agent's health (agent_health.h), updated on the stats timer.
+  diagnostic_updater::Updater diagnostics_;
+  std::mutex health_mutex_;
+  agent::TrainingStatsRecord last_stats_;    // under health_mutex_
+  std::atomic<double> last_observation_{0};  // wall s of the last accepted one; 0: none yet
   core::TaskDescription task_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
   std::vector<std::unique_ptr<Stream>> streams_;
@@ -141,8 +161,11 @@ class AgentNode {
   // it is answered (an episode's last observation, then the next one's first), and each must
   // enter its round.
   std::unique_ptr<agent::ObservationRounds<prospec::Observation::ConstPtr>> rounds_;
-  ros::Publisher marker_pub_, realised_pub_, stats_pub_, camera_pub_;
+  ros::Publisher marker_pub_, realised_pub_, stats_pub_;
+  image_transport::Publisher camera_pub_;  // raw, and compressed where the plugin is installed
   ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
+  boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure's, around its config
+  std::unique_ptr<dynamic_reconfigure::Server<prospec::AgentConfig>> reconfigure_;
   ros::WallTimer stats_timer_, progress_timer_, resend_timer_, busy_timer_;
   std::atomic<double> busy_since_{0};  // wall time the acting thread entered the runtime; 0: idle
   bool said_busy_ = false;             // ~busy_until was last set to a time ahead

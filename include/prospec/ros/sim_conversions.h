@@ -16,7 +16,4 @@ prospec::ObservationPtr to_observation_msg(sim::TimeStep&& ts, uint64_t seq,
                                            const std::string& world_frame,
                                            const std::string& camera_frame);
 
-void fill_describe_response(const core::TaskDescription& spec, bool lock_step,
-                            prospec::DescribeTask::Response& res);
-
 }  // namespace prospec::ros_bridge

@@ -11,7 +11,16 @@
 //                 looking along -z). Observation header frame: world (body_positions);
 //                 image header frame: the camera.
 //   ~instabilities std_msgs/UInt64, latched: episodes ended because MuJoCo went unstable
+//   /diagnostics  the simulator's health (sim_health.h: real-time factor, instabilities,
+//                 republished observations), for rqt_robot_monitor
 // Services: ~reset (prospec/ResetEpisode), ~describe (prospec/DescribeTask).
+// Standard topics (~standard_topics, for the observation assembler and any other client that
+// does not speak prospec/Observation): ~reward (std_msgs/Float64, each step's reward, published
+// before the step's joint_states), ~image (sensor_msgs/Image, rgb8, when rendering; through
+// image_transport, so ~image/compressed where that plugin is installed), and when
+// free-running ~command (std_msgs/Float64MultiArray, the action applied from the next tick on,
+// from ~allowed_action_publishers) and ~reset_trigger (std_srvs/Trigger). ~episode_env_steps
+// lengthens the simulator's own time limit (0: the task's) when the client ends the episodes.
 // Parameter robot_description: the URDF beside the task's MJCF when there is one
 // (models/walker.urdf for the walker tasks; ~urdf overrides), checked with urdfdom first.
 // Body frames: with publish_body_tf (the default) the node publishes world -> every body from
@@ -35,6 +44,8 @@
 // lies ahead, the resend is quiet (a debug line), since a slow update is not a fault.
 #pragma once
 
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <image_transport/image_transport.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -42,11 +53,15 @@
 #include <optional>
 #include <string>
 
+#include <std_msgs/Float64MultiArray.h>
+#include <std_srvs/Trigger.h>
+
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
 #include "prospec/Observation.h"
 #include "prospec/ResetEpisode.h"
 #include "prospec/ros/publisher_filter.h"
+#include "prospec/ros/sim_health.h"
 #include "prospec/ros/sim_lock_step.h"
 #include "prospec/sim/environment.h"
 #include "prospec/sim/urdf_kinematics.h"
@@ -64,6 +79,7 @@ struct SimNodeOptions {
   std::string world_frame = "world";
   std::vector<std::string> allowed_action_publishers;  // resolved; "*" = anyone
   double republish_after = 2.0;                        // s (wall), lock-step; 0 = never
+  bool standard_topics = false;                        // ~reward, ~image, ~command, ~reset_trigger
 };
 
 // Reads the node's private parameters (documented in launch/sim.launch). Throws
@@ -80,6 +96,12 @@ class MujocoSimNode {
 
  private:
   void on_action(const ros::MessageEvent<prospec::Action const>& event);
+  void on_command(const ros::MessageEvent<std_msgs::Float64MultiArray const>& event);
+  // Whether `values` from `publisher` may be applied; else says why in one throttled line (a
+  // stranger, a wrong size, not finite). Out of bounds is applied clipped, with a warning.
+  bool take_action(const std::vector<float>& values, const std::string& what,
+                   const std::string& publisher);
+  bool on_reset_trigger(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   void on_timer(const ros::WallTimerEvent&);
   void on_republish_timer(const ros::WallTimerEvent&);
   bool agent_busy() const;  // the agent's ~busy_until lies ahead
@@ -91,6 +113,7 @@ class MujocoSimNode {
   void publish(sim::TimeStep&& ts);
   void publish_transforms(const ros::Time& stamp);
   void publish_instability_count();
+  void on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);  // sim_health.h
 
   SimNodeOptions options_;
   ros::NodeHandle nh_, private_nh_;
@@ -105,10 +128,19 @@ class MujocoSimNode {
   std::string camera_frame_;          // MJCF name of the rendering camera (its tf frame)
 
   ros::Publisher observation_pub_, clock_pub_, joint_state_pub_, instability_pub_;
-  ros::Subscriber action_sub_;
-  ros::ServiceServer reset_srv_, describe_srv_;
+  ros::Publisher reward_pub_;             // standard topics
+  image_transport::Publisher image_pub_;  // raw, and compressed where the plugin is installed
+  ros::Subscriber action_sub_, command_sub_;
+  ros::ServiceServer reset_srv_, describe_srv_, reset_trigger_srv_;
   ros::WallTimer timer_, republish_timer_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
+  // /diagnostics over the interval since the last report (the node's one thread).
+  diagnostic_updater::Updater diagnostics_;
+  ros::WallTimer diagnostics_timer_;
+  ros::WallTime interval_start_;
+  double interval_sim_start_ = 0, latest_sim_time_ = 0;
+  uint64_t interval_steps_ = 0, interval_republished_ = 0, republished_ = 0;
+  uint64_t interval_instabilities_start_ = 0;
 };
 
 }  // namespace prospec::ros_bridge

@@ -33,6 +33,9 @@ struct EnvironmentOptions {
   int image_width = 84, image_height = 84;
   int camera = 0;
   uint64_t seed = 0;
+  // Time limit in env steps; 0: the task's (DMC: 1000). Longer when something outside the
+  // simulator ends the episodes (the observation assembler's time limit and reset service).
+  int episode_env_steps = 0;
   // Directory holding the tasks' MJCF files (walker.xml, cartpole.xml, ...). Empty:
   // $PROSPEC_MODEL_DIR if set, else the source tree's models/ (PROSPEC_SOURCE_DIR, known at compile
   // time).

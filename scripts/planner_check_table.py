@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""One markdown table over several planner-check runs (scripts/planner_check_variants.sh):
+per checkpoint and planner setting the pick's gain against a random candidate (mean +- standard
+error over the scored steps), the imagined ranking's agreement with the real dynamics'
+(rank_real) and what the real dynamics' CQ would gain (gain_real), then the mean over the
+checkpoints of each group with the spread over them (sample standard deviation).
+
+usage: scripts/planner_check_table.py RUNS_DIR NAME [NAME ...]
+  NAME: the prefix planner_check_variants.sh wrote (RUNS_DIR/NAME_<setting>/planner_check_summary.csv)
+"""
+import csv
+import statistics
+import sys
+from pathlib import Path
+
+SETTINGS = [("t6", "k=3 t=6 (as run)"), ("t0", "critic alone (t=0)"), ("T2", "temperature 2"),
+            ("k8", "k=8"), ("T2k8", "k=8, temperature 2")]
+
+
+def read(path):
+    with open(path) as f:
+        return next(csv.DictReader(f))
+
+
+def main():
+    if len(sys.argv) < 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    runs, names = Path(sys.argv[1]), sys.argv[2:]
+    print("| checkpoint | " + " | ".join(label for _, label in SETTINGS) +
+          " | rank_real (t=6) | gain_real (t=6) |")
+    print("|---" * (len(SETTINGS) + 3) + "|")
+    gains = {s: [] for s, _ in SETTINGS}
+    for name in names:
+        cells = []
+        for setting, _ in SETTINGS:
+            path = runs / f"{name}_{setting}" / "planner_check_summary.csv"
+            if not path.exists():
+                cells.append("-")
+                continue
+            row = read(path)
+            gains[setting].append(float(row["gain"]))
+            cells.append(f"{float(row['gain']):+.3f} +- {float(row['gain_se']):.3f}")
+        t6 = runs / f"{name}_t6" / "planner_check_summary.csv"
+        extra = ["-", "-"]
+        if t6.exists():
+            row = read(t6)
+            extra = [f"{float(row['rank_real']):+.2f}",
+                     f"{float(row['gain_real']):+.3f} +- {float(row['gain_real_se']):.3f}"]
+        print(f"| {name} | " + " | ".join(cells + extra) + " |")
+    means = []
+    for setting, _ in SETTINGS:
+        g = gains[setting]
+        if len(g) >= 2:
+            means.append(f"{statistics.mean(g):+.3f} (sd {statistics.stdev(g):.3f}, n={len(g)})")
+        elif g:
+            means.append(f"{g[0]:+.3f} (n=1)")
+        else:
+            means.append("-")
+    print("| mean over checkpoints | " + " | ".join(means) + " | | |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
