@@ -5,8 +5,10 @@ error over the scored steps), the imagined ranking's agreement with the real dyn
 (rank_real) and what the real dynamics' CQ would gain (gain_real), then the mean over the
 checkpoints of each group with the spread over them (sample standard deviation).
 
-usage: scripts/planner_check_table.py RUNS_DIR NAME [NAME ...]
-  NAME: the prefix planner_check_variants.sh wrote (RUNS_DIR/NAME_<setting>/planner_check_summary.csv)
+usage: scripts/planner_check_table.py DIR NAME [NAME ...]
+  NAME: the prefix planner_check_variants.sh wrote: DIR/NAME_<setting>/planner_check_summary.csv
+  (runs/planner_check), or the committed copies DIR/NAME_<setting>_summary.csv
+  (docs/results/planner_check_issue26)
 """
 import csv
 import statistics
@@ -15,6 +17,15 @@ from pathlib import Path
 
 SETTINGS = [("t6", "k=3 t=6 (as run)"), ("t0", "critic alone (t=0)"), ("T2", "temperature 2"),
             ("k8", "k=8"), ("T2k8", "k=8, temperature 2")]
+
+
+def summary(runs, name, setting):
+    """The summary file of one check in either layout, or None."""
+    for path in (runs / f"{name}_{setting}" / "planner_check_summary.csv",
+                 runs / f"{name}_{setting}_summary.csv"):
+        if path.exists():
+            return path
+    return None
 
 
 def read(path):
@@ -34,16 +45,16 @@ def main():
     for name in names:
         cells = []
         for setting, _ in SETTINGS:
-            path = runs / f"{name}_{setting}" / "planner_check_summary.csv"
-            if not path.exists():
+            path = summary(runs, name, setting)
+            if path is None:
                 cells.append("-")
                 continue
             row = read(path)
             gains[setting].append(float(row["gain"]))
             cells.append(f"{float(row['gain']):+.3f} +- {float(row['gain_se']):.3f}")
-        t6 = runs / f"{name}_t6" / "planner_check_summary.csv"
+        t6 = summary(runs, name, "t6")
         extra = ["-", "-"]
-        if t6.exists():
+        if t6 is not None:
             row = read(t6)
             extra = [f"{float(row['rank_real']):+.2f}",
                      f"{float(row['gain_real']):+.3f} +- {float(row['gain_real_se']):.3f}"]
