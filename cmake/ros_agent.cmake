@@ -122,6 +122,10 @@ if(CATKIN_ENABLE_TESTING)
   # episodes and resets, bad samples, silent topics, the action relay (issue 30).
   prospec_add_rostest(assembler_test_node TEST test/ros/assembler.test
     SOURCES test/ros/assembler_test_node.cpp NODES observation_assembler)
+  # Its other inputs and outputs: a Float64MultiArray state, an episode-end topic, no reward, a
+  # JointTrajectory command.
+  prospec_add_rostest(assembler_array_test_node TEST test/ros/assembler_array.test
+    SOURCES test/ros/assembler_array_test_node.cpp NODES observation_assembler)
   # robot_example.launch learns cartpole from state through the assembler (issue 30).
   prospec_add_rostest(assembler_learning_test_node TEST test/ros/assembler_learning.test
     SOURCES test/ros/assembler_learning_test_node.cpp NODES mujoco_sim prospec_agent

@@ -290,8 +290,10 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<prospec::AgentConfig>>(
       reconfigure_mutex_, service_nh_);
   prospec::AgentConfig ceiling = prospec::AgentConfig::__getMax__();
-  ceiling.planner_k = options_.runtime.max_planner_candidates;  // the service's ceilings
-  ceiling.planner_t = options_.runtime.max_planner_horizon;
+  // The service's ceilings, which the runtime raises to the run's own k and t.
+  const auto started = runtime_->planner_params();
+  ceiling.planner_k = std::max(options_.runtime.max_planner_candidates, started.k);
+  ceiling.planner_t = std::max(options_.runtime.max_planner_horizon, started.t);
   reconfigure_->setConfigMax(ceiling);
   show_planner_params();
   reconfigure_->setCallback(

@@ -197,8 +197,7 @@ TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {
   };
   EXPECT_EQ(value(reconf.response.config, "planner_k"), 5);
   EXPECT_EQ(value(reconf.response.config, "planner_t"), 4);
-  for (const auto& [k, t, want_k, want_t] :
-       {std::tuple{6, 4, 6, 4}, std::tuple{100000, 4, 6, 4}}) {
+  for (const auto& [k, t, want_k, want_t] : {std::tuple{6, 4, 6, 4}, std::tuple{100000, 4, 6, 4}}) {
     dynamic_reconfigure::Reconfigure change;
     dynamic_reconfigure::IntParameter kp, tp;
     kp.name = "planner_k";
