@@ -39,6 +39,7 @@ PACKAGES=(
   rviz xvfb imagemagick xauth
   # python message modules, for rostopic echo, rqt_plot and rosbag on our topics
   python3-sensor-msgs python3-geometry-msgs python3-visualization-msgs python3-tf2-msgs
+  python3-diagnostic-msgs python3-std-srvs rosbash
   gnuplot-nox python3-yaml
 )
 # libtorch: 1.13 (CPU) on bookworm; 2.6 on trixie, CPU from main or CUDA from contrib.

@@ -18,7 +18,8 @@ std::string number(double v, const char* format = "%.2f") {
 Health assess_agent_health(const AgentHealthInputs& in, const HealthThresholds& limits) {
   Health h;
   const auto& s = in.stats;
-  const bool learning = static_cast<double>(s.env_steps) >= in.random_env_steps && !in.done;
+  const bool learning = static_cast<double>(s.env_steps) >= in.random_env_steps && !in.done &&
+                        !in.paused && !in.evaluating;
   h.values = {{"env steps", std::to_string(s.env_steps)},
               {"updates", std::to_string(s.updates)},
               {"updates per second", number(s.updates_per_second)},
@@ -29,6 +30,7 @@ Health assess_agent_health(const AgentHealthInputs& in, const HealthThresholds& 
               {"planner latency (ms)", number(s.planner_latency_ms)},
               {"seconds since last observation",
                in.since_observation ? number(*in.since_observation, "%.1f") : "none yet"},
+              {"learning paused", in.paused ? "yes" : "no"},
               {"learner error", in.learner_error.value_or("none")}};
   if (in.learner_error) {
     h.level = HealthLevel::kError;
@@ -46,10 +48,13 @@ Health assess_agent_health(const AgentHealthInputs& in, const HealthThresholds& 
     h.level = HealthLevel::kWarn;
     h.message = "learning but no update in the last interval (learner stalled?)";
   } else {
-    h.message = learning ? "learning: " + number(s.updates_per_second, "%.1f") + " updates/s"
-                         : (in.done ? "done: training finished"
-                                    : "random phase (" + std::to_string(s.env_steps) + " of " +
-                                          number(in.random_env_steps, "%.0f") + " env steps)");
+    h.message = learning    ? "learning: " + number(s.updates_per_second, "%.1f") + " updates/s"
+                : in.paused ? "learning paused (pause_learning): acting goes on"
+                : in.evaluating
+                    ? "evaluating (no learning meanwhile)"
+                    : (in.done ? "done: training finished"
+                               : "random phase (" + std::to_string(s.env_steps) + " of " +
+                                     number(in.random_env_steps, "%.0f") + " env steps)");
   }
   return h;
 }

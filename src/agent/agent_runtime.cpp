@@ -129,6 +129,9 @@ struct AgentRuntime::Impl {
 
   // Last: its thread runs one_update(), which uses the members above.
   std::unique_ptr<LearnerSchedule> learner;
+  // The last action was for an evaluation episode (the learner is paused for it); read by the
+  // node's diagnostics from another thread.
+  std::atomic<bool> evaluation_under_way{false};
 
   Impl(const core::Config& c, const core::TaskDescription& t, const RuntimeOptions& o)
       : config(c), task(t), options(o) {}
@@ -348,6 +351,7 @@ struct AgentRuntime::Impl {
     std::vector<core::ActResult> results;
     double act_ms = 0;
     if (!requests.empty()) {
+      evaluation_under_way.store(evaluating);
       if (evaluating) {
         learner->pause();  // evaluation: no learning
       } else {
@@ -735,6 +739,12 @@ uint64_t AgentRuntime::agent_steps() const { return impl_->stats->agent_steps();
 uint64_t AgentRuntime::updates() const { return impl_->learner->updates(); }
 
 std::optional<std::string> AgentRuntime::learner_error() const { return impl_->learner->error(); }
+
+void AgentRuntime::pause_learning(bool paused) { impl_->learner->hold(paused); }
+
+bool AgentRuntime::learning_paused() const { return impl_->learner->held(); }
+
+bool AgentRuntime::evaluating() const { return impl_->evaluation_under_way.load(); }
 
 void AgentRuntime::settle() {
   std::lock_guard<std::mutex> lock(impl_->acting_mutex);

@@ -18,7 +18,7 @@ BackgroundLearner::BackgroundLearner(std::function<void()> update, int torch_thr
 BackgroundLearner::~BackgroundLearner() { stop(); }
 
 bool BackgroundLearner::may_update() const {
-  return !stopping_ && !paused_ && !abandoned_ && !error_ && count_ < limit_;
+  return !stopping_ && !paused_ && !held_ && !abandoned_ && !error_ && count_ < limit_;
 }
 
 void BackgroundLearner::run(int torch_threads) {
@@ -62,8 +62,9 @@ void BackgroundLearner::set_limit(int64_t limit) {
 
 bool BackgroundLearner::wait_for(int64_t target) {
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock,
-             [&] { return count_ >= target || stopping_ || abandoned_ || error_ || paused_; });
+  done_.wait(lock, [&] {
+    return count_ >= target || stopping_ || abandoned_ || error_ || paused_ || held_;
+  });
   return count_ >= target;
 }
 
@@ -78,6 +79,18 @@ void BackgroundLearner::resume() {
   std::lock_guard<std::mutex> lock(mutex_);
   paused_ = false;
   wake_.notify_all();
+}
+
+void BackgroundLearner::hold(bool held) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  held_ = held;
+  done_.notify_all();  // a waiting acting thread goes on
+  wake_.notify_all();  // a released learner starts on what is owed
+}
+
+bool BackgroundLearner::held() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return held_;
 }
 
 void BackgroundLearner::reset_count(int64_t count) {

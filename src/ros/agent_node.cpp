@@ -287,6 +287,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
       service_nh_.advertiseService("set_planner_params", &AgentNode::on_set_planner, this);
   get_planner_srv_ =
       service_nh_.advertiseService("get_planner_params", &AgentNode::on_get_planner, this);
+  pause_srv_ = service_nh_.advertiseService("pause_learning", &AgentNode::on_pause_learning, this);
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<prospec::AgentConfig>>(
       reconfigure_mutex_, service_nh_);
   prospec::AgentConfig ceiling = prospec::AgentConfig::__getMax__();
@@ -295,7 +296,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   ceiling.planner_k = std::max(options_.runtime.max_planner_candidates, started.k);
   ceiling.planner_t = std::max(options_.runtime.max_planner_horizon, started.t);
   reconfigure_->setConfigMax(ceiling);
-  show_planner_params();
+  show_live_settings();
   reconfigure_->setCallback(
       [this](prospec::AgentConfig& config, uint32_t level) { on_reconfigure(config, level); });
   diagnostics_.setHardwareID(task_.task);
@@ -624,7 +625,7 @@ bool AgentNode::on_set_planner(prospec::SetPlannerParams::Request& req,
   res.t = r.params.t;
   if (r.success) {
     ROS_INFO("prospec_agent: planner %s", r.message.c_str());
-    show_planner_params();
+    show_live_settings();
   } else {
     ROS_WARN("prospec_agent: set_planner_params %s", r.message.c_str());
   }
@@ -632,6 +633,11 @@ bool AgentNode::on_set_planner(prospec::SetPlannerParams::Request& req,
 }
 
 void AgentNode::on_reconfigure(prospec::AgentConfig& config, uint32_t) {
+  if (config.learning_paused != runtime_->learning_paused()) {
+    runtime_->pause_learning(config.learning_paused);
+    ROS_INFO("prospec_agent: learning %s (reconfigure)",
+             config.learning_paused ? "paused" : "resumed");
+  }
   const auto now = runtime_->planner_params();
   if (config.planner_k == now.k && config.planner_t == now.t) return;  // nothing to change
   const auto r = runtime_->set_planner_params(config.planner_k, config.planner_t);
@@ -644,7 +650,7 @@ void AgentNode::on_reconfigure(prospec::AgentConfig& config, uint32_t) {
   config.planner_t = r.params.t;
 }
 
-void AgentNode::show_planner_params() {
+void AgentNode::show_live_settings() {
   const auto p = runtime_->planner_params();
   prospec::AgentConfig config;
   {
@@ -653,7 +659,19 @@ void AgentNode::show_planner_params() {
   }
   config.planner_k = p.k;
   config.planner_t = p.t;
+  config.learning_paused = runtime_->learning_paused();
   reconfigure_->updateConfig(config);
+}
+
+bool AgentNode::on_pause_learning(std_srvs::SetBool::Request& req,
+                                  std_srvs::SetBool::Response& res) {
+  runtime_->pause_learning(req.data);
+  res.success = true;
+  res.message = req.data ? "learning paused: acting goes on, no updates"
+                         : "learning resumed: the updates owed run first";
+  ROS_INFO("prospec_agent: %s", res.message.c_str());
+  show_live_settings();
+  return true;
 }
 
 bool AgentNode::on_get_planner(prospec::GetPlannerParams::Request&,
@@ -697,6 +715,8 @@ void AgentNode::on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& stat
   const double last = last_observation_.load();
   if (last > 0) in.since_observation = ros::WallTime::now().toSec() - last;
   in.learner_error = runtime_->learner_error();
+  in.paused = runtime_->learning_paused();
+  in.evaluating = runtime_->evaluating();
   in.random_env_steps = static_cast<double>(options_.config.sac.initial_random_env_steps);
   in.done = options_.config.train.total_env_steps > 0 &&
             in.stats.env_steps >= static_cast<uint64_t>(options_.config.train.total_env_steps);

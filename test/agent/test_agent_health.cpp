@@ -32,6 +32,16 @@ TEST(AgentHealthTest, NoUpdatesIsAWarningOnlyOnceLearningIsDue) {
   in.stats.env_steps = 5000;
   in.done = true;  // training finished: no updates expected
   EXPECT_EQ(assess_agent_health(in, {}).level, HealthLevel::kOk);
+  in.done = false;
+  in.paused = true;  // the user paused learning
+  const Health paused = assess_agent_health(in, {});
+  EXPECT_EQ(paused.level, HealthLevel::kOk);
+  EXPECT_NE(paused.message.find("paused"), std::string::npos) << paused.message;
+  in.paused = false;
+  in.evaluating = true;  // the learner is paused for an evaluation episode
+  const Health evaluating = assess_agent_health(in, {});
+  EXPECT_EQ(evaluating.level, HealthLevel::kOk);
+  EXPECT_NE(evaluating.message.find("evaluating"), std::string::npos) << evaluating.message;
 }
 
 TEST(AgentHealthTest, SilenceWarnsThenErrs) {

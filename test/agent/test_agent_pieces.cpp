@@ -149,6 +149,28 @@ TEST(BackgroundLearner, PauseWaitsForTheRunningUpdate) {
   learner.stop();
 }
 
+// The user's pause: while held no update starts and a wait ends at once (acting goes on); a
+// pause() / resume() pair (an evaluation, a save) in between does not release it; released,
+// the learner runs what is owed.
+TEST(BackgroundLearner, AHoldStopsUpdatesUntilReleasedWhateverPausesComeBetween) {
+  std::atomic<int> calls{0};
+  BackgroundLearner learner([&] { ++calls; }, 1, 0);
+  learner.set_limit(3);
+  ASSERT_TRUE(learner.wait_for(3));
+  learner.hold(true);
+  EXPECT_TRUE(learner.held());
+  learner.set_limit(10);
+  EXPECT_FALSE(learner.wait_for(10)) << "a wait on a held learner ends at once";
+  learner.pause();
+  learner.resume();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_EQ(learner.count(), 3) << "updates ran while held";
+  learner.hold(false);
+  EXPECT_TRUE(learner.wait_for(10));
+  EXPECT_EQ(calls.load(), 10);
+  learner.stop();
+}
+
 TEST(BackgroundLearner, AFailingUpdateIsReportedAndStops) {
   int calls = 0;
   BackgroundLearner learner(

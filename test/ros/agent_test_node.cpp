@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
+#include <std_srvs/SetBool.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <filesystem>
@@ -159,6 +160,35 @@ TEST(AgentNode, AgentAndSimulatorReportTheirHealthOnDiagnostics) {
   bool has_rate = false;
   for (const auto& kv : sim.values) has_rate |= kv.key == "real-time factor";
   EXPECT_TRUE(has_rate);
+}
+
+// pause_learning: no updates while paused, acting goes on, rqt_reconfigure and /diagnostics say
+// so; resumed, the updates go on.
+TEST(AgentNode, LearningPausesAndResumesWhileActingGoesOn) {
+  std_srvs::SetBool pause;
+  pause.request.data = true;
+  pause = client->call("pause_learning", pause);
+  ASSERT_TRUE(pause.response.success);
+  ros::WallDuration(1.0).sleep();  // an update under way ends, a stats message goes out
+  const auto paused = client->latest_stats();
+  ASSERT_TRUE(client->wait_for_steps(paused.agent_steps + 20, 60)) << "acting stopped";
+  EXPECT_LE(client->latest_stats().updates, paused.updates + 1) << "updates went on while paused";
+  dynamic_reconfigure::Reconfigure reconf;
+  reconf = client->call("set_parameters", reconf);
+  bool shown = false;
+  for (const auto& b : reconf.response.config.bools)
+    if (b.name == "learning_paused") shown = b.value;
+  EXPECT_TRUE(shown) << "rqt_reconfigure does not show the pause";
+  // Resumed through dynamic_reconfigure: the other way round.
+  dynamic_reconfigure::Reconfigure resume;
+  dynamic_reconfigure::BoolParameter off;
+  off.name = "learning_paused";
+  off.value = false;
+  resume.request.config.bools = {off};
+  client->call("set_parameters", resume);
+  const auto before = client->latest_stats().updates;
+  EXPECT_TRUE(client->wait([&] { return client->latest_stats().updates > before + 5; }, 60))
+      << "updates did not resume";
 }
 
 TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {

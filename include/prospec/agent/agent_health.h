@@ -3,7 +3,8 @@
 // came, the learner's error). ROS-free and torch-free, so the levels are unit-tested.
 //   ERROR  the learner failed (training stopped); no observation for error_silence s
 //   WARN   no observation for warn_silence s; past the random phase (sac.initial_random_env_steps)
-//          and no update in the last report interval; no observation yet
+//          and no update in the last report interval (unless learning is paused or an evaluation
+//          is under way); no observation yet
 //   OK     otherwise
 #pragma once
 
@@ -29,6 +30,8 @@ struct AgentHealthInputs {
   std::optional<std::string> learner_error;  // AgentRuntime::learner_error()
   double random_env_steps = 0;               // sac.initial_random_env_steps
   bool done = false;                         // train.total_env_steps reached: no more updates
+  bool paused = false;                       // the user paused learning (pause_learning)
+  bool evaluating = false;  // an evaluation episode is under way: no learning meanwhile
 };
 
 struct Health {

@@ -136,6 +136,12 @@ class AgentRuntime {
   // Updates done so far. With overlap_updates the ones due after the last answer may still be
   // running; settle() first waits for them.
   uint64_t updates() const;
+  // Pauses (true) or resumes learning while acting goes on (BackgroundLearner::hold); the updates
+  // owed meanwhile run once resumed. Any thread.
+  void pause_learning(bool paused);
+  bool learning_paused() const;
+  // An evaluation episode is under way (no learning meanwhile). Any thread.
+  bool evaluating() const;
   // Why the learner stopped, once it failed (a non-finite loss, a libtorch error); else nullopt.
   std::optional<std::string> learner_error() const;
   void settle();

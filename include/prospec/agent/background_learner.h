@@ -29,11 +29,17 @@ class BackgroundLearner {
 
   // Updates may run while count() < limit.
   void set_limit(int64_t limit);
-  // Blocks until count() >= target. False when the learner stopped, failed, was abandoned or is
-  // paused.
+  // Blocks until count() >= target. False when the learner stopped, failed, was abandoned, is
+  // paused or held.
   bool wait_for(int64_t target);
   void pause();  // returns once no update runs; none starts until resume()
   void resume();
+  // The user's pause (the node's pause_learning), apart from pause(), which evaluations, saves and
+  // loads take and give back: while held no update starts (the one under way ends) and
+  // wait_for() returns at once, so acting goes on without learning; the updates owed meanwhile
+  // run once released.
+  void hold(bool held);
+  bool held() const;
   void reset_count(int64_t count);  // after a checkpoint load (call while paused)
   int64_t count() const;
   std::optional<std::string> error() const;
@@ -48,7 +54,7 @@ class BackgroundLearner {
   mutable std::mutex mutex_;
   std::condition_variable wake_, done_;
   int64_t count_ = 0, limit_ = 0;
-  bool paused_ = false, busy_ = false, stopping_ = false, abandoned_ = false;
+  bool paused_ = false, held_ = false, busy_ = false, stopping_ = false, abandoned_ = false;
   std::optional<std::string> error_;
   std::thread thread_;
 };

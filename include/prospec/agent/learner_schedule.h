@@ -63,6 +63,8 @@ class LearnerSchedule {
 
   void pause() { learner_->pause(); }  // returns once no update runs (evaluation, save, load)
   void resume() { learner_->resume(); }
+  void hold(bool held) { learner_->hold(held); }  // BackgroundLearner::hold
+  bool held() const { return learner_->held(); }
   // After a checkpoint load (paused): the learner's count and the acting copy's sync point.
   void restart_at(int64_t updates_done);
   int64_t updates() const { return learner_->count(); }

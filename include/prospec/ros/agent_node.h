@@ -21,8 +21,9 @@
 //   /diagnostics the agent's health (agent/agent_health.h: OK, WARN, ERROR and why), for
 //                rqt_robot_monitor; ~health_warn_silence / ~health_error_silence set the limits
 // Services (private, node name prospec: /prospec/...): save_checkpoint, load_checkpoint,
-//   set_planner_params, get_planner_params; and dynamic_reconfigure's (rqt_reconfigure):
-//   planner_k and planner_t (cfg/Agent.cfg), the same settings as set_planner_params, with the
+//   set_planner_params, get_planner_params, pause_learning (std_srvs/SetBool: no updates while
+//   true, acting goes on); and dynamic_reconfigure's (rqt_reconfigure, cfg/Agent.cfg):
+//   planner_k, planner_t and learning_paused, the same settings as those services, with the
 //   same ceilings; a change through either shows in the other.
 // Who may publish observations: the node that answered the stream's describe service (found
 // from the master's system state), plus the nodes in ~allowed_observation_publishers (node
@@ -39,6 +40,7 @@
 #include <image_transport/image_transport.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <std_srvs/SetBool.h>
 
 #include <atomic>
 #include <functional>
@@ -135,8 +137,9 @@ class AgentNode {
                       prospec::SetPlannerParams::Response& res);
   bool on_get_planner(prospec::GetPlannerParams::Request& req,
                       prospec::GetPlannerParams::Response& res);
+  bool on_pause_learning(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   void on_reconfigure(prospec::AgentConfig& config, uint32_t level);
-  void show_planner_params();  // the runtime's k and t into the reconfigure server
+  void show_live_settings();  // the runtime's k, t and pause into the reconfigure server
   void on_stats_timer(const ros::WallTimerEvent&);
   void on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);  // agent_health.h
   void on_progress_timer(const ros::WallTimerEvent&);
@@ -163,7 +166,7 @@ class AgentNode {
   std::unique_ptr<agent::ObservationRounds<prospec::Observation::ConstPtr>> rounds_;
   ros::Publisher marker_pub_, realised_pub_, stats_pub_;
   image_transport::Publisher camera_pub_;  // raw, and compressed where the plugin is installed
-  ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_;
+  ros::ServiceServer save_srv_, load_srv_, set_planner_srv_, get_planner_srv_, pause_srv_;
   boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure's, around its config
   std::unique_ptr<dynamic_reconfigure::Server<prospec::AgentConfig>> reconfigure_;
   ros::WallTimer stats_timer_, progress_timer_, resend_timer_, busy_timer_;
