@@ -58,6 +58,7 @@ endif()
 # The prospec_agent node: ROS plumbing over the runtime (no torch in these TUs).
 add_library(prospec_ros_agent STATIC
   src/ros/agent_conversions.cpp
+  src/ros/agent_node_params.cpp
   src/ros/agent_node.cpp)
 target_include_directories(prospec_ros_agent PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -70,6 +71,9 @@ add_dependencies(prospec_ros_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_
 # The node's message conversions alone (no master).
 prospec_add_gtest(agent_conversions_test SOURCES test/ros/agent_conversions_test.cpp
   LIBS prospec_ros_agent)
+# Its parameter list against config/agent.yaml and the launch files (no master).
+prospec_add_gtest(agent_node_params_test SOURCES test/ros/agent_node_params_test.cpp
+  LIBS prospec_ros_agent yaml-cpp)
 
 add_executable(prospec_agent src/nodes/prospec_agent_main.cpp)
 target_link_libraries(prospec_agent prospec_ros_agent ${catkin_LIBRARIES})

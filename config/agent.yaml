@@ -12,8 +12,8 @@ run_dir: runs/walker        # training_stats.csv, checkpoint/, autosave/, final/
 autosave_every_env_steps: 10000   # 0 = off
 autosave_replay: true       # a real resume needs the replay (pixels: ~3 GB at 100k steps)
 save_on_shutdown: true      # one more autosave when the node stops (needs autosave on)
-max_planner_candidates: 32  # set_planner_params refuses more (the core allows 256)
-max_planner_horizon: 32     # (the core allows 64)
+max_planner_candidates: 32  # set_planner_params and reconfigure refuse more (the core allows
+max_planner_horizon: 32     # 256 and 64); a run's own k and t are always allowed
 probe: true                 # probe head for the imagined trajectories in rviz
 probe_hidden: 128
 probe_lr: 0.001
@@ -37,3 +37,5 @@ stream_timeout: 5.0         # several simulators, reproducible: a round waits th
 resend_after: 5.0           # s without a new observation after an answer: send it once more
 allowed_observation_publishers: []  # observations only from the node behind describe_service
                             # (the simulator) and these node names; "*" = from anyone
+health_warn_silence: 5.0    # /diagnostics: WARN after this many s (wall) without an observation
+health_error_silence: 30.0  # ... and ERROR after this many

@@ -12,6 +12,7 @@
 #include "prospec/core/error_text.h"
 #include "prospec/core/precision_support.h"
 #include "prospec/core/task_description.h"
+#include "prospec/ros/agent_node_params.h"
 #include "prospec/ros/checked_param.h"
 #include "prospec/ros/name_list_param.h"
 #include "prospec/ros/task_description_conversions.h"
@@ -77,7 +78,25 @@ agent::RuntimeOptions read_runtime_options(const ros::NodeHandle& nh) {
 
 }  // namespace
 
+// A parameter in the node's namespace that it does not know (agent_node_params.h) would be
+// ignored without a word: say so, one line each.
+void warn_unknown_params(const ros::NodeHandle& nh) {
+  std::vector<std::string> all;
+  if (!ros::param::getParamNames(all)) return;
+  const std::string prefix = nh.getNamespace() + "/";
+  std::vector<std::string> mine;
+  for (const auto& name : all)
+    if (name.rfind(prefix, 0) == 0) mine.push_back(name.substr(prefix.size()));
+  for (const auto& name : unknown_agent_params(mine)) {
+    ROS_WARN(
+        "prospec_agent: parameter ~%s is not one of this node's (misspelt? config/agent.yaml "
+        "lists them): ignored",
+        name.c_str());
+  }
+}
+
 AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
+  warn_unknown_params(nh);
   AgentNodeOptions o;
   std::string config_path;
   nh.param<std::string>("config", config_path, "");
