@@ -127,11 +127,12 @@ struct AgentRuntime::Impl {
   mutable std::mutex params_mutex;
   int wanted_k = 0, wanted_t = 0;
 
-  // Last: its thread runs one_update(), which uses the members above.
-  std::unique_ptr<LearnerSchedule> learner;
   // The last action was for an evaluation episode (the learner is paused for it); read by the
   // node's diagnostics from another thread.
   std::atomic<bool> evaluation_under_way{false};
+
+  // Last: its thread runs one_update(), which uses the members above.
+  std::unique_ptr<LearnerSchedule> learner;
 
   Impl(const core::Config& c, const core::TaskDescription& t, const RuntimeOptions& o)
       : config(c), task(t), options(o) {}
