@@ -11,7 +11,8 @@ ObservationAssembler::ObservationAssembler(AssemblerOptions options) : options_(
     throw std::invalid_argument("ObservationAssembler: sizes and episode_steps must be >= 0");
   if (o.state_dim == 0 && o.image_bytes == 0)
     throw std::invalid_argument("ObservationAssembler: needs a camera image or a state vector");
-  if (!(o.reward_timeout >= 0) || !(o.max_sample_age >= 0) || !(o.reset_settle >= 0))
+  if (!(o.reward_timeout >= 0) || !(o.max_sample_age >= 0) || !(o.reset_settle >= 0) ||
+      !(o.sample_period >= 0))
     throw std::invalid_argument("ObservationAssembler: times must be >= 0");
 }
 
@@ -39,6 +40,17 @@ std::string ObservationAssembler::add_sample(AssemblerSample sample, double now)
   if (sample.stamp > 0 && sample.stamp < last_stamp_) {
     return "sample stamp goes back (" + std::to_string(sample.stamp) + " s after " +
            std::to_string(last_stamp_) + " s)";
+  }
+  if (options_.sample_period > 0) {
+    // Due times advance by the period, not from each taken sample, so the rate does not drift;
+    // 10 % early still counts (stamps jitter); after a gap the schedule starts again.
+    const double t = sample.stamp > 0 ? sample.stamp : now;
+    const double period = options_.sample_period;
+    if (next_due_ && t < *next_due_ - 0.1 * period) {
+      ++skipped_;
+      return "";
+    }
+    next_due_ = next_due_ && t < *next_due_ + period ? *next_due_ + period : t + period;
   }
   if (sample.stamp > 0) last_stamp_ = sample.stamp;
   if (pending_) ++replaced_;

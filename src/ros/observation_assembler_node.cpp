@@ -139,6 +139,8 @@ AssemblerNodeOptions read_assembler_node_options(const ros::NodeHandle& pnh) {
   if (!(t.control_timestep > 0))
     throw std::invalid_argument("parameter ~control_timestep (s per agent step) is required, > 0");
   a.episode_steps = checked_param(pnh, "episode_steps", 0, 0);
+  // One observation per control step by default, whatever rate the sensors publish at.
+  a.sample_period = checked_param(pnh, "sample_period", t.control_timestep, 0.0);
   t.episode_length = a.episode_steps;
   a.state_dim = t.state_dim;
   a.image_bytes = t.image_width * t.image_height * 3;

@@ -240,6 +240,27 @@ TEST(ObservationAssemblerTest, OnlyActionsForTheEpisodeUnderWayAndNotOlderThanTh
   EXPECT_TRUE(a.accept_action(3));
 }
 
+TEST(ObservationAssemblerTest, AFastSensorBecomesOneObservationPerSamplePeriod) {
+  auto options = state_options(0);
+  options.reward_expected = false;
+  options.sample_period = 0.05;  // 20 Hz control
+  ObservationAssembler a(options);
+  int taken = 0;
+  for (int i = 0; i < 490; ++i) {  // 0.98 s of 500 Hz joint states, stamped
+    ASSERT_EQ(a.add_sample(sample(static_cast<float>(i), 10.0 + 0.002 * i), 0.0), "");
+    if (a.take(0.0)) ++taken;
+  }
+  EXPECT_EQ(taken, 20) << "one per 50 ms (at 10.00, 10.05, .. 10.95 s), not drifting";
+  EXPECT_EQ(a.skipped(), 470u);
+  // A gap (the sensor paused): the schedule starts again at the next sample.
+  ASSERT_EQ(a.add_sample(sample(0, 20.0), 0.0), "");
+  EXPECT_TRUE(a.take(0.0));
+  ASSERT_EQ(a.add_sample(sample(0, 20.03), 0.0), "");
+  EXPECT_FALSE(a.take(0.0)) << "not due yet";
+  ASSERT_EQ(a.add_sample(sample(0, 20.046), 0.0), "");
+  EXPECT_TRUE(a.take(0.0)) << "within 10 % of due";
+}
+
 TEST(ObservationAssemblerTest, OptionsOutOfRangeAreRefused) {
   AssemblerOptions none;
   EXPECT_THROW(ObservationAssembler{none}, std::invalid_argument);

@@ -128,6 +128,7 @@ TEST(AssemblerArrayTest, StateArraysEpisodeEndsAndTrajectoryCommands) {
   EXPECT_TRUE(at(2).last);
   EXPECT_TRUE(at(2).terminal);
   EXPECT_FLOAT_EQ(at(2).discount, 0.0f);
+  ros::WallDuration(0.1).sleep();  // one sample per ~control_timestep (0.05 s) at most
   publish_state({0, 0, 0});
   ASSERT_TRUE(wait_for([&] { return count() == 4; }, 10));
   EXPECT_TRUE(at(3).first);

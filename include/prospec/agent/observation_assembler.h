@@ -33,6 +33,9 @@ struct AssemblerOptions {
   double max_sample_age = 0.5;          // s (ROS time) after its stamp a sample is stale; 0: any
   bool reset_between_episodes = false;  // the node resets the robot after a last observation
   double reset_settle = 0.1;            // s (wall) after a reset before samples count again
+  // One sample per this many s (by the sample's stamp, else wall time): a robot's 500 Hz joint
+  // states become one observation per control step. 0: every sample.
+  double sample_period = 0;
 };
 
 struct AssemblerSample {
@@ -62,7 +65,8 @@ class ObservationAssembler {
   // and until the reset settled (expected, not an error of the robot's).
   bool taking_samples(double now) const;
   // A synchronised sample received at wall time `now`: "" if taken (replacing one still waiting
-  // for its reward, counted in replaced()), else the one-line reason it was dropped (wrong
+  // for its reward, counted in replaced()) or skipped because the next is not due yet
+  // (sample_period, counted in skipped()), else the one-line reason it was dropped (wrong
   // sizes, non-finite state, stale, stamp going back, not taking_samples()), nothing changed.
   std::string add_sample(AssemblerSample sample, double now);
   // The reward of the step under way: "" or why it was refused (not finite). Rewards before an
@@ -85,6 +89,7 @@ class ObservationAssembler {
 
   uint64_t next_seq() const { return next_seq_; }
   uint64_t replaced() const { return replaced_; }  // samples that lost their place to a newer one
+  uint64_t skipped() const { return skipped_; }    // samples between two due ones
   const AssemblerOptions& options() const { return options_; }
 
  private:
@@ -105,7 +110,8 @@ class ObservationAssembler {
   uint64_t episode_first_seq_ = 0;
   std::optional<uint64_t> last_of_episode_;  // seq of the episode's last observation, once out
   std::optional<uint64_t> last_action_seq_;
-  uint64_t replaced_ = 0;
+  uint64_t replaced_ = 0, skipped_ = 0;
+  std::optional<double> next_due_;  // time (stamp or wall) the next sample is due
 };
 
 }  // namespace prospec::agent

@@ -23,6 +23,8 @@
 //   ~action_low / ~action_high. Subscribed ~action (prospec/Action) from
 //   ~allowed_action_publishers only (default: the agent "prospec" in the node's namespace).
 // Service ~describe (prospec/DescribeTask) from the parameters, lock_step false.
+// Rate: one sample per ~sample_period s (default ~control_timestep; 0: every sample), so a
+// 500 Hz joint-state topic still gives one observation per control step.
 // Episodes: ~episode_steps actions (0: no time limit) and/or ~episode_end_topic; after each
 // last observation the node calls ~reset_service (std_srvs/Trigger; "" = none) and drops the
 // samples until ~reset_settle s after it returned.
