@@ -1,0 +1,18 @@
+# Issue 26 on the walker: the decayed latent-consistency term (TD-MPC2's shape, dynamics only),
+# which kept cartpole's imagined ranking right on three seeds (docs/BENCHMARKS.md, "Three seeds of
+# each shape"), against ProSpec without it, on walker_walk and walker_stand from state (the
+# state suite's settings). The suite's walker rows come from grids/learning_state.yaml, whose
+# cycle distance is the same (latent_mse). Then scripts/planner_check_variants.sh on each final
+# checkpoint, and scripts/planner_check_table.py over the seeds:
+#   scripts/prospec_grid.py run grids/imagination_walker.yaml --seeds 1
+name: imagination_walker
+obs: state
+profile: config/profiles/cpu_state.yaml
+tasks: [walker_walk, walker_stand]
+seeds: [1, 2, 3]
+set: [train.total_env_steps=100000, prospec.cycle_distance=latent_mse]
+variants:
+  prospec: []
+  lc_dynamics_decay: [prospec.latent_consistency_weight=1,
+                      prospec.latent_consistency_gradient=dynamics,
+                      prospec.latent_consistency_decay=0.5, prospec.latent_consistency_steps=3]
