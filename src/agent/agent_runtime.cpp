@@ -747,6 +747,22 @@ bool AgentRuntime::learning_paused() const { return impl_->learner->held(); }
 
 bool AgentRuntime::evaluating() const { return impl_->evaluation_under_way.load(); }
 
+std::string AgentRuntime::set_evaluation_every(int64_t env_steps) {
+  if (env_steps < 1) {
+    return "refused: evaluations every " + std::to_string(env_steps) + " env steps (must be >= 1)";
+  }
+  auto& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.acting_mutex);
+  m.config.train.eval_every_env_steps = env_steps;  // what a later reschedule (a load) uses
+  m.evaluations->set_every(env_steps, m.agent->progress().env_steps);
+  return "";
+}
+
+int64_t AgentRuntime::evaluation_every() const {
+  std::lock_guard<std::mutex> lock(impl_->acting_mutex);
+  return impl_->config.train.eval_every_env_steps;
+}
+
 void AgentRuntime::settle() {
   std::lock_guard<std::mutex> lock(impl_->acting_mutex);
   impl_->learner->settle(impl_->agent_steps());

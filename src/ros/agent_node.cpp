@@ -657,6 +657,16 @@ void AgentNode::on_reconfigure(prospec::AgentConfig& config, uint32_t) {
     ROS_INFO("prospec_agent: learning %s (reconfigure)",
              config.learning_paused ? "paused" : "resumed");
   }
+  if (config.eval_every_env_steps != runtime_->evaluation_every()) {
+    const std::string refused = runtime_->set_evaluation_every(config.eval_every_env_steps);
+    if (refused.empty()) {
+      ROS_INFO("prospec_agent: evaluations every %d env steps from now on (reconfigure)",
+               config.eval_every_env_steps);
+    } else {
+      ROS_WARN("prospec_agent: reconfigure %s", refused.c_str());
+    }
+    config.eval_every_env_steps = static_cast<int>(runtime_->evaluation_every());
+  }
   const auto now = runtime_->planner_params();
   if (config.planner_k == now.k && config.planner_t == now.t) return;  // nothing to change
   const auto r = runtime_->set_planner_params(config.planner_k, config.planner_t);
@@ -679,6 +689,7 @@ void AgentNode::show_live_settings() {
   config.planner_k = p.k;
   config.planner_t = p.t;
   config.learning_paused = runtime_->learning_paused();
+  config.eval_every_env_steps = static_cast<int>(runtime_->evaluation_every());
   reconfigure_->updateConfig(config);
 }
 

@@ -77,6 +77,26 @@ TEST(EvaluationSchedule, RestartDropsARunningEvaluationAndCountsFromTheLoadedSte
   EXPECT_TRUE(s.evaluation_pending());
 }
 
+// A new period set live (dynamic_reconfigure's eval_every_env_steps): the next evaluation at its
+// first multiple after now; the one in progress runs to its end.
+TEST(EvaluationSchedule, ANewPeriodCountsFromNowAndLetsTheRunningEvaluationEnd) {
+  EvaluationSchedule s(1000, 1, false, false, 0);
+  s.on_training_step(1000);
+  ASSERT_TRUE(s.evaluation_pending());
+  s.set_every(300, 1200);
+  EXPECT_TRUE(s.evaluation_pending()) << "the running evaluation was dropped";
+  EXPECT_TRUE(s.next_episode().evaluation);
+  s.on_training_step(1499);
+  EXPECT_FALSE(s.evaluation_pending()) << "the old period's milestone is gone";
+  s.on_training_step(1500);
+  EXPECT_TRUE(s.evaluation_pending()) << "1500: the first multiple of 300 after 1200";
+  s.next_episode();
+  s.on_training_step(1799);
+  EXPECT_FALSE(s.evaluation_pending());
+  s.on_training_step(1800);
+  EXPECT_TRUE(s.evaluation_pending());
+}
+
 TEST(EvaluationSchedule, AnAbandonedEvaluationEpisodeRunsAgain) {
   EvaluationSchedule s(1000, 1, false, true, 0);
   s.on_training_step(1000);

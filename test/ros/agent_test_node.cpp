@@ -244,6 +244,14 @@ TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {
   set.request.k = 5;
   set.request.t = 4;
   ASSERT_TRUE(client->call("set_planner_params", set).response.success);
+  // The evaluation period, live: taken, and shown back.
+  dynamic_reconfigure::Reconfigure period;
+  dynamic_reconfigure::IntParameter every;
+  every.name = "eval_every_env_steps";
+  every.value = 777;
+  period.request.config.ints = {every};
+  period = client->call("set_parameters", period);
+  EXPECT_EQ(value(period.response.config, "eval_every_env_steps"), 777);
 
   client->next_markers(5);  // may still be planned with the old k, t
   auto markers = client->next_markers(10);

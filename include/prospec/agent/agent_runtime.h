@@ -142,6 +142,11 @@ class AgentRuntime {
   bool learning_paused() const;
   // An evaluation episode is under way (no learning meanwhile). Any thread.
   bool evaluating() const;
+  // Evaluations every `env_steps` (>= 1) from now on (train.eval_every_env_steps, live): the next
+  // at its first multiple after the current env steps. "" or why refused (nothing changed).
+  // Waits for the observation under way (the acting mutex). Any thread.
+  std::string set_evaluation_every(int64_t env_steps);
+  int64_t evaluation_every() const;
   // Why the learner stopped, once it failed (a non-finite loss, a libtorch error); else nullopt.
   std::optional<std::string> learner_error() const;
   void settle();

@@ -51,6 +51,11 @@ class EvaluationSchedule {
   void retry(const EpisodeMode& abandoned);
   // After a checkpoint load: no evaluation in progress, the next one after `now`.
   void restart(int64_t now);
+  // Evaluations every `every_env_steps` from now on: the next at its first multiple after `now`
+  // (one in progress runs to its end).
+  void set_every(int64_t every_env_steps, int64_t now) {
+    milestone_ = Milestone(every_env_steps, now);
+  }
 
  private:
   Milestone milestone_;
