@@ -10,7 +10,8 @@ obs: state
 profile: config/profiles/cpu_state.yaml
 tasks: [walker_walk, walker_stand]
 seeds: [1, 2, 3]
-set: [train.total_env_steps=100000, prospec.cycle_distance=latent_mse]
+set: [train.total_env_steps=100000, prospec.cycle_distance=latent_mse,
+      train.checkpoint_every_env_steps=5000]
 variants:
   prospec: []
   lc_dynamics_decay: [prospec.latent_consistency_weight=1,
