@@ -127,6 +127,8 @@ struct AgentRuntime::Impl {
   mutable std::mutex params_mutex;
   int wanted_k = 0, wanted_t = 0;
 
+  // Training episodes act with the planner (the run has one); set_planning switches it.
+  std::atomic<bool> planning{true};
   // The last action was for an evaluation episode (the learner is paused for it); read by the
   // node's diagnostics from another thread.
   std::atomic<bool> evaluation_under_way{false};
@@ -345,8 +347,10 @@ struct AgentRuntime::Impl {
     for (size_t i = 0; i < inputs.size(); ++i) {
       if (!acting[i] || inputs[i].last) continue;  // an episode's end: no action is executed
       const auto& episode = streams[inputs[i].stream].episode;
-      requests.push_back(
-          {inputs[i].stream, episode.evaluation, !episode.evaluation || episode.with_planner});
+      // Evaluation episodes act in their protocol's mode; training ones plan unless the user
+      // switched the planner off (set_planning).
+      requests.push_back({inputs[i].stream, episode.evaluation,
+                          episode.evaluation ? episode.with_planner : planning.load()});
       evaluating = evaluating || episode.evaluation;
     }
     std::vector<core::ActResult> results;
@@ -746,6 +750,17 @@ void AgentRuntime::pause_learning(bool paused) { impl_->learner->hold(paused); }
 bool AgentRuntime::learning_paused() const { return impl_->learner->held(); }
 
 bool AgentRuntime::evaluating() const { return impl_->evaluation_under_way.load(); }
+
+std::string AgentRuntime::set_planning(bool on) {
+  if (on && !impl_->config.prospec.planner_enabled)
+    return "refused: this run has no planner (prospec.planner_enabled is false)";
+  impl_->planning.store(on);
+  return "";
+}
+
+bool AgentRuntime::planning() const {
+  return impl_->config.prospec.planner_enabled && impl_->planning.load();
+}
 
 std::string AgentRuntime::set_evaluation_every(int64_t env_steps) {
   if (env_steps < 1) {

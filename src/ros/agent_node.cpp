@@ -657,6 +657,16 @@ void AgentNode::on_reconfigure(prospec::AgentConfig& config, uint32_t) {
     ROS_INFO("prospec_agent: learning %s (reconfigure)",
              config.learning_paused ? "paused" : "resumed");
   }
+  if (config.planner_acting != runtime_->planning()) {
+    const std::string refused = runtime_->set_planning(config.planner_acting);
+    if (refused.empty()) {
+      ROS_INFO("prospec_agent: training steps act with %s (reconfigure)",
+               config.planner_acting ? "the planner" : "the policy alone");
+    } else {
+      ROS_WARN("prospec_agent: reconfigure %s", refused.c_str());
+    }
+    config.planner_acting = runtime_->planning();
+  }
   if (config.eval_every_env_steps != runtime_->evaluation_every()) {
     const std::string refused = runtime_->set_evaluation_every(config.eval_every_env_steps);
     if (refused.empty()) {
@@ -689,6 +699,7 @@ void AgentNode::show_live_settings() {
   config.planner_k = p.k;
   config.planner_t = p.t;
   config.learning_paused = runtime_->learning_paused();
+  config.planner_acting = runtime_->planning();
   config.eval_every_env_steps = static_cast<int>(runtime_->evaluation_every());
   reconfigure_->updateConfig(config);
 }

@@ -59,6 +59,7 @@ const std::vector<NodeParam>& agent_node_params() {
       {"planner_k", "dynamic_reconfigure's copy of k (cfg/Agent.cfg)", false},
       {"planner_t", "dynamic_reconfigure's copy of t", false},
       {"learning_paused", "dynamic_reconfigure's copy of the learning pause", false},
+      {"planner_acting", "dynamic_reconfigure's: training steps plan (or the policy alone)", false},
       {"diagnostic_period", "diagnostic_updater's own: s between /diagnostics messages", false},
       {"camera", "image_transport's settings of ~camera (e.g. camera/compressed/...)", false},
   };

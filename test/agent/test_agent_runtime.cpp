@@ -317,6 +317,17 @@ TEST(AgentRuntime, PlannerParametersAreCheckedAndApplyFromTheNextAction) {
   EXPECT_EQ(chosen, 1);
   EXPECT_EQ(d.cq.size(), 5u);
 
+  // The planner switched off: training steps act with the policy alone (no candidates), and
+  // on again from the next action.
+  ASSERT_EQ(agent.set_planning(false), "");
+  EXPECT_FALSE(agent.planning());
+  d = agent.on_observation(driver.next_input());
+  EXPECT_TRUE(d.candidates.empty());
+  EXPECT_TRUE(d.cq.empty());
+  ASSERT_EQ(agent.set_planning(true), "");
+  d = agent.on_observation(driver.next_input());
+  EXPECT_EQ(d.cq.size(), 5u);
+
   // A run started above the live ceiling (32 by default) may be set back to what it started
   // with, and no higher.
   auto wide = small_config(5);

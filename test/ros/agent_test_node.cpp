@@ -252,6 +252,19 @@ TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {
   period.request.config.ints = {every};
   period = client->call("set_parameters", period);
   EXPECT_EQ(value(period.response.config, "eval_every_env_steps"), 777);
+  // The planner switched off and on again (training steps act with the policy alone meanwhile).
+  for (const bool on : {false, true}) {
+    dynamic_reconfigure::Reconfigure acting;
+    dynamic_reconfigure::BoolParameter flag;
+    flag.name = "planner_acting";
+    flag.value = on;
+    acting.request.config.bools = {flag};
+    acting = client->call("set_parameters", acting);
+    bool shown = !on;
+    for (const auto& b : acting.response.config.bools)
+      if (b.name == "planner_acting") shown = b.value;
+    EXPECT_EQ(shown, on);
+  }
 
   client->next_markers(5);  // may still be planned with the old k, t
   auto markers = client->next_markers(10);

@@ -142,6 +142,11 @@ class AgentRuntime {
   bool learning_paused() const;
   // An evaluation episode is under way (no learning meanwhile). Any thread.
   bool evaluating() const;
+  // Whether training episodes act with the planner (true) or the policy alone, from the next
+  // action on; evaluation episodes keep their protocol's mode. "" or why refused (switching on
+  // a run without a planner). Any thread.
+  std::string set_planning(bool on);
+  bool planning() const;
   // Evaluations every `env_steps` (>= 1) from now on (train.eval_every_env_steps, live): the next
   // at its first multiple after the current env steps. "" or why refused (nothing changed).
   // Waits for the observation under way (the acting mutex). Any thread.
