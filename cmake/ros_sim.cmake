@@ -5,7 +5,8 @@
 add_library(prospec_ros_common STATIC
   src/ros/publisher_filter.cpp
   src/ros/name_list_param.cpp
-  src/ros/task_description_conversions.cpp)
+  src/ros/task_description_conversions.cpp
+  src/ros/action_checks.cpp)
 target_include_directories(prospec_ros_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(prospec_ros_common SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})

@@ -691,11 +691,7 @@ void AgentNode::on_reconfigure(prospec::AgentConfig& config, uint32_t) {
 
 void AgentNode::show_live_settings() {
   const auto p = runtime_->planner_params();
-  prospec::AgentConfig config;
-  {
-    boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
-    config = prospec::AgentConfig::__getDefault__();
-  }
+  prospec::AgentConfig config = prospec::AgentConfig::__getDefault__();
   config.planner_k = p.k;
   config.planner_t = p.t;
   config.learning_paused = runtime_->learning_paused();

@@ -9,6 +9,7 @@
 
 #include "prospec/Observation.h"
 #include "prospec/agent/image_conversion.h"
+#include "prospec/ros/action_checks.h"
 #include "prospec/ros/checked_param.h"
 #include "prospec/ros/name_list_param.h"
 #include "prospec/ros/task_description_conversions.h"
@@ -403,7 +404,6 @@ void ObservationAssemblerNode::publish_ready() {
       msg.image.data = std::move(o->image);
     }
     observation_pub_.publish(msg);
-    ++published_;
   }
   if (assembler_.reset_due()) {
     assembler_.reset_started();
@@ -441,24 +441,16 @@ void ObservationAssemblerNode::on_action(const ros::MessageEvent<prospec::Action
     return;
   }
   const auto& t = options_.task;
-  if (static_cast<int>(action->values.size()) != t.action_dim) {
-    ROS_ERROR_THROTTLE(
-        kThrottle, "observation_assembler: refused action for seq %lu: %zu values, %d expected",
-        static_cast<unsigned long>(action->seq), action->values.size(), t.action_dim);
+  const std::string problem = action_problem(action->values, t);
+  if (!problem.empty()) {
+    ROS_ERROR_THROTTLE(kThrottle, "observation_assembler: refused action for seq %lu: %s",
+                       static_cast<unsigned long>(action->seq), problem.c_str());
     return;
   }
-  std::vector<double> values(action->values.begin(), action->values.end());
-  bool clipped = false;
-  for (int i = 0; i < t.action_dim; ++i) {
-    if (!std::isfinite(values[i])) {
-      ROS_ERROR_THROTTLE(kThrottle, "observation_assembler: refused action for seq %lu: not finite",
-                         static_cast<unsigned long>(action->seq));
-      return;
-    }
-    const double c = std::clamp(values[i], t.action_low[i], t.action_high[i]);
-    clipped |= c != values[i];
-    values[i] = c;
-  }
+  const bool clipped = action_out_of_bounds(action->values, t);
+  std::vector<double> values(action->values.size());
+  for (int i = 0; i < t.action_dim; ++i)
+    values[i] = std::clamp<double>(action->values[i], t.action_low[i], t.action_high[i]);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!assembler_.accept_action(action->seq)) {

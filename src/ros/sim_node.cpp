@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "prospec/ros/action_checks.h"
 #include "prospec/ros/checked_param.h"
 #include "prospec/ros/name_list_param.h"
 #include "prospec/ros/sim_conversions.h"
@@ -171,10 +172,8 @@ void MujocoSimNode::on_command(const ros::MessageEvent<std_msgs::Float64MultiArr
 
 bool MujocoSimNode::on_reset_trigger(std_srvs::Trigger::Request&,
                                      std_srvs::Trigger::Response& res) {
-  reset_and_publish(std::nullopt);
+  res.message = reset_for_service(std::nullopt);
   res.success = true;
-  res.message =
-      "reset: first observation of the new episode has seq " + std::to_string(next_seq_ - 1);
   return true;
 }
 
@@ -243,11 +242,15 @@ bool MujocoSimNode::agent_busy() const {
 
 bool MujocoSimNode::on_reset(prospec::ResetEpisode::Request& req,
                              prospec::ResetEpisode::Response& res) {
-  reset_and_publish(req.use_seed ? std::optional<uint64_t>(req.seed) : std::nullopt);
+  res.message = reset_for_service(req.use_seed ? std::optional<uint64_t>(req.seed) : std::nullopt);
   res.success = true;
   res.seq = next_seq_ - 1;
-  res.message = "reset: first observation of the new episode has seq " + std::to_string(res.seq);
   return true;
+}
+
+std::string MujocoSimNode::reset_for_service(std::optional<uint64_t> seed) {
+  reset_and_publish(seed);
+  return "reset: first observation of the new episode has seq " + std::to_string(next_seq_ - 1);
 }
 
 bool MujocoSimNode::on_describe(prospec::DescribeTask::Request&,

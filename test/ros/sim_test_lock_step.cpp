@@ -3,6 +3,7 @@
 
 #include <limits>
 
+#include "prospec/ros/action_checks.h"
 #include "prospec/ros/sim_lock_step.h"
 
 namespace prospec::ros_bridge {

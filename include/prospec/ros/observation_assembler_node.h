@@ -132,7 +132,6 @@ class ObservationAssemblerNode {
   std::vector<Input> inputs_;
   Input *image_input_ = nullptr, *state_input_ = nullptr, *reward_input_ = nullptr;
   std::optional<std::pair<std::vector<float>, ros::WallTime>> latest_array_;  // with a camera
-  uint64_t published_ = 0;
 
   std::unique_ptr<message_filters::Subscriber<sensor_msgs::Image>> image_filter_;
   std::unique_ptr<message_filters::Subscriber<sensor_msgs::JointState>> joints_filter_;

@@ -44,11 +44,4 @@ class LockStepGate {
   uint64_t stepped_seq_ = 0;
 };
 
-// "" when `values` is a valid action for `spec` (right length, all finite), else why not.
-// Out-of-bound values are valid: the Environment clips them.
-std::string action_problem(const std::vector<float>& values, const core::TaskDescription& spec);
-
-// True when some value lies outside the spec's bounds (it will be clipped).
-bool action_out_of_bounds(const std::vector<float>& values, const core::TaskDescription& spec);
-
 }  // namespace prospec::ros_bridge

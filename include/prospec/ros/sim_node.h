@@ -110,6 +110,7 @@ class MujocoSimNode {
 
   void step_and_publish(const std::vector<float>& values);
   void reset_and_publish(std::optional<uint64_t> seed);
+  std::string reset_for_service(std::optional<uint64_t> seed);  // both reset services' answer
   void publish(sim::TimeStep&& ts);
   void publish_transforms(const ros::Time& stamp);
   void publish_instability_count();
