@@ -5,6 +5,8 @@
                                        [--tasks T,..] [--variants V,..] [--seeds S,..]
   scripts/prospec_grid.py summarize DIR
   scripts/prospec_grid.py status DIR
+  scripts/prospec_grid.py archive DIR DEST
+  scripts/prospec_grid.py restore GRID.yaml SOURCE [--out DIR]
 
 A grid file (see grids/*.yaml) names the runs:
 
@@ -31,6 +33,16 @@ the same DIR); the progress line and ETA count those, the summary the whole grid
 run), DIR/results.csv and DIR/results.md (per task and variant: final return mean, std and per
 seed, returns at 25k and 50k env steps, area under the curve, wall time, agent steps/s) and
 DIR/<task>.png (mean curve per variant with the spread over seeds shaded, by gnuplot).
+
+`archive` copies each run's eval.csv, train.csv and status.json (no checkpoint: it holds the
+replay buffer) to DEST/<task>/<variant>/s<seed>/; scripts/snapshot_results.sh puts them in
+docs/results/<name>_runs/ so that they are committed. `restore` brings finished runs back into a
+grid directory on another machine, or after runs/ was lost, so that `run` skips them and the
+summary covers them: SOURCE is such an archive, or (for grids snapshotted before archives
+existed) a committed summary.csv, whose evaluation rows become eval.csv of each run that reached
+the grid's env steps; those runs have no train.csv, so their wall time, speed and planner
+columns are unknown and the summary says how many such runs it covers. A run not finished in
+SOURCE is not restored (without its checkpoint it starts again), nor one DIR already has.
 """
 
 import argparse
@@ -111,6 +123,90 @@ def select(runs, grid, args):
     field = {"tasks": "task", "variants": "variant", "seeds": "seed"}
     return [r for r in runs
             if all(str(r[field[key]]) in names for key, names in wanted.items())]
+
+
+RUN_FILES = ("eval.csv", "train.csv", "status.json")
+
+
+def archive(args):
+    grid = load_grid(os.path.join(args.dir, "grid.yaml"))
+    copied = 0
+    for r in runs_of(grid, os.path.abspath(args.dir)):
+        if not os.path.exists(os.path.join(r["dir"], "eval.csv")):
+            continue
+        dest = os.path.join(args.dest, r["task"], r["variant"], f"s{r['seed']}")
+        os.makedirs(dest, exist_ok=True)
+        for name in RUN_FILES:
+            if os.path.exists(os.path.join(r["dir"], name)):
+                shutil.copyfile(os.path.join(r["dir"], name), os.path.join(dest, name))
+        copied += 1
+    print(f"archive: {copied} runs -> {args.dest}")
+    return 0
+
+
+def restore_rows(source):
+    """{(task, variant, seed): eval.csv rows} from a committed summary.csv."""
+    try:
+        with open(source) as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise GridError(f"{source}: cannot read ({e})")
+    need = {"task", "variant", "seed", "env_steps", "eval_return", "policy_return",
+            "planner_return"}
+    if rows and not need <= set(rows[0]):
+        raise GridError(f"{source}: not a grid summary.csv (columns {sorted(need)})")
+    runs = {}
+    for row in rows:
+        runs.setdefault((row["task"], row["variant"], int(row["seed"])), []).append(
+            {"env_steps": row["env_steps"], "mean_return": row["eval_return"],
+             "policy_mean_return": row["policy_return"],
+             "planner_mean_return": row["planner_return"]})
+    return runs
+
+
+def restore(args):
+    grid = load_grid(args.grid)
+    out = os.path.abspath(args.out or os.path.join(ROOT, "runs", "grid_" + grid["name"]))
+    from_summary = os.path.isfile(args.source)
+    rows = restore_rows(args.source) if from_summary else {}
+    if not from_summary and not os.path.isdir(args.source):
+        raise GridError(f"{args.source}: neither an archive directory nor a summary.csv")
+    os.makedirs(out, exist_ok=True)
+    shutil.copyfile(args.grid, os.path.join(out, "grid.yaml"))
+    restored, skipped = 0, []
+    for r in runs_of(grid, out):
+        name = f"{r['task']}/{r['variant']}/s{r['seed']}"
+        if read_status(r["dir"]).get("state") or os.path.exists(os.path.join(r["dir"], "eval.csv")):
+            continue  # DIR's own run, finished or not, wins
+        if from_summary:
+            evals = rows.get((r["task"], r["variant"], r["seed"]))
+            if not evals:
+                continue
+            if int(evals[-1]["env_steps"]) < total_env_steps(r):
+                skipped.append(name)
+                continue
+            os.makedirs(r["dir"], exist_ok=True)
+            with open(os.path.join(r["dir"], "eval.csv"), "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=list(evals[0]))
+                w.writeheader()
+                w.writerows(evals)
+            write_status(r["dir"], {"state": "done", "task": r["task"], "variant": r["variant"],
+                                    "seed": r["seed"], "restored_from": args.source})
+        else:
+            src = os.path.join(args.source, r["task"], r["variant"], f"s{r['seed']}")
+            if not os.path.isdir(src):
+                continue
+            if read_status(src).get("state") != "done":
+                skipped.append(name)
+                continue
+            os.makedirs(r["dir"], exist_ok=True)
+            for f in RUN_FILES:
+                if os.path.exists(os.path.join(src, f)):
+                    shutil.copyfile(os.path.join(src, f), os.path.join(r["dir"], f))
+        restored += 1
+    print(f"restore: {restored} finished runs -> {out}"
+          + (f"; not finished there, will start again: {', '.join(skipped)}" if skipped else ""))
+    return 0
 
 
 def read_status(run_dir):
@@ -458,8 +554,14 @@ def summarize(out):
                     f"{pm(r['at_25k_mean'], r['at_25k_std'])} | "
                     f"{pm(r['at_50k_mean'], r['at_50k_std'])} | "
                     f"{pm(r['auc_mean'], r['auc_std'])} | {format_duration(r['wall_s_mean'])} | "
-                    f"{r['agent_steps_per_s']:.1f} |\n")
+                    f"{pm(r['agent_steps_per_s'], float('nan'))} |\n")
         done = sum(r["complete"] for r in results)
+        untimed = sum(1 for r in runs if read_status(r["dir"]).get("state") == "done"
+                      and not os.path.exists(os.path.join(r["dir"], "train.csv")))
+        if untimed:
+            f.write(f"\n{untimed} finished run(s) were restored from committed evaluation rows "
+                    "alone (no train.csv): their returns are above, their wall time, speed and "
+                    "planner columns are not in the figures.\n")
         f.write(f"\nRun time: {format_duration(sum(r['wall_s_total'] for r in results))} in all "
                 f"({done} of {len(runs)} runs done; the sum of every run's wall time, a grid run "
                 "with --jobs N on N free cores takes about 1/N of it).\n")
@@ -546,6 +648,13 @@ def main():
     p.add_argument("dir")
     p = sub.add_parser("status", help="one line per run")
     p.add_argument("dir")
+    p = sub.add_parser("archive", help="copy each run's CSVs and status (not its checkpoint)")
+    p.add_argument("dir")
+    p.add_argument("dest")
+    p = sub.add_parser("restore", help="bring finished runs back from an archive or summary.csv")
+    p.add_argument("grid")
+    p.add_argument("source")
+    p.add_argument("--out", help="grid directory (default runs/grid_<name>)")
     args = parser.parse_args()
     try:
         if args.verb == "run":
@@ -556,6 +665,10 @@ def main():
             summarize(os.path.abspath(args.dir))
             print(open(os.path.join(args.dir, "results.md")).read())
             return 0
+        if args.verb == "archive":
+            return archive(args)
+        if args.verb == "restore":
+            return restore(args)
         return status(args)
     except GridError as e:
         print(f"prospec_grid: {e}", file=sys.stderr)

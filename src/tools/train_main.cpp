@@ -185,7 +185,8 @@ class Trainer {
       train_csv_ << "episode,env_steps,return,agent_steps_per_s,critic_loss,actor_loss,alpha,"
                     "entropy,q_mean,aux_loss,wall_s";
       for (const char* key : kPlannerColumns) train_csv_ << ',' << key;
-      train_csv_ << '\n';
+      // Last, so that a run resumed from an older train.csv keeps its columns in place.
+      train_csv_ << ",grad_norm\n";
     }
     return evaluations;
   }
@@ -250,7 +251,9 @@ class Trainer {
                << ',' << stat("entropy") << ',' << stat("q_mean") << ',' << stat("aux_loss") << ','
                << wall;
     for (const char* key : kPlannerColumns) train_csv_ << ',' << stat(key);
-    train_csv_ << '\n';
+    // The critic and encoder gradients' norm before clipping at the episode's last update (NaN
+    // without sac.grad_clip_norm): above the clip, the clip is shortening that step.
+    train_csv_ << ',' << stat("grad_norm") << '\n';
     train_csv_.flush();
     if (p.episodes % config_.train.log_every_episodes != 0) return;
     const double env_rate = (p.env_steps - start_steps_) / std::max(wall, 1e-9);

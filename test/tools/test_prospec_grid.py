@@ -4,6 +4,9 @@ it names (an unknown name is refused); killed with SIGKILL while a run is half d
 where that run's last checkpoint was; the resumed run's evaluations equal an uninterrupted
 run's, no evaluation row is doubled, and the summary's rows are the per-run eval.csv rows.
 The curve averages seeds at the step each evaluation was due, however far a resume shifted it.
+Archived and restored into an empty directory (as on a new machine), the finished runs are
+skipped by `run` and summarised as before; restored from the summary.csv alone, likewise, with
+the runs that had not finished left to start again.
 
   test_prospec_grid.py --trainer PATH/prospec_train
 """
@@ -70,6 +73,52 @@ def curve_of_shifted_seeds(check):
           f"{points[15000]}")
     check(grid.at_step(ev([(0, 1.0), (5000, 2.0), (25416, 3.0)]), 25000) == 3.0,
           "the 25k return is the evaluation due at 25k")
+
+
+def grid_tool(*argv):
+    return subprocess.run([sys.executable, GRID] + list(argv), capture_output=True, text=True)
+
+
+def restored_and_skipped(args, check, tmp, grid, out, results):
+    archive = os.path.join(tmp, "archive")
+    check(grid_tool("archive", out, archive).returncode == 0, "archive")
+    check(not os.path.exists(os.path.join(archive, "cartpole_swingup", "prospec", "s3",
+                                          "checkpoint")), "the archive holds no checkpoint")
+    again = os.path.join(tmp, "restored")
+    r = grid_tool("restore", grid, archive, "--out", again)
+    check(r.returncode == 0 and "2 finished runs" in r.stdout, f"restore: {r.stdout.strip()}")
+    began = time.time()
+    proc = run(args, grid, again, stdout=subprocess.PIPE, text=True)
+    log, _ = proc.communicate(timeout=120)
+    check(proc.returncode == 0 and "2 already done" in log, "run skips the restored runs")
+    check(not os.path.exists(os.path.join(again, "cartpole_swingup", "prospec", "s3",
+                                          "run.log")), "no trainer started")
+    mine = {r["variant"]: r for r in rows(os.path.join(again, "results.csv"))}
+    check(all(mine[v]["final_mean"] == results[v]["final_mean"] and
+              mine[v]["wall_s_total"] == results[v]["wall_s_total"] for v in results),
+          "restored results equal the original's, wall time included")
+
+    # From the summary.csv alone; one run cut short there is left to start again.
+    summary = rows(os.path.join(out, "summary.csv"))
+    cut = [r for r in summary if not (r["variant"] == "prospec_np" and int(r["env_steps"]) > 2000)]
+    legacy = os.path.join(tmp, "summary.csv")
+    with open(legacy, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(summary[0]))
+        w.writeheader()
+        w.writerows(cut)
+    third = os.path.join(tmp, "from_summary")
+    r = grid_tool("restore", grid, legacy, "--out", third)
+    check(r.returncode == 0 and "1 finished runs" in r.stdout and "prospec_np/s3" in r.stdout,
+          f"restore from summary.csv: {r.stdout.strip()}")
+    s = grid_tool("summarize", third)
+    check(s.returncode == 0 and "restored from committed evaluation rows" in s.stdout,
+          "the summary says which runs carry no train.csv")
+    mine = {r["variant"]: r for r in rows(os.path.join(third, "results.csv"))}
+    check(mine["prospec"]["final_mean"] == results["prospec"]["final_mean"] and
+          mine["prospec_np"]["complete"] == "0", "its returns, and the cut run not finished")
+    bad = grid_tool("restore", grid, os.path.join(tmp, "nonesuch"), "--out", third)
+    check(bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1,
+          f"a missing source is one line, exit 2: {bad.stderr.strip()}")
 
 
 def main():
@@ -154,6 +203,9 @@ def main():
     check("Run time:" in open(os.path.join(out, "results.md")).read(), "results.md gives it")
     if shutil.which("gnuplot"):
         check(os.path.getsize(os.path.join(out, "cartpole_swingup.png")) > 1000, "curve plotted")
+
+    # 5. Archived, then restored into an empty directory: nothing runs again, same figures.
+    restored_and_skipped(args, check, tmp, grid, out, results)
     if failures:
         print(f"{len(failures)} check(s) failed; files kept in {tmp}")
         return 1
