@@ -16,6 +16,8 @@ add_library(prospec_agent_runtime STATIC
   src/agent/background_learner.cpp
   src/agent/learner_schedule.cpp
   src/agent/evaluation_schedule.cpp
+  src/agent/episode_book.cpp
+  src/agent/planner_requests.cpp
   src/agent/candidate_trajectories.cpp
   src/agent/decision.cpp
   src/agent/probe_head.cpp
@@ -42,7 +44,8 @@ prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
   test/agent/test_observation_assembler.cpp test/agent/test_image_conversion.cpp
   test/agent/test_agent_health.cpp
   test/agent/test_learner_schedule.cpp
-  test/agent/test_evaluation_schedule.cpp test/agent/test_imagination_check.cpp
+  test/agent/test_evaluation_schedule.cpp test/agent/test_episode_book.cpp
+  test/agent/test_planner_requests.cpp test/agent/test_imagination_check.cpp
   test/agent/test_imagination_probe.cpp
   test/agent/test_run_statistics.cpp
   LIBS prospec_agent_runtime)

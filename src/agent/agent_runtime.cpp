@@ -10,7 +10,7 @@
 #include <mutex>
 #include <optional>
 
-#include "prospec/agent/evaluation_schedule.h"
+#include "prospec/agent/episode_book.h"
 #include "prospec/agent/imagination_probe.h"
 #include "prospec/agent/observation_sequencer.h"
 #include "prospec/agent/probe_head.h"
@@ -106,38 +106,34 @@ struct AgentRuntime::Impl {
   std::unique_ptr<RunStatistics> stats;           // made once the config is known to fit
   std::unique_ptr<core::EvaluationLog> eval_log;  // run_dir/eval.csv (acting thread)
 
-  // One simulator's place in its stream and episode (the acting thread's).
+  // One simulator's place in its stream (the acting thread's); its episode is in `episodes`.
   struct Stream {
     ObservationSequencer sequence;
-    EpisodeMode episode;   // the mode of the running episode
-    bool running = false;  // an episode started and has not reached 'last'
     std::vector<double> prev_action;
-    double episode_return = 0;
   };
 
   // The acting thread's state, under acting_mutex.
   std::mutex acting_mutex;
   std::vector<Stream> streams;
-  std::optional<EvaluationSchedule> evaluations;
-  Milestone autosaves;
+  std::optional<EpisodeBook> episodes;          // made once the agent's progress is known
   std::optional<std::string> autosave_failure;  // said with the next answer, then cleared
   bool shut_down = false;
 
-  // Planner parameters requested through the service (applied before the next action).
-  mutable std::mutex params_mutex;
-  int wanted_k = 0, wanted_t = 0;
-
-  // Training episodes act with the planner (the run has one); set_planning switches it.
-  std::atomic<bool> planning{true};
+  // k, t and the planner switch as the services last asked (thread-safe).
+  std::optional<PlannerRequests> planner_requests;
   // The last action was for an evaluation episode (the learner is paused for it); read by the
   // node's diagnostics from another thread.
   std::atomic<bool> evaluation_under_way{false};
 
-  // Last: its thread runs one_update(), which uses the members above.
+  // Its thread runs one_update(), which uses the members above: stopped first of all in ~Impl,
+  // so the order of the members does not matter.
   std::unique_ptr<LearnerSchedule> learner;
 
   Impl(const core::Config& c, const core::TaskDescription& t, const RuntimeOptions& o)
       : config(c), task(t), options(o) {}
+  ~Impl() {
+    if (learner) learner->stop();
+  }
 
   int64_t agent_steps() const { return agent->progress().agent_steps; }
 
@@ -201,10 +197,17 @@ struct AgentRuntime::Impl {
 
   // The schedules start after `env_steps_now` (a resumed run does not repeat a milestone).
   void reschedule(int64_t env_steps_now) {
-    evaluations.emplace(config.train.eval_every_env_steps, config.train.eval_episodes,
-                        config.evaluation_protocol_plans(), config.prospec.planner_enabled,
-                        env_steps_now);
-    autosaves = Milestone(options.autosave_every_env_steps, env_steps_now);
+    if (episodes) {
+      episodes->restart(env_steps_now);
+      return;
+    }
+    EpisodeBookSettings s;
+    s.eval_every_env_steps = config.train.eval_every_env_steps;
+    s.eval_episodes = config.train.eval_episodes;
+    s.protocol_plans = config.evaluation_protocol_plans();
+    s.planner_enabled = config.prospec.planner_enabled;
+    s.autosave_every_env_steps = options.autosave_every_env_steps;
+    episodes.emplace(static_cast<int>(streams.size()), s, env_steps_now);
   }
 
   double stamp = 0;  // of the latest observation taken
@@ -222,28 +225,17 @@ struct AgentRuntime::Impl {
     return obs;
   }
 
-  // No stream but `except` runs an evaluation episode.
-  bool no_other_evaluation(int except) const {
-    for (size_t i = 0; i < streams.size(); ++i) {
-      if (static_cast<int>(i) != except && streams[i].episode.evaluation) return false;
-    }
-    return true;
-  }
-
   void finish_episode(int stream) {
-    auto& s = streams[stream];
-    s.running = false;
-    if (s.episode.evaluation) {
-      // An evaluation is complete once no episode of it is still to start or still running.
-      auto row = stats->evaluation_episode(
-          s.episode.with_planner, s.episode_return,
-          !evaluations->evaluation_pending() && no_other_evaluation(stream));
+    const auto done = episodes->finish(stream);
+    if (done.mode.evaluation) {
+      auto row = stats->evaluation_episode(done.mode.with_planner, done.episode_return,
+                                           done.evaluation_complete);
       if (row) {
         row->env_steps = agent->progress().env_steps;
         eval_log->append(*row);
       }
     } else {
-      stats->training_episode(s.episode_return);
+      stats->training_episode(done.episode_return);
     }
   }
 
@@ -258,32 +250,25 @@ struct AgentRuntime::Impl {
 
   void begin_segment(const AgentInput& in) {
     auto& s = streams[in.stream];
-    if (in.first) {
-      if (s.running) evaluations->retry(s.episode);  // cut short (a restart): run it again
-      s.episode = evaluations->next_episode();
-      s.episode_return = 0;
-      s.running = true;
-    }
+    if (in.first) episodes->begin(in.stream);
     if (probe) probe->break_segment(in.stream);
     auto obs = replay_observation(in, true);
-    s.episode.evaluation ? agent->begin_evaluation_episode(obs, in.stream)
-                         : agent->begin_episode(obs, in.stream);
+    episodes->mode(in.stream).evaluation ? agent->begin_evaluation_episode(obs, in.stream)
+                                         : agent->begin_episode(obs, in.stream);
     s.sequence.open_segment();
   }
 
   void continue_segment(const AgentInput& in) {
     auto& s = streams[in.stream];
     auto obs = replay_observation(in, false);
-    s.episode_return += in.reward;
-    if (s.episode.evaluation) {
+    episodes->add_reward(in.stream, in.reward);
+    if (episodes->mode(in.stream).evaluation) {
       agent->observe_evaluation(obs, in.stream);
       return;
     }
     const double discount = in.terminal ? 0.0 : in.discount;
     agent->observe(s.prev_action, in.reward, discount, obs, in.last, in.stream);
-    const int64_t env_now = agent->progress().env_steps;
-    evaluations->on_training_step(env_now);  // an evaluation due starts with the next episode
-    if (autosaves.reached(env_now)) autosave();
+    if (episodes->training_step(agent->progress().env_steps)) autosave();
   }
 
   // A failed autosave (a full disk) leaves the previous one as it was and training goes on; the
@@ -311,9 +296,9 @@ struct AgentRuntime::Impl {
   void apply_planner_params() {
     auto* planner = agent->acting().planner();
     if (!planner) return;
-    std::lock_guard<std::mutex> lock(params_mutex);
-    if (planner->candidates() != wanted_k || planner->horizon() != wanted_t) {
-      planner->set_params(wanted_k, wanted_t);
+    const auto wanted = planner_requests->params();
+    if (planner->candidates() != wanted.k || planner->horizon() != wanted.t) {
+      planner->set_params(wanted.k, wanted.t);
     }
   }
 
@@ -321,7 +306,7 @@ struct AgentRuntime::Impl {
   // evaluation (never stored); in training only when the learner waits for the answer
   // (overlapped reproducible mode), else an update may already have sampled the step.
   bool probe_held_out(int stream) const {
-    return streams[stream].episode.evaluation ||
+    return episodes->mode(stream).evaluation ||
            (options.mode == LearnerMode::kReproducible && options.overlap_updates);
   }
 
@@ -346,11 +331,12 @@ struct AgentRuntime::Impl {
     bool evaluating = false;
     for (size_t i = 0; i < inputs.size(); ++i) {
       if (!acting[i] || inputs[i].last) continue;  // an episode's end: no action is executed
-      const auto& episode = streams[inputs[i].stream].episode;
+      const auto& episode = episodes->mode(inputs[i].stream);
       // Evaluation episodes act in their protocol's mode; training ones plan unless the user
       // switched the planner off (set_planning).
-      requests.push_back({inputs[i].stream, episode.evaluation,
-                          episode.evaluation ? episode.with_planner : planning.load()});
+      requests.push_back(
+          {inputs[i].stream, episode.evaluation,
+           episode.evaluation ? episode.with_planner : planner_requests->planning()});
       evaluating = evaluating || episode.evaluation;
     }
     std::vector<core::ActResult> results;
@@ -376,13 +362,14 @@ struct AgentRuntime::Impl {
       auto& s = streams[in.stream];
       Decision& d = out[i];
       d.answer = true;
-      d.evaluation = s.episode.evaluation;
+      const bool evaluation = episodes->mode(in.stream).evaluation;
+      d.evaluation = evaluation;
       const core::ActResult* result = nullptr;
       if (in.last) {
         d.action = core::neutral_action(task);
       } else {
         result = &results[next_result++];
-        d.random = !s.episode.evaluation && exploring;
+        d.random = !evaluation && exploring;
         d.act_ms = act_ms;
         d.action = result->action;
         if (result->plan) {
@@ -502,7 +489,7 @@ struct AgentRuntime::Impl {
       out[i].seq = in.seq;
       out[i].notes = std::move(notes);
       acting[i] = true;
-      training = training || !s.episode.evaluation;
+      training = training || !episodes->mode(in.stream).evaluation;
     }
     if (!storing) return out;
     publish_counters();
@@ -522,11 +509,8 @@ struct AgentRuntime::Impl {
 
   void leave(int stream) {
     if (stream < 0 || stream >= static_cast<int>(streams.size())) return;
-    auto& s = streams[stream];
     break_segment(stream);
-    if (s.running) evaluations->retry(s.episode);  // an evaluation episode it ran runs again
-    s.episode = EpisodeMode{};
-    s.running = false;
+    episodes->leave(stream);
   }
 };
 
@@ -548,12 +532,9 @@ AgentRuntime::AgentRuntime(const core::Config& config, const core::TaskDescripti
       if (auto head = m.probe->read(resume)) m.probe->adopt(std::move(head));
     }
   }
-  m.wanted_k = m.config.prospec.planner_candidates;
-  m.wanted_t = m.config.prospec.planner_horizon;
-  // The live ceilings never refuse what the run was started with (a run started with k = 64
-  // could not be set back to 64 under the default ceiling of 32).
-  m.options.max_planner_candidates = std::max(m.options.max_planner_candidates, m.wanted_k);
-  m.options.max_planner_horizon = std::max(m.options.max_planner_horizon, m.wanted_t);
+  m.planner_requests.emplace(m.config.prospec.planner_enabled, m.config.prospec.planner_candidates,
+                             m.config.prospec.planner_horizon, options.max_planner_candidates,
+                             options.max_planner_horizon);
   std::filesystem::create_directories(options.run_dir);
   m.stats = std::make_unique<RunStatistics>(
       (std::filesystem::path(options.run_dir) / "training_stats.csv").string(),
@@ -666,13 +647,9 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
   const auto progress = m.agent->progress();
   m.learner->restart_at(m.agent->learner().update_count());
   m.break_all_segments();  // each stream's next observation starts a new segment
-  for (auto& stream : m.streams) {
-    stream.episode = EpisodeMode{};
-    stream.running = false;
-  }
   m.stats->abandon_evaluation();
   m.eval_log->rewind(progress.env_steps);
-  m.reschedule(progress.env_steps);
+  m.reschedule(progress.env_steps);  // and no episode under way
   m.publish_counters();
   m.learner->resume();
   result.success = true;
@@ -684,43 +661,14 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
 }
 
 PlannerParamsResult AgentRuntime::set_planner_params(int k, int t) {
-  auto& m = *impl_;
-  PlannerParamsResult result;
-  result.params = planner_params();
-  if (!result.params.enabled) {
-    result.message = "refused: the planner is disabled (prospec.planner_enabled is false)";
-    return result;
-  }
-  if (k < 1 || t < 1) {
-    result.message = "refused: k and t must be >= 1 (got k=" + std::to_string(k) +
-                     ", t=" + std::to_string(t) + ")";
-    return result;
-  }
-  if (k > m.options.max_planner_candidates || t > m.options.max_planner_horizon) {
-    result.message = "refused: k must be <= " + std::to_string(m.options.max_planner_candidates) +
-                     " and t <= " + std::to_string(m.options.max_planner_horizon) +
-                     " (got k=" + std::to_string(k) + ", t=" + std::to_string(t) + ")";
-    return result;
-  }
-  {
-    std::lock_guard<std::mutex> lock(m.params_mutex);
-    m.wanted_k = k;
-    m.wanted_t = t;
-  }
-  result.success = true;
-  result.params = planner_params();
-  result.message =
-      "k=" + std::to_string(k) + ", t=" + std::to_string(t) + " apply from the next action";
-  return result;
+  return impl_->planner_requests->set(k, t);
 }
 
-PlannerParams AgentRuntime::planner_params() const {
-  std::lock_guard<std::mutex> lock(impl_->params_mutex);
-  PlannerParams p;
-  p.k = impl_->wanted_k;
-  p.t = impl_->wanted_t;
-  p.enabled = impl_->config.prospec.planner_enabled;
-  return p;
+PlannerParams AgentRuntime::planner_params() const { return impl_->planner_requests->params(); }
+
+PlannerParams AgentRuntime::planner_ceiling() const {
+  const auto& r = *impl_->planner_requests;
+  return {r.max_k(), r.max_t(), r.params().enabled};
 }
 
 TrainingStatsRecord AgentRuntime::report(bool log_csv) {
@@ -752,15 +700,10 @@ bool AgentRuntime::learning_paused() const { return impl_->learner->held(); }
 bool AgentRuntime::evaluating() const { return impl_->evaluation_under_way.load(); }
 
 std::string AgentRuntime::set_planning(bool on) {
-  if (on && !impl_->config.prospec.planner_enabled)
-    return "refused: this run has no planner (prospec.planner_enabled is false)";
-  impl_->planning.store(on);
-  return "";
+  return impl_->planner_requests->set_planning(on);
 }
 
-bool AgentRuntime::planning() const {
-  return impl_->config.prospec.planner_enabled && impl_->planning.load();
-}
+bool AgentRuntime::planning() const { return impl_->planner_requests->planning(); }
 
 std::string AgentRuntime::set_evaluation_every(int64_t env_steps) {
   if (env_steps < 1) {
@@ -768,8 +711,8 @@ std::string AgentRuntime::set_evaluation_every(int64_t env_steps) {
   }
   auto& m = *impl_;
   std::lock_guard<std::mutex> lock(m.acting_mutex);
-  m.config.train.eval_every_env_steps = env_steps;  // what a later reschedule (a load) uses
-  m.evaluations->set_every(env_steps, m.agent->progress().env_steps);
+  m.config.train.eval_every_env_steps = env_steps;  // the value evaluation_every() reports
+  m.episodes->set_evaluation_every(env_steps, m.agent->progress().env_steps);
   return "";
 }
 

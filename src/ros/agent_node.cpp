@@ -310,10 +310,10 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<prospec::AgentConfig>>(
       reconfigure_mutex_, service_nh_);
   prospec::AgentConfig ceiling = prospec::AgentConfig::__getMax__();
-  // The service's ceilings, which the runtime raises to the run's own k and t.
-  const auto started = runtime_->planner_params();
-  ceiling.planner_k = std::max(options_.runtime.max_planner_candidates, started.k);
-  ceiling.planner_t = std::max(options_.runtime.max_planner_horizon, started.t);
+  // The service's ceilings, as the runtime checks them.
+  const auto max = runtime_->planner_ceiling();
+  ceiling.planner_k = max.k;
+  ceiling.planner_t = max.t;
   reconfigure_->setConfigMax(ceiling);
   show_live_settings();
   reconfigure_->setCallback(

@@ -28,6 +28,7 @@
 #include "prospec/agent/decision.h"
 #include "prospec/agent/imagination_check.h"
 #include "prospec/agent/learner_schedule.h"
+#include "prospec/agent/planner_requests.h"
 #include "prospec/agent/training_stats.h"
 #include "prospec/core/config.h"
 
@@ -78,17 +79,6 @@ struct ServiceResult {
   uint64_t agent_steps = 0;  // load: the step count restored
 };
 
-struct PlannerParams {
-  int k = 0, t = 0;
-  bool enabled = false;
-};
-
-struct PlannerParamsResult {
-  bool success = false;
-  std::string message;
-  PlannerParams params;  // in force after the call
-};
-
 class AgentRuntime {
  public:
   // Throws std::invalid_argument (naming the problem) when the config does not fit the task,
@@ -125,6 +115,9 @@ class AgentRuntime {
   ServiceResult load_checkpoint(const std::string& path);
   PlannerParamsResult set_planner_params(int k, int t);
   PlannerParams planner_params() const;
+  // The highest k and t set_planner_params accepts (the options' ceilings, raised to the run's
+  // own k and t).
+  PlannerParams planner_ceiling() const;
 
   // Current statistics (sim_time: the stamp of the latest observation taken, with the counters
   // it brought); also appended to run_dir/training_stats.csv when `log_csv`.

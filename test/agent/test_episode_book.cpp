@@ -1,0 +1,97 @@
+// EpisodeBook: each stream's episode mode, return and the run's milestones (env steps).
+#include <gtest/gtest.h>
+
+#include "prospec/agent/episode_book.h"
+
+namespace prospec::agent {
+namespace {
+
+EpisodeBookSettings every_1000(int eval_episodes, int64_t autosave_every = 0) {
+  EpisodeBookSettings s;
+  s.eval_every_env_steps = 1000;
+  s.eval_episodes = eval_episodes;
+  s.protocol_plans = false;
+  s.planner_enabled = false;
+  s.autosave_every_env_steps = autosave_every;
+  return s;
+}
+
+TEST(EpisodeBook, TrainsUntilAnEvaluationIsDueThenEvaluatesFromTheNextEpisode) {
+  EpisodeBook book(1, every_1000(1), 0);
+  EXPECT_FALSE(book.begin(0).evaluation);
+  book.add_reward(0, 2.0);
+  book.add_reward(0, 3.0);
+  EXPECT_FALSE(book.training_step(1000));  // no autosave period: never
+  auto f = book.finish(0);
+  EXPECT_FALSE(f.mode.evaluation);
+  EXPECT_DOUBLE_EQ(f.episode_return, 5.0);
+  EXPECT_TRUE(book.begin(0).evaluation);  // due at 1000: this episode evaluates
+  book.add_reward(0, 7.0);
+  f = book.finish(0);
+  EXPECT_TRUE(f.mode.evaluation);
+  EXPECT_TRUE(f.evaluation_complete);
+  EXPECT_DOUBLE_EQ(f.episode_return, 7.0);  // the return starts again with each episode
+  EXPECT_FALSE(book.begin(0).evaluation);
+}
+
+TEST(EpisodeBook, AutosavesAtEachMultipleOfItsPeriod) {
+  EpisodeBook book(1, every_1000(1, 500), 0);
+  book.begin(0);
+  EXPECT_FALSE(book.training_step(499));
+  EXPECT_TRUE(book.training_step(500));
+  EXPECT_FALSE(book.training_step(900));
+  EXPECT_TRUE(book.training_step(1000));
+  book.restart(1200);  // a load: the next is 1500, not 1200
+  book.begin(0);
+  EXPECT_FALSE(book.training_step(1499));
+  EXPECT_TRUE(book.training_step(1500));
+}
+
+// Two streams evaluate together: the evaluation is complete when the last of its episodes ends,
+// even when the other stream has already finished its episode and not yet begun the next.
+TEST(EpisodeBook, AnEvaluationCompletesWithItsLastEpisodeWhicheverStreamEndsIt) {
+  EpisodeBook book(2, every_1000(2), 0);
+  book.begin(0);
+  book.begin(1);
+  book.training_step(1000);
+  book.finish(0);
+  book.finish(1);
+  ASSERT_TRUE(book.begin(0).evaluation);
+  ASSERT_TRUE(book.begin(1).evaluation);
+  EXPECT_FALSE(book.finish(0).evaluation_complete);  // stream 1's episode is under way
+  EXPECT_TRUE(book.finish(1).evaluation_complete);   // stream 0 ended its own: none left
+}
+
+TEST(EpisodeBook, AnEvaluationEpisodeCutShortOrLeftRunsAgain) {
+  EpisodeBook book(2, every_1000(1), 0);
+  book.begin(0);
+  book.training_step(1000);
+  book.finish(0);
+  ASSERT_TRUE(book.begin(0).evaluation);
+  ASSERT_TRUE(book.begin(0).evaluation);  // its simulator restarted: the same episode again
+  book.leave(0);                          // then it left: the other stream takes the episode
+  EXPECT_FALSE(book.mode(0).evaluation);
+  EXPECT_TRUE(book.begin(1).evaluation);
+  EXPECT_TRUE(book.finish(1).evaluation_complete);
+  EXPECT_FALSE(book.begin(1).evaluation);
+}
+
+TEST(EpisodeBook, ANewPeriodAppliesFromNowAndSurvivesARestart) {
+  EpisodeBook book(1, every_1000(1), 0);
+  book.begin(0);
+  book.set_evaluation_every(300, 100);
+  book.training_step(299);
+  book.finish(0);
+  EXPECT_FALSE(book.begin(0).evaluation);
+  book.training_step(300);
+  book.finish(0);
+  EXPECT_TRUE(book.begin(0).evaluation);
+  book.restart(350);
+  book.begin(0);
+  book.training_step(600);
+  book.finish(0);
+  EXPECT_TRUE(book.begin(0).evaluation);  // 600, not 1000: the period set stays after a load
+}
+
+}  // namespace
+}  // namespace prospec::agent
