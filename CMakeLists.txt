@@ -24,7 +24,6 @@ endif()
 option(PROSPEC_WITH_ROS "Build the ROS nodes when catkin is available" ON)
 option(PROSPEC_TSAN "Build with ThreadSanitizer" OFF)
 
-set(PROSPEC_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 if(PROSPEC_TSAN)
   add_compile_options(-fsanitize=thread -g -O1)
   add_link_options(-fsanitize=thread)
@@ -95,6 +94,11 @@ else()
   set(PROSPEC_SHARE_DESTINATION share/prospec)
 endif()
 
+# The project's warnings, one target every library, node, test and tool links (PRIVATE: they are
+# not imposed on whoever links our libraries).
+add_library(prospec_warnings INTERFACE)
+target_compile_options(prospec_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
 # Where tests and tools find models/ and config/ in the source tree.
 add_compile_definitions(PROSPEC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
@@ -115,12 +119,12 @@ function(prospec_add_gtest name)
   endif()
   if(TARGET ${name})
     target_link_libraries(${name} ${ARG_LIBS} Threads::Threads)
-    target_compile_options(${name} PRIVATE ${PROSPEC_WARNINGS})
+    target_link_libraries(${name} prospec_warnings)
   endif()
 endfunction()
 
 # prospec_add_rostest(<name> TEST <file.test> SOURCES ... [LIBS ...] [NODES ...]): a rostest
-# with its own gtest node <name>, built from SOURCES with LIBS, ROS and the project's warnings;
+# with its own gtest node <name>, built from SOURCES with LIBS, ROS and prospec_warnings;
 # it runs after the message targets and the NODES it launches (mujoco_sim, prospec_agent) are
 # built. Registered only with CATKIN_ENABLE_TESTING (the callers check it).
 function(prospec_add_rostest name)
@@ -128,7 +132,7 @@ function(prospec_add_rostest name)
   add_rostest_gtest(${name} ${ARG_TEST} ${ARG_SOURCES})
   if(TARGET ${name})
     target_link_libraries(${name} ${ARG_LIBS} ${catkin_LIBRARIES})
-    target_compile_options(${name} PRIVATE ${PROSPEC_WARNINGS})
+    target_link_libraries(${name} prospec_warnings)
     add_dependencies(${name} ${${PROJECT_NAME}_EXPORTED_TARGETS} ${ARG_NODES})
   endif()
 endfunction()

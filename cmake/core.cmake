@@ -45,7 +45,7 @@ target_include_directories(prospec_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_include_directories(prospec_core SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_link_libraries(prospec_core PUBLIC ${TORCH_LIBRARIES} yaml-cpp Threads::Threads
                       PRIVATE ZLIB::ZLIB)
-target_compile_options(prospec_core PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_core PRIVATE prospec_warnings)
 target_compile_definitions(prospec_core PRIVATE ${PROSPEC_CORE_DEFINITIONS})
 set_target_properties(prospec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -55,17 +55,17 @@ add_library(prospec_tools STATIC src/tools/environment_setup.cpp src/tools/plann
             src/tools/planner_check.cpp src/tools/planner_check_summary.cpp)
 target_include_directories(prospec_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools)
 target_link_libraries(prospec_tools PUBLIC prospec_core prospec_sim)
-target_compile_options(prospec_tools PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_tools PRIVATE prospec_warnings)
 add_executable(prospec_train src/tools/train_main.cpp)
 target_link_libraries(prospec_train prospec_tools CLI11::CLI11)
-target_compile_options(prospec_train PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_train prospec_warnings)
 add_executable(prospec_planner_check src/tools/planner_check_main.cpp)
 target_link_libraries(prospec_planner_check prospec_tools CLI11::CLI11)
-target_compile_options(prospec_planner_check PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_planner_check prospec_warnings)
 
 add_executable(prospec_core_benchmark bench/core_benchmark.cpp)
 target_link_libraries(prospec_core_benchmark prospec_core CLI11::CLI11)
-target_compile_options(prospec_core_benchmark PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_core_benchmark prospec_warnings)
 
 
 prospec_add_gtest(prospec_core_test
@@ -128,7 +128,7 @@ prospec_add_gtest(prospec_objective_test
   SOURCES test/core/prospec_objective_test.cpp LIBS prospec_core)
 add_executable(prospec_benchmark bench/prospec_benchmark.cpp)
 target_link_libraries(prospec_benchmark prospec_core CLI11::CLI11)
-target_compile_options(prospec_benchmark PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_benchmark prospec_warnings)
 # --- end ProSpec components ---
 
 # The experiment runner: a tiny grid killed half-way resumes and summarises its runs' CSVs.

@@ -31,7 +31,7 @@ add_library(prospec_agent_runtime STATIC
 target_include_directories(prospec_agent_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(prospec_agent_runtime PUBLIC prospec_core Threads::Threads)
-target_compile_options(prospec_agent_runtime PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_agent_runtime PRIVATE prospec_warnings)
 set_target_properties(prospec_agent_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS prospec_agent_runtime
   ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
@@ -68,7 +68,7 @@ target_include_directories(prospec_ros_agent PUBLIC
 target_include_directories(prospec_ros_agent SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(prospec_ros_agent PUBLIC prospec_agent_runtime prospec_core
   prospec_ros_common ${catkin_LIBRARIES})
-target_compile_options(prospec_ros_agent PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_ros_agent PRIVATE prospec_warnings)
 add_dependencies(prospec_ros_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS}
   ${PROJECT_NAME}_gencfg)
 # The node's message conversions alone (no master).
@@ -80,7 +80,7 @@ prospec_add_gtest(agent_node_params_test SOURCES test/ros/agent_node_params_test
 
 add_executable(prospec_agent src/nodes/prospec_agent_main.cpp)
 target_link_libraries(prospec_agent prospec_ros_agent ${catkin_LIBRARIES})
-target_compile_options(prospec_agent PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_agent prospec_warnings)
 add_dependencies(prospec_agent ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS prospec_agent RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
@@ -93,11 +93,11 @@ target_include_directories(prospec_ros_assembler PUBLIC
 target_include_directories(prospec_ros_assembler SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(prospec_ros_assembler PUBLIC prospec_agent_runtime prospec_ros_common
   ${catkin_LIBRARIES})
-target_compile_options(prospec_ros_assembler PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_ros_assembler PRIVATE prospec_warnings)
 add_dependencies(prospec_ros_assembler ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 add_executable(observation_assembler src/nodes/observation_assembler_main.cpp)
 target_link_libraries(observation_assembler prospec_ros_assembler ${catkin_LIBRARIES})
-target_compile_options(observation_assembler PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(observation_assembler prospec_warnings)
 install(TARGETS observation_assembler RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
 
 # rostest: simulator + agent over ROS (state observations, the tiny test config).
@@ -158,6 +158,6 @@ endif()
 add_executable(prospec_agent_latency bench/agent_latency.cpp)
 target_include_directories(prospec_agent_latency SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(prospec_agent_latency ${catkin_LIBRARIES})
-target_compile_options(prospec_agent_latency PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_agent_latency prospec_warnings)
 add_dependencies(prospec_agent_latency ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 install(TARGETS prospec_agent_latency RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})

@@ -11,7 +11,7 @@ target_include_directories(prospec_ros_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(prospec_ros_common SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(prospec_ros_common PUBLIC ${catkin_LIBRARIES})
-target_compile_options(prospec_ros_common PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_ros_common PRIVATE prospec_warnings)
 set_target_properties(prospec_ros_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_dependencies(prospec_ros_common ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -25,17 +25,17 @@ target_include_directories(prospec_ros_sim PUBLIC
 target_include_directories(prospec_ros_sim SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(prospec_ros_sim PUBLIC prospec_sim prospec_sim_urdf prospec_ros_common
   ${catkin_LIBRARIES})
-target_compile_options(prospec_ros_sim PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_ros_sim PRIVATE prospec_warnings)
 add_dependencies(prospec_ros_sim ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 add_executable(mujoco_sim src/nodes/mujoco_sim_main.cpp)
 target_link_libraries(mujoco_sim prospec_ros_sim)
-target_compile_options(mujoco_sim PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(mujoco_sim prospec_warnings)
 
 # Benchmark helper: answers every observation at once (bench/sim_responder.cpp).
 add_executable(prospec_sim_responder bench/sim_responder.cpp)
 target_link_libraries(prospec_sim_responder prospec_ros_sim)
-target_compile_options(prospec_sim_responder PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_sim_responder prospec_warnings)
 
 install(TARGETS prospec_ros_common prospec_ros_sim
   ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}

@@ -24,7 +24,7 @@ target_include_directories(prospec_sim SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR} ${EG
 # its GL entry points from whichever of eglGetProcAddress / OSMesaGetProcAddress is global, so
 # both loaded globally would break OSMesa). Only their headers are needed to build.
 target_link_libraries(prospec_sim PUBLIC mujoco::mujoco PRIVATE ${CMAKE_DL_LIBS})
-target_compile_options(prospec_sim PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_sim PRIVATE prospec_warnings)
 set_target_properties(prospec_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS prospec_sim
   ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
@@ -49,7 +49,7 @@ if(urdfdom_FOUND)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
   target_include_directories(prospec_sim_urdf SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
   target_link_libraries(prospec_sim_urdf PRIVATE ${urdfdom_LIBRARIES} Eigen3::Eigen)
-  target_compile_options(prospec_sim_urdf PRIVATE ${PROSPEC_WARNINGS})
+  target_link_libraries(prospec_sim_urdf PRIVATE prospec_warnings)
   install(TARGETS prospec_sim_urdf
     ARCHIVE DESTINATION ${PROSPEC_LIB_DESTINATION}
     LIBRARY DESTINATION ${PROSPEC_LIB_DESTINATION})
@@ -62,5 +62,5 @@ endif()
 # Raw in-process simulator throughput (docs/BENCHMARKS.md, scripts/bench_sim.sh).
 add_executable(prospec_sim_benchmark bench/sim_benchmark.cpp)
 target_link_libraries(prospec_sim_benchmark prospec_sim CLI11::CLI11)
-target_compile_options(prospec_sim_benchmark PRIVATE ${PROSPEC_WARNINGS})
+target_link_libraries(prospec_sim_benchmark prospec_warnings)
 install(TARGETS prospec_sim_benchmark RUNTIME DESTINATION ${PROSPEC_BIN_DESTINATION})
