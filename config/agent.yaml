@@ -9,9 +9,12 @@ overlap_updates: true       # reproducible: the updates due run after the answer
                             # uses weights one update older). false: wait before answering
 async_max_update_ratio: 0   # async only: cap updates per agent step (0 = none)
 run_dir: runs/walker        # training_stats.csv, checkpoint/, autosave/, final/
-autosave_every_env_steps: 10000   # 0 = off
-autosave_replay: true       # a real resume needs the replay (pixels: ~3 GB at 100k steps)
-save_on_shutdown: true      # one more autosave when the node stops (needs autosave on)
+# Autosaves (run_dir/autosave) are the config's checkpoints, as in prospec_train; these two set
+# its keys (remove them to take the config's): train.checkpoint_every_env_steps (0: only at the
+# end) and train.checkpoint_replay (a real resume needs the replay; pixels: ~3 GB at 100k steps).
+autosave_every_env_steps: 10000
+autosave_replay: true
+save_on_shutdown: true      # the end: one more autosave when the node stops
 max_planner_candidates: 32  # set_planner_params and reconfigure refuse more (the core allows
 max_planner_horizon: 32     # 256 and 64); a run's own k and t are always allowed
 probe: true                 # probe head for the imagined trajectories in rviz
@@ -21,8 +24,8 @@ probe_batch: 64
 probe_every_updates: 1
 probe_body: ""              # "": the task's first body (walker and cheetah torso, cartpole
                             # cart, finger distal, reacher finger, ball_in_cup ball)
-eval_every_env_steps: -1    # -1: the config's train.eval_every_env_steps
-eval_episodes: -1           # -1: the config's train.eval_episodes
+eval_every_env_steps: ""    # train.eval_every_env_steps ("": the config's)
+eval_episodes: ""           # train.eval_episodes ("": the config's)
 describe_service: /mujoco_sim/describe
 describe_timeout: 60.0
 stats_period: 1.0           # s between ~training_stats messages / CSV rows

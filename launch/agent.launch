@@ -1,13 +1,13 @@
 <launch>
   <!-- The prospec_agent node alone (expects a running mujoco_sim). Node settings: config/agent.yaml;
        learning config: config/<task>.yaml (arg config), with the conveniences below applied as
-       overrides (empty / -1 = keep the config's value) and then arg overrides (a YAML list). -->
+       overrides (empty = keep the config's value) and then arg overrides (a YAML list). -->
   <arg name="task" default="walker_walk"/>
   <arg name="obs" default=""/>
   <arg name="device" default=""/>
-  <arg name="seed" default="-1"/>
-  <arg name="k" default="-1"/>
-  <arg name="t" default="-1"/>
+  <arg name="seed" default=""/>
+  <arg name="k" default=""/>
+  <arg name="t" default=""/>
   <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
   <!-- e.g. $(find prospec)/config/profiles/cpu_state.yaml; auto: cpu_pixels.yaml for pixels on a
        CPU, else none; paper or empty: none -->

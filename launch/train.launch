@@ -26,8 +26,8 @@
   <arg name="seed" default="1"/>
   <arg name="sims" default="1"/>
   <arg name="resume" default=""/>
-  <arg name="k" default="-1"/>   <!-- -1: the config's planner_candidates (Table 14: 3) -->
-  <arg name="t" default="-1"/>   <!-- -1: the config's planner_horizon (Table 14: 6) -->
+  <arg name="k" default=""/>   <!-- empty: the config's planner_candidates (Table 14: 3) -->
+  <arg name="t" default=""/>   <!-- empty: the config's planner_horizon (Table 14: 6) -->
   <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
   <!-- A partial config over it, e.g. config/profiles/cpu_state.yaml; auto: the CPU pixel profile
        (config/profiles/cpu_pixels.yaml) for pixels with device cpu, else none; paper: none. -->

@@ -11,8 +11,8 @@
   <arg name="seed" default="1"/>
   <arg name="sims" default="1"/>
   <arg name="resume" default=""/>
-  <arg name="k" default="-1"/>
-  <arg name="t" default="-1"/>
+  <arg name="k" default=""/>
+  <arg name="t" default=""/>
   <arg name="config" default="$(find prospec)/config/$(arg task).yaml"/>
   <arg name="profile" default="auto"/>
   <arg name="overrides" default="[]"/>

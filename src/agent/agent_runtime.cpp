@@ -206,7 +206,7 @@ struct AgentRuntime::Impl {
     s.eval_episodes = config.train.eval_episodes;
     s.protocol_plans = config.evaluation_protocol_plans();
     s.planner_enabled = config.prospec.planner_enabled;
-    s.autosave_every_env_steps = options.autosave_every_env_steps;
+    s.autosave_every_env_steps = config.train.checkpoint_every_env_steps;
     episodes.emplace(static_cast<int>(streams.size()), s, env_steps_now);
   }
 
@@ -276,7 +276,7 @@ struct AgentRuntime::Impl {
   void autosave() {
     learner->pause();
     try {
-      save_to(std::filesystem::path(options.run_dir) / "autosave", options.autosave_replay,
+      save_to(std::filesystem::path(options.run_dir) / "autosave", config.train.checkpoint_replay,
               /*keep_previous=*/true);
     } catch (const std::exception& e) {
       autosave_failure = "autosave at " + std::to_string(agent->progress().env_steps) +
@@ -737,9 +737,10 @@ void AgentRuntime::shutdown() {
   m.shut_down = true;
   m.agent->abandon_flag().store(true);
   m.learner->stop();
-  if (m.options.save_on_shutdown && m.options.autosave_every_env_steps > 0) {
+  if (m.options.save_on_shutdown) {
     use_torch_threads(m.config.system.acting_threads);
-    m.save_to(std::filesystem::path(m.options.run_dir) / "autosave", m.options.autosave_replay,
+    m.save_to(std::filesystem::path(m.options.run_dir) / "autosave",
+              m.config.train.checkpoint_replay,
               /*keep_previous=*/true);
   }
 }

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 #include "prospec/Action.h"
@@ -20,31 +22,49 @@
 namespace prospec::ros_bridge {
 namespace {
 
-// Launch-file conveniences (task, obs, seed, device, k, t, the evaluation schedule) become
-// config overrides, applied after the config file and before ~overrides.
+// Launch-file conveniences: each sets one config key, applied after the config file and before
+// ~overrides; absent or empty (a launch argument left at its default ""): the config's value.
+// The config's validation judges the value, as it judges ~overrides.
+const std::pair<const char*, const char*> kConveniences[] = {
+    {"task", "env.task"},
+    {"obs", "env.observation"},
+    {"device", "system.device"},
+    {"seed", "system.seed"},
+    {"k", "prospec.planner_candidates"},
+    {"t", "prospec.planner_horizon"},
+    {"eval_every_env_steps", "train.eval_every_env_steps"},
+    {"eval_episodes", "train.eval_episodes"},
+    {"autosave_every_env_steps", "train.checkpoint_every_env_steps"},
+    {"autosave_replay", "train.checkpoint_replay"},
+};
+
+// A parameter's value as override text ("" when absent or empty).
+std::string param_text(const ros::NodeHandle& nh, const char* param) {
+  XmlRpc::XmlRpcValue v;
+  if (!nh.getParam(param, v)) return "";
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeString:
+      return static_cast<std::string>(v);
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return std::to_string(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return static_cast<bool>(v) ? "true" : "false";
+    case XmlRpc::XmlRpcValue::TypeDouble: {
+      std::ostringstream text;
+      text << std::setprecision(17) << static_cast<double>(v);
+      return text.str();
+    }
+    default:
+      throw std::invalid_argument("parameter ~" + std::string(param) +
+                                  " must be a number, a boolean or text");
+  }
+}
+
 std::vector<std::string> convenience_overrides(const ros::NodeHandle& nh) {
   std::vector<std::string> out;
-  auto text = [&](const char* param, const char* key) {
-    std::string value;
-    if (nh.getParam(param, value) && !value.empty()) out.push_back(std::string(key) + "=" + value);
-  };
-  auto number = [&](const char* param, const char* key) {
-    int value = -1;
-    if (nh.getParam(param, value) && value >= 0) {
-      out.push_back(std::string(key) + "=" + std::to_string(value));
-    }
-  };
-  text("task", "env.task");
-  text("obs", "env.observation");
-  text("device", "system.device");
-  number("seed", "system.seed");
-  number("k", "prospec.planner_candidates");
-  number("t", "prospec.planner_horizon");
-  // The evaluation schedule, -1 (config/agent.yaml's default): the config's own.
-  for (const auto& [param, key] : {std::pair{"eval_every_env_steps", "train.eval_every_env_steps"},
-                                   {"eval_episodes", "train.eval_episodes"}}) {
-    const int value = checked_param(nh, param, -1, -1);
-    if (value >= 0) out.push_back(std::string(key) + "=" + std::to_string(value));
+  for (const auto& [param, key] : kConveniences) {
+    const auto value = param_text(nh, param);
+    if (!value.empty()) out.push_back(std::string(key) + "=" + value);
   }
   return out;
 }
@@ -60,9 +80,6 @@ agent::RuntimeOptions read_runtime_options(const ros::NodeHandle& nh) {
       checked_param(nh, "async_max_update_ratio", o.async_max_update_ratio, 0.0);
   nh.param<std::string>("run_dir", o.run_dir, o.run_dir);
   if (o.run_dir.empty()) throw std::invalid_argument("parameter ~run_dir must not be empty");
-  o.autosave_every_env_steps = checked_param(nh, "autosave_every_env_steps",
-                                             static_cast<int>(o.autosave_every_env_steps), 0);
-  nh.param("autosave_replay", o.autosave_replay, o.autosave_replay);
   nh.param("save_on_shutdown", o.save_on_shutdown, o.save_on_shutdown);
   o.max_planner_candidates =
       checked_param(nh, "max_planner_candidates", o.max_planner_candidates, 1);
@@ -387,8 +404,7 @@ void AgentNode::spin(const std::function<bool()>& stop_requested) {
   }
   service_spinner.stop();
   for (auto& stream : streams_) stream->sub.shutdown();
-  const bool autosave =
-      options_.runtime.save_on_shutdown && options_.runtime.autosave_every_env_steps > 0;
+  const bool autosave = options_.runtime.save_on_shutdown;
   ROS_INFO("prospec_agent: shutting down%s", autosave ? " (autosaving)" : "");
   runtime_->shutdown();
   const std::string saved =

@@ -253,8 +253,9 @@ TEST(AgentRuntime, AFullDiskFailsTheAutosaveInOneLineAndTrainingGoesOn) {
   } unmount{dir};
   sim::Environment env(state_env());
   auto options = options_in(dir);
-  options.autosave_every_env_steps = 40;  // every 20 agent steps (action repeat 2)
-  AgentRuntime agent(small_config(3), describe(env), options);
+  auto config = small_config(3);
+  config.train.checkpoint_every_env_steps = 40;  // every 20 agent steps (action repeat 2)
+  AgentRuntime agent(config, describe(env), options);
   LockStepDriver driver(env, 40);
   std::string failure;
   bool saved_once = false;

@@ -51,9 +51,10 @@ struct RuntimeOptions {
   int streams = 1;
   std::string run_dir = "runs/agent";          // statistics CSV, checkpoints
   std::string checkpoint_name = "checkpoint";  // save_checkpoint("") writes run_dir/<this>
-  int64_t autosave_every_env_steps = 0;        // 0 = off; writes run_dir/autosave
-  bool autosave_replay = true;                 // a real resume needs the replay
-  bool save_on_shutdown = true;                // autosave once more in shutdown()
+  // Autosaves (run_dir/autosave) follow the config as prospec_train's checkpoints do:
+  // every train.checkpoint_every_env_steps (0: only at the end), with the replay when
+  // train.checkpoint_replay.
+  bool save_on_shutdown = true;     // the end: autosave once more in shutdown()
   int max_planner_candidates = 32;  // set_planner_params refuses more (or the config's k/t)
   int max_planner_horizon = 32;
   // Train and use the probe head (imagined trajectories in rviz, the imagination check). Its
