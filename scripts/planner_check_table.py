@@ -3,7 +3,9 @@
 per checkpoint and planner setting the pick's gain against a random candidate (mean +- standard
 error over the scored steps), the imagined ranking's agreement with the real dynamics'
 (rank_real) and what the real dynamics' CQ would gain (gain_real), then the mean over the
-checkpoints of each group with the spread over them (sample standard deviation).
+checkpoints of each group with the spread over them (sample standard deviation). A second table
+(checks that have them, as run: t6): the imagined latent's MSE against the real one per horizon
+step beside that of "nothing changes" (z_0 against the real one), and their ratio.
 
 usage: scripts/planner_check_table.py DIR NAME [NAME ...]
   NAME: the prefix planner_check_variants.sh wrote: DIR/NAME_<setting>/planner_check_summary.csv
@@ -69,7 +71,35 @@ def main():
         else:
             means.append("-")
     print("| mean over checkpoints | " + " | ".join(means) + " | | |")
+    horizon_table(runs, names)
     return 0
+
+
+def horizon_table(runs, names):
+    rows = []
+    for name in names:
+        path = summary(runs, name, "t6")
+        row = read(path) if path is not None else {}
+        steps = sorted(int(k[len("latent_mse_h"):]) for k in row if k.startswith("latent_mse_h")
+                       and not k.endswith("_se"))
+        if steps:
+            rows.append((name, row, steps))
+    if not rows:
+        return
+    horizon = max(len(steps) for _, _, steps in rows)
+    print("\nImagined latent MSE / MSE of \"nothing changes\" (ratio; below 1: the model predicts "
+          "better than no change), per horizon step, as run:\n")
+    print("| checkpoint | " + " | ".join(f"h={h}" for h in range(1, horizon + 1)) + " |")
+    print("|---" * (horizon + 1) + "|")
+    for name, row, steps in rows:
+        cells = []
+        for h in range(1, horizon + 1):
+            if h not in steps:
+                cells.append("-")
+                continue
+            model, still = float(row[f"latent_mse_h{h}"]), float(row[f"still_mse_h{h}"])
+            cells.append(f"{model:.4f} / {still:.4f} ({model / still:.2f})")
+        print(f"| {name} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":

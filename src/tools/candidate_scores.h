@@ -13,6 +13,11 @@ struct CandidateScores {
   double planner_cq_error = 0;  // max |planner's CQ - imagined CQ recomputed here| (a self-check)
   double restore_error = 0;     // max |probe observation after restoring - the observation|
   std::vector<double> mean_distance;  // per candidate: |a_0 - the policy mean at z_0| (L2)
+  // Per horizon step h = 1..t, means over the candidates that got that far in the simulator:
+  // the imagined latent's MSE against the real one (the latent of the observation the same
+  // actions led to), and the MSE of "nothing changes" (z_0) against it, the baseline a model
+  // must beat to predict anything.
+  std::vector<double> latent_mse, still_mse;
 };
 
 }  // namespace prospec::tools

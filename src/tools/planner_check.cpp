@@ -44,6 +44,9 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
   const auto mean_action = agent_.learner().actor()->mean_action(z0);
   s.mean_distance = to_vector((plan.actions.select(1, 0) - mean_action).norm(2, 1));
   double noise = 0;
+  s.latent_mse.assign(steps - 1, 0.0);
+  s.still_mse.assign(steps - 1, 0.0);
+  std::vector<int> counts(steps - 1, 0);
   for (int64_t i = 0; i < k; ++i) {
     // The imagined CQ again, with the learner's critic (the planner may have used the packed
     // copy of the same weights): the real CQ below uses the same critic, so the two differ only
@@ -55,7 +58,7 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
     s.imagined_cq.push_back(cq);
     s.planner_cq_error = std::max(s.planner_cq_error, std::abs(cq - planner_cq[i]));
     s.restore_error = std::max(s.restore_error, restore(physics_state, observation));
-    s.real_cq.push_back(real_cq(plan.actions[i]));
+    s.real_cq.push_back(real_cq(plan.actions[i], plan.latents[i], s, counts));
     std::vector<double> values;
     for (int r = 0; r < options_.value_rollouts; ++r) {
       restore(physics_state, observation);
@@ -69,6 +72,10 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
     noise += values.size() > 1 ? std::sqrt(squares / (n - 1) / n) : NAN;
   }
   s.value_noise = noise / double(k);
+  for (size_t h = 0; h < counts.size(); ++h) {
+    s.latent_mse[h] = counts[h] ? s.latent_mse[h] / counts[h] : NAN;
+    s.still_mse[h] = counts[h] ? s.still_mse[h] / counts[h] : NAN;
+  }
   return s;
 }
 
@@ -91,7 +98,8 @@ double PlannerCheck::min_q(const torch::Tensor& z, const torch::Tensor& action) 
       .item<double>();
 }
 
-double PlannerCheck::real_cq(const torch::Tensor& actions) {
+double PlannerCheck::real_cq(const torch::Tensor& actions, const torch::Tensor& imagined,
+                             CandidateScores& scores, std::vector<int>& counts) {
   double cq = 0;
   for (int64_t j = 0; j < actions.size(0); ++j) {
     if (j > 0) {
@@ -99,8 +107,16 @@ double PlannerCheck::real_cq(const torch::Tensor& actions) {
       agent_.observe_evaluation({{}, ts.state, {}}, options_.probe_stream);
       if (ts.last) break;  // the task ended (or went unstable): nothing to score after it
     }
-    cq += std::pow(planner_discount_, j) *
-          min_q(agent_.latent_now(options_.probe_stream), actions[j]);
+    const auto z = agent_.latent_now(options_.probe_stream);
+    if (j > 0) {
+      const auto real = z.reshape({-1}).to(torch::kFloat64);
+      scores.latent_mse[j - 1] +=
+          (imagined[j].to(torch::kFloat64) - real).pow(2).mean().item<double>();
+      scores.still_mse[j - 1] +=
+          (imagined[0].to(torch::kFloat64) - real).pow(2).mean().item<double>();
+      ++counts[j - 1];
+    }
+    cq += std::pow(planner_discount_, j) * min_q(z, actions[j]);
   }
   return cq;
 }

@@ -16,6 +16,8 @@
 //                much of value_spread is that.
 //   mean distance  how far the candidate's first action is from the policy mean (L2): whether
 //                the pick explores as much as the policy sample ProSpec-NP would execute.
+//   latent MSE   per horizon step, the imagined latent against the real one, beside the MSE of
+//                predicting that nothing changes (z_0 against the real one).
 // The restored simulator is a second Environment (the probe) and the agent sees it as its own
 // stream (evaluation calls only: nothing is recorded, nothing trains).
 #pragma once
@@ -54,8 +56,11 @@ class PlannerCheck {
   // difference between the probe's observation and `observation`.
   double restore(const std::vector<double>& physics_state, const std::vector<float>& observation);
   double min_q(const torch::Tensor& z, const torch::Tensor& action);  // z [D], action [A]
-  double real_cq(const torch::Tensor& actions);                       // actions [t+1, A]
-  double value(const torch::Tensor& first_action);                    // one rollout, a_0 [A]
+  // actions [t+1, A]; `imagined` [t+1, D] the candidate's latents: adds the per-step squared
+  // errors to `scores` (latent_mse, still_mse) and their counts to `counts`.
+  double real_cq(const torch::Tensor& actions, const torch::Tensor& imagined,
+                 CandidateScores& scores, std::vector<int>& counts);
+  double value(const torch::Tensor& first_action);  // one rollout, a_0 [A]
 
   core::Agent& agent_;
   sim::Environment& probe_;

@@ -92,6 +92,10 @@ void PlannerCheckSummary::add(const CandidateScores& s) {
   // NaN (left out) without distances, or when every candidate is the mean (k = 1, evaluation).
   mean("pick_distance")
       .add(s.mean_distance.empty() ? kNaN : s.mean_distance[s.chosen] / mean_of(s.mean_distance));
+  for (size_t h = 0; h < s.latent_mse.size(); ++h) {
+    mean("latent_mse_h" + std::to_string(h + 1)).add(s.latent_mse[h]);
+    mean("still_mse_h" + std::to_string(h + 1)).add(s.still_mse[h]);
+  }
   planner_cq_error_ = std::max(planner_cq_error_, s.planner_cq_error);
   restore_error_ = std::max(restore_error_, s.restore_error);
 }

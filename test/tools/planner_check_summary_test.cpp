@@ -28,9 +28,9 @@ TEST(Spearman, OrderTiesAndConstants) {
 TEST(PlannerCheckSummary, MeansOverSteps) {
   PlannerCheckSummary s;
   // Step 1: the planner picks candidate 2, which real CQ and value also rank best.
-  s.add({{1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0, {1, 2, 0.5}});
+  s.add({{1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0, {1, 2, 0.5}, {}, {}});
   // Step 2: it picks candidate 0; real CQ ranks candidate 1 best; candidate 2 has the best value.
-  s.add({{3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9, {2, 1, 0}});
+  s.add({{3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9, {2, 1, 0}, {}, {}});
   const auto m = as_map(s);
   EXPECT_EQ(s.steps(), 2);
   EXPECT_DOUBLE_EQ(m.at("agree_real"), 0.5);
@@ -54,9 +54,28 @@ TEST(PlannerCheckSummary, MeansOverSteps) {
   EXPECT_DOUBLE_EQ(m.at("restore_error"), 2e-9);
 }
 
+TEST(PlannerCheckSummary, ImaginationErrorPerHorizonStepAgainstNothingChanges) {
+  PlannerCheckSummary s;
+  CandidateScores a{{1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1}, {}, {}};
+  a.latent_mse = {0.1, 0.4};
+  a.still_mse = {0.2, 0.3};
+  CandidateScores b = a;
+  b.latent_mse = {0.3, NAN};  // no candidate got two steps far in the simulator: left out
+  b.still_mse = {0.4, NAN};
+  s.add(a);
+  s.add(b);
+  const auto m = as_map(s);
+  EXPECT_DOUBLE_EQ(m.at("latent_mse_h1"), 0.2);
+  EXPECT_DOUBLE_EQ(m.at("still_mse_h1"), 0.3);
+  EXPECT_DOUBLE_EQ(m.at("latent_mse_h2"), 0.4);
+  EXPECT_DOUBLE_EQ(m.at("still_mse_h2"), 0.3);
+  EXPECT_FALSE(m.count("latent_mse_h3"));
+}
+
 TEST(PlannerCheckSummary, ConstantScoresLeaveCorrelationsOut) {
   PlannerCheckSummary s;
-  s.add({{1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0, {}});  // k = 2, imagined CQ tied, one rollout
+  s.add(
+      {{1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0, {}, {}, {}});  // k = 2, imagined CQ tied, one rollout
   const auto m = as_map(s);
   EXPECT_TRUE(std::isnan(m.at("rank_real")));
   EXPECT_TRUE(std::isnan(m.at("value_noise")));

@@ -7,6 +7,7 @@
 #  - k = 1: no choice, so nothing gained, the pick is the best value and explores as the
 #    candidates do; as in evaluation, candidate 0 is the policy mean (distance 0);
 #  - the value rollouts sample the policy (4 of them do not agree to the last digit);
+#  - the imagined latents' error per horizon step, and that of "nothing changes", for t = 2;
 #  - bad input (no such checkpoint, a run without planner, pixels asked for, several rollouts of
 #    the policy mean): one line, exit 1.
 #   planner_check_test.sh <prospec_train> <prospec_planner_check> <source dir>
@@ -48,6 +49,12 @@ for k in ("agree_real", "agree_value", "gain", "gain_oracle"):
     assert math.isfinite(float(s[k])), f"{k} {s[k]}"
 assert float(s["gain_oracle"]) >= float(s["gain"]) - 1e-9, "no pick beats the best"
 assert float(s["value_noise"]) > 0, f"4 sampled rollouts agree exactly: {s['value_noise']}"
+# The imagination's error per horizon step (the tiny profile's t = 2), and that of "nothing
+# changes" beside it.
+for h in range(1, 3):
+    for k in (f"latent_mse_h{h}", f"still_mse_h{h}"):
+        assert math.isfinite(float(s[k])) and float(s[k]) > 0, f"{k} {s.get(k)}"
+assert "latent_mse_h3" not in s, "a horizon step past t"
 print(f"{steps} steps: agree_real {float(s['agree_real']):.2f}, gain {float(s['gain']):.3f}")
 PY
 
@@ -61,6 +68,7 @@ for r in csv.DictReader(open(os.path.join(d, "planner_check.csv"))):
     assert abs(a - b) <= 1e-5 * max(1.0, abs(a)), r
 PY
 [ "$(field "$out/t0/planner_check_summary.csv" agree_real)" = 1 ] || fail "t = 0: agree_real not 1"
+head -1 "$out/t0/planner_check_summary.csv" | grep -qv latent_mse_h || fail "t = 0: a horizon step"
 
 "$check" --checkpoint "$ckpt" --episodes 1 --every 25 --value-steps 5 --k 1 \
   --out "$out/k1" >"$out/k1.log" 2>&1 || fail "k = 1 check exited $?"
