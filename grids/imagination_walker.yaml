@@ -3,7 +3,8 @@
 # each shape"), against ProSpec without it, on walker_walk and walker_stand from state (the
 # state suite's settings). The suite's walker rows come from grids/learning_state.yaml, whose
 # cycle distance is the same (latent_mse). Then scripts/planner_check_variants.sh on each final
-# checkpoint, and scripts/planner_check_table.py over the seeds:
+# checkpoint (and on the weights kept every 10k env steps, checkpoints/<env steps>/), and
+# scripts/planner_check_table.py over the seeds:
 #   scripts/prospec_grid.py run grids/imagination_walker.yaml --seeds 1
 name: imagination_walker
 obs: state
@@ -11,7 +12,7 @@ profile: config/profiles/cpu_state.yaml
 tasks: [walker_walk, walker_stand]
 seeds: [1, 2, 3]
 set: [train.total_env_steps=100000, prospec.cycle_distance=latent_mse,
-      train.checkpoint_every_env_steps=5000]
+      train.checkpoint_every_env_steps=5000, train.keep_checkpoint_every_env_steps=10000]
 variants:
   prospec: []
   lc_dynamics_decay: [prospec.latent_consistency_weight=1,

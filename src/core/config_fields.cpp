@@ -115,6 +115,8 @@ std::vector<ConfigField> make_fields() {
   train.add("checkpoint_every_env_steps", &TrainConfig::checkpoint_every_env_steps,
             at_least(0, "0 = only at the end"));
   train.add("checkpoint_replay", &TrainConfig::checkpoint_replay, any_value());
+  train.add("keep_checkpoint_every_env_steps", &TrainConfig::keep_checkpoint_every_env_steps,
+            at_least(0, "0 = none kept"));
   train.add("log_every_episodes", &TrainConfig::log_every_episodes, at_least(1));
   train.add("eval_with_planner", &TrainConfig::eval_with_planner, any_value());
   train.add("plot_eval_curve", &TrainConfig::plot_eval_curve, any_value());

@@ -146,6 +146,7 @@ class Trainer {
     eval_round_ = open_csv(agent_.progress().env_steps);
     next_eval_ = eval_round_ * t.eval_every_env_steps;
     next_checkpoint_ = next_multiple(agent_.progress().env_steps, t.checkpoint_every_env_steps);
+    next_kept_ = next_multiple(agent_.progress().env_steps, t.keep_checkpoint_every_env_steps);
     start_ = std::chrono::steady_clock::now();
     start_steps_ = agent_.progress().env_steps;
     while (agent_.progress().env_steps < t.total_env_steps && !g_stop) {
@@ -158,6 +159,10 @@ class Trainer {
       if (t.checkpoint_every_env_steps > 0 && agent_.progress().env_steps >= next_checkpoint_) {
         save(config_.train.checkpoint_replay);
         next_checkpoint_ = next_multiple(agent_.progress().env_steps, t.checkpoint_every_env_steps);
+      }
+      if (t.keep_checkpoint_every_env_steps > 0 && agent_.progress().env_steps >= next_kept_) {
+        keep(next_kept_);
+        next_kept_ = next_multiple(agent_.progress().env_steps, t.keep_checkpoint_every_env_steps);
       }
     }
     if (!g_stop) evaluate();
@@ -324,6 +329,12 @@ class Trainer {
                            /*keep_previous=*/true);
   }
 
+  // The weights at the first episode end past `due` env steps, named by the multiple.
+  void keep(int64_t due) {
+    agent_.save_checkpoint((out_ / "checkpoints" / std::to_string(due)).string(),
+                           /*include_replay=*/false, nullptr, /*keep_previous=*/false);
+  }
+
   Config config_;
   fs::path out_;
   prospec::sim::Environment env_;
@@ -331,7 +342,7 @@ class Trainer {
   std::ofstream train_csv_;
   std::unique_ptr<prospec::core::EvaluationLog> eval_log_;
   prospec::tools::PlannerDiagnostics planner_stats_;
-  int64_t next_eval_ = 0, next_checkpoint_ = 0, eval_round_ = 0, start_steps_ = 0;
+  int64_t next_eval_ = 0, next_checkpoint_ = 0, next_kept_ = 0, eval_round_ = 0, start_steps_ = 0;
   double last_eval_ = std::nan("");
   std::chrono::steady_clock::time_point start_;
 };

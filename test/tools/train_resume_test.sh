@@ -4,7 +4,9 @@
 # returns, to the printed digits) as the same run without the interruption, learning included
 # (by default, train.checkpoint_replay, the replay, networks, optimisers and every random stream
 # are in the checkpoint). A checkpoint saved without its replay resumes with a warning that says
-# so. Tiny test config, walker_walk from state, one libtorch thread.
+# so. The weights kept at each multiple of train.keep_checkpoint_every_env_steps are the run's at
+# that step (resuming the one kept at 2000 gives the interrupted run's next episode). Tiny test
+# config, walker_walk from state, one libtorch thread.
 #   train_resume_test.sh <prospec_train> <source dir>
 set -euo pipefail
 train="$1"
@@ -18,8 +20,12 @@ export OMP_NUM_THREADS=1
 common=(--config "$src/test/agent/small_state.yaml"
   --set train.eval_every_env_steps=1000000 --set train.eval_episodes=0
   --set train.log_every_episodes=1 --set train.checkpoint_every_env_steps=1000)
-"$train" "${common[@]}" --out "$out/whole" --set train.total_env_steps=4000 >"$out/whole.log" 2>&1 ||
+"$train" "${common[@]}" --out "$out/whole" --set train.total_env_steps=4000 \
+  --set train.keep_checkpoint_every_env_steps=2000 >"$out/whole.log" 2>&1 ||
   fail "the uninterrupted run failed"
+[ -f "$out/whole/checkpoints/2000/state.pt" ] && [ -f "$out/whole/checkpoints/4000/state.pt" ] ||
+  fail "no weights kept at 2000 and 4000: $(ls "$out/whole/checkpoints" 2>&1)"
+[ -e "$out/whole/checkpoints/2000/replay.pt" ] && fail "a kept checkpoint holds the replay"
 "$train" "${common[@]}" --out "$out/parts" --set train.total_env_steps=2000 >"$out/first.log" 2>&1 ||
   fail "the first part failed"
 "$train" --resume "$out/parts/checkpoint" --set train.total_env_steps=4000 >"$out/second.log" 2>&1 ||
@@ -40,4 +46,17 @@ echo "resumed:       $(echo "$parts" | tr '\n' '|')"
   >"$out/noreplay_resume.log" 2>&1 || fail "resuming the checkpoint without replay failed"
 grep -q "holds no replay" "$out/noreplay_resume.log" ||
   fail "resuming a checkpoint without replay gave no warning"
-echo "PASS: the same 4 episodes with and without the resume at 2000 env steps"
+# The weights kept at 2000 are the run's at 2000: resumed, both without a replay, the kept one
+# and the final checkpoint of the same run stopped at 2000 without its replay train the same next
+# episode.
+"$train" --resume "$out/whole/checkpoints/2000" --out "$out/kept" --set train.total_env_steps=3000 \
+  >"$out/kept.log" 2>&1 || fail "resuming the kept checkpoint failed"
+grep -q "^resumed from .* at 2000 env steps" "$out/kept.log" || fail "the kept one is not at 2000"
+grep -q "holds no replay" "$out/kept.log" || fail "the kept one's missing replay not said"
+"$train" "${common[@]}" --out "$out/at2000" --set train.total_env_steps=2000 \
+  --set train.checkpoint_replay=false >"$out/at2000.log" 2>&1 || fail "the run to 2000 failed"
+"$train" --resume "$out/at2000/checkpoint" --out "$out/kept_ref" --set train.total_env_steps=3000 \
+  >"$out/kept_ref.log" 2>&1 || fail "resuming the run to 2000 failed"
+[ "$(returns "$out/kept" | tail -1)" = "$(returns "$out/kept_ref" | tail -1)" ] ||
+  fail "the kept weights train differently: $(returns "$out/kept" | tail -1) vs $(returns "$out/kept_ref" | tail -1)"
+echo "PASS: the same 4 episodes with and without the resume at 2000 env steps; weights kept"

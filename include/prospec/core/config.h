@@ -105,6 +105,11 @@ struct TrainConfig {
   // (without it a resumed learner restarts from an empty replay). Pixels at Table 14's
   // capacity make that ~2 GB per checkpoint: set false where disk matters more than resuming.
   bool checkpoint_replay = true;
+  // prospec_train also keeps the weights at each multiple of this (out/checkpoints/<env steps>/,
+  // no replay: ~1 MB from state) for checks of the run's middle, e.g. prospec_planner_check at
+  // 20k and 50k env steps; 0 = only the latest checkpoint. Resuming from one starts with an
+  // empty replay.
+  int64_t keep_checkpoint_every_env_steps = 0;  // ours
   int log_every_episodes = 1;
   // The evaluation protocol: false = the policy mean, planner off (the paper's supplement: "the
   // planning branch is disabled during evaluation and inference"); true = the planner acts.
