@@ -4,4 +4,6 @@
 # (env.observation); a per-task setting goes here with its reason.
 env:
   task: cheetah_run
-  action_repeat: 4        # Table 14: 4 "otherwise"
+  action_repeat: 4        # Table 14: 4 "otherwise". From state, 2 (SimbaV2's, MR.Q's: twice
+                          # the updates in 100k env steps) gives ~100 more at 80-100k env steps
+                          # (docs/BENCHMARKS.md, issue 28's anchors): --set env.action_repeat=2
