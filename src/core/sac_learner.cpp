@@ -24,6 +24,15 @@ std::vector<torch::Tensor> all_parameters(const torch::optim::Optimizer& optimiz
   return params;
 }
 
+// The L2 norm of the parameters' gradients together, as clip_grad_norm_ measures it, unchanged.
+double gradient_norm(const std::vector<torch::Tensor>& parameters) {
+  std::vector<torch::Tensor> norms;
+  for (const auto& p : parameters) {
+    if (p.grad().defined()) norms.push_back(p.grad().norm());
+  }
+  return norms.empty() ? 0.0 : torch::stack(norms).norm().item<double>();
+}
+
 }  // namespace
 
 torch::Device resolve_device(const SystemConfig& config) {
@@ -236,13 +245,18 @@ void Learner::update_critic(const Batch& batch, int64_t env_steps,
   critic_optimizer_->zero_grad();
   loss.backward();
   throw_if_abandoned();  // the last point before a weight changes
+  // Each optimizer's parameters clipped on their own norm, as the release does per module. The
+  // critic's and encoder's norm is reported either way (train.csv's grad_norm): without a clip
+  // (an infinite one) it is only measured, the gradients stay as they are.
+  const auto critic_parameters = all_parameters(*critic_optimizer_);
   if (config_.sac.grad_clip_norm > 0) {
-    // Each optimizer's parameters clipped on their own norm, as the release does per module.
-    stats["grad_norm"] = torch::nn::utils::clip_grad_norm_(all_parameters(*critic_optimizer_),
-                                                           config_.sac.grad_clip_norm);
+    stats["grad_norm"] =
+        torch::nn::utils::clip_grad_norm_(critic_parameters, config_.sac.grad_clip_norm);
     if (auxiliary_) {
       torch::nn::utils::clip_grad_norm_(auxiliary_->parameters(), config_.sac.grad_clip_norm);
     }
+  } else {
+    stats["grad_norm"] = gradient_norm(critic_parameters);
   }
   critic_optimizer_->step();
   if (auxiliary_) auxiliary_optimizer_->step();

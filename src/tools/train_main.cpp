@@ -256,8 +256,8 @@ class Trainer {
                << ',' << stat("entropy") << ',' << stat("q_mean") << ',' << stat("aux_loss") << ','
                << wall;
     for (const char* key : kPlannerColumns) train_csv_ << ',' << stat(key);
-    // The critic and encoder gradients' norm before clipping at the episode's last update (NaN
-    // without sac.grad_clip_norm): above the clip, the clip is shortening that step.
+    // The critic and encoder gradients' norm before clipping at the episode's last update: above
+    // sac.grad_clip_norm, the clip is shortening that step.
     train_csv_ << ',' << stat("grad_norm") << '\n';
     train_csv_.flush();
     if (p.episodes % config_.train.log_every_episodes != 0) return;

@@ -100,6 +100,33 @@ TEST(LearnerAbandon, AnAbandonedUpdateChangesNothingAndTheNextIsAsIfItNeverStart
   expect_same_after_updates(plain, abandoning, 3);
 }
 
+// The gradient norm train.csv reports (grad_norm) is measured with and without clipping: with a
+// clip that never binds it is clip_grad_norm_'s figure and the updates are those of no clip.
+TEST(LearnerGradientNorm, MeasuredWithoutAClipAsAClipThatNeverBindsMeasuresIt) {
+  const auto unclipped = small_state_config({"sac.grad_clip_norm=0"});
+  const auto loose = small_state_config({"sac.grad_clip_norm=1e12"});
+  const auto tight = small_state_config({"sac.grad_clip_norm=1e-3"});
+  Agent a(unclipped, toy_agent_spec(3)), b(loose, toy_agent_spec(3)), c(tight, toy_agent_spec(3));
+  fill(a, 40);
+  fill(b, 40);
+  fill(c, 40);
+  for (int i = 0; i < 3; ++i) {
+    const auto sa = a.learner().update(100), sb = b.learner().update(100);
+    ASSERT_TRUE(sa.count("grad_norm"));
+    EXPECT_GT(sa.at("grad_norm"), 0.0);
+    EXPECT_NEAR(sa.at("grad_norm"), sb.at("grad_norm"), 1e-5 * sb.at("grad_norm"));
+  }
+  const auto ta = a.learner().state_tensors(), tb = b.learner().state_tensors();
+  for (size_t i = 0; i < ta.size(); ++i) EXPECT_TRUE(torch::equal(ta[i], tb[i])) << "tensor " << i;
+  // A clip that binds reports the norm before it: the same first update's norm as no clip.
+  Agent d(unclipped, toy_agent_spec(3));
+  fill(d, 40);
+  const double clipped = c.learner().update(100).at("grad_norm");
+  const double free = d.learner().update(100).at("grad_norm");
+  EXPECT_GT(free, 1e-3);  // the clip binds
+  EXPECT_NEAR(clipped, free, 1e-5 * free);
+}
+
 // The flag raised from another thread at times spread over an update's length, as a signal
 // handler does: wherever the update stops, it is as if it had not started (the random streams
 // included: a restore missing would show in the updates after it).
