@@ -711,14 +711,13 @@ std::string AgentRuntime::set_evaluation_every(int64_t env_steps) {
   }
   auto& m = *impl_;
   std::lock_guard<std::mutex> lock(m.acting_mutex);
-  m.config.train.eval_every_env_steps = env_steps;  // the value evaluation_every() reports
   m.episodes->set_evaluation_every(env_steps, m.agent->progress().env_steps);
   return "";
 }
 
 int64_t AgentRuntime::evaluation_every() const {
   std::lock_guard<std::mutex> lock(impl_->acting_mutex);
-  return impl_->config.train.eval_every_env_steps;
+  return impl_->episodes->evaluation_every();
 }
 
 void AgentRuntime::settle() {

@@ -58,7 +58,21 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
     s.imagined_cq.push_back(cq);
     s.planner_cq_error = std::max(s.planner_cq_error, std::abs(cq - planner_cq[i]));
     s.restore_error = std::max(s.restore_error, restore(physics_state, observation));
-    s.real_cq.push_back(real_cq(plan.actions[i], plan.latents[i], s, counts));
+    // The same actions in the restored simulator: the real CQ, and each step's imagined latent
+    // (and z_0, "nothing changes") against the real one.
+    const auto real = real_latents(plan.actions[i]);
+    double real_cq = 0;
+    for (size_t j = 0; j < real.size(); ++j) {
+      real_cq += std::pow(planner_discount_, j) * min_q(real[j], plan.actions[i][j]);
+      if (j == 0) continue;
+      const auto z = real[j].reshape({-1}).to(torch::kFloat64);
+      s.latent_mse[j - 1] +=
+          (plan.latents[i][j].to(torch::kFloat64) - z).pow(2).mean().item<double>();
+      s.still_mse[j - 1] +=
+          (plan.latents[i][0].to(torch::kFloat64) - z).pow(2).mean().item<double>();
+      ++counts[j - 1];
+    }
+    s.real_cq.push_back(real_cq);
     std::vector<double> values;
     for (int r = 0; r < options_.value_rollouts; ++r) {
       restore(physics_state, observation);
@@ -98,27 +112,17 @@ double PlannerCheck::min_q(const torch::Tensor& z, const torch::Tensor& action) 
       .item<double>();
 }
 
-double PlannerCheck::real_cq(const torch::Tensor& actions, const torch::Tensor& imagined,
-                             CandidateScores& scores, std::vector<int>& counts) {
-  double cq = 0;
+std::vector<torch::Tensor> PlannerCheck::real_latents(const torch::Tensor& actions) {
+  std::vector<torch::Tensor> latents;
   for (int64_t j = 0; j < actions.size(0); ++j) {
     if (j > 0) {
       const auto ts = probe_.step(to_vector(actions[j - 1]));
       agent_.observe_evaluation({{}, ts.state, {}}, options_.probe_stream);
       if (ts.last) break;  // the task ended (or went unstable): nothing to score after it
     }
-    const auto z = agent_.latent_now(options_.probe_stream);
-    if (j > 0) {
-      const auto real = z.reshape({-1}).to(torch::kFloat64);
-      scores.latent_mse[j - 1] +=
-          (imagined[j].to(torch::kFloat64) - real).pow(2).mean().item<double>();
-      scores.still_mse[j - 1] +=
-          (imagined[0].to(torch::kFloat64) - real).pow(2).mean().item<double>();
-      ++counts[j - 1];
-    }
-    cq += std::pow(planner_discount_, j) * min_q(z, actions[j]);
+    latents.push_back(agent_.latent_now(options_.probe_stream));
   }
-  return cq;
+  return latents;
 }
 
 double PlannerCheck::value(const torch::Tensor& first_action) {

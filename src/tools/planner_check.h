@@ -56,10 +56,9 @@ class PlannerCheck {
   // difference between the probe's observation and `observation`.
   double restore(const std::vector<double>& physics_state, const std::vector<float>& observation);
   double min_q(const torch::Tensor& z, const torch::Tensor& action);  // z [D], action [A]
-  // actions [t+1, A]; `imagined` [t+1, D] the candidate's latents: adds the per-step squared
-  // errors to `scores` (latent_mse, still_mse) and their counts to `counts`.
-  double real_cq(const torch::Tensor& actions, const torch::Tensor& imagined,
-                 CandidateScores& scores, std::vector<int>& counts);
+  // The latents of the observations a_0..a_{t-1} (of actions [t+1, A]) really lead to from the
+  // restored state, z_0 first; fewer than t+1 where the task ended.
+  std::vector<torch::Tensor> real_latents(const torch::Tensor& actions);
   double value(const torch::Tensor& first_action);  // one rollout, a_0 [A]
 
   core::Agent& agent_;

@@ -46,6 +46,7 @@ class EpisodeBook {
   const EpisodeMode& mode(int stream) const { return episodes_[stream].mode; }
   // Evaluations every `every` env steps from `env_steps_now` on (one under way runs to its end).
   void set_evaluation_every(int64_t every, int64_t env_steps_now);
+  int64_t evaluation_every() const { return settings_.eval_every_env_steps; }
   int streams() const { return static_cast<int>(episodes_.size()); }
 
  private:
