@@ -57,7 +57,9 @@ target_include_directories(prospec_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/
 target_link_libraries(prospec_tools PUBLIC prospec_core prospec_sim)
 target_link_libraries(prospec_tools PRIVATE prospec_warnings)
 add_executable(prospec_train src/tools/train_main.cpp)
-target_link_libraries(prospec_train prospec_tools CLI11::CLI11)
+# prospec_agent_runtime (cmake/ros_agent.cmake, ROS-free): the schedules and the progress line
+# the agent node runs by, so that each train.* key means the same in both.
+target_link_libraries(prospec_train prospec_tools prospec_agent_runtime CLI11::CLI11)
 target_link_libraries(prospec_train prospec_warnings)
 add_executable(prospec_planner_check src/tools/planner_check_main.cpp)
 target_link_libraries(prospec_planner_check prospec_tools CLI11::CLI11)

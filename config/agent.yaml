@@ -29,12 +29,14 @@ eval_episodes: ""           # train.eval_episodes ("": the config's)
 describe_service: /mujoco_sim/describe
 describe_timeout: 60.0
 stats_period: 1.0           # s between ~training_stats messages / CSV rows
-progress_period: 10.0       # s between terminal progress lines
+progress_period: 10.0       # a progress line when none came in this many s (one also comes
+                            # every train.log_every_episodes training episodes)
 markers_every: 1
 world_frame: world
 marker_width: 0.01
 chosen_marker_width: 0.03
-exit_when_done: true        # stop after train.total_env_steps with run_dir/final
+exit_when_done: true        # at train.total_env_steps, as prospec_train: the final evaluation,
+                            # then run_dir/final (and the autosave on the way out)
 stream_timeout: 5.0         # several simulators, reproducible: a round waits this long (s) for
                             # a silent one, then goes on without it until it publishes again
 resend_after: 5.0           # s without a new observation after an answer: send it once more

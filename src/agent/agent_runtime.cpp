@@ -118,6 +118,8 @@ struct AgentRuntime::Impl {
   std::optional<EpisodeBook> episodes;          // made once the agent's progress is known
   std::optional<std::string> autosave_failure;  // said with the next answer, then cleared
   bool shut_down = false;
+  int64_t evaluations_completed = 0;               // eval.csv rows this runtime wrote
+  std::optional<int64_t> final_after_evaluations;  // finish_run(): done past this many
 
   // k, t and the planner switch as the services last asked (thread-safe).
   std::optional<PlannerRequests> planner_requests;
@@ -195,19 +197,19 @@ struct AgentRuntime::Impl {
         });
   }
 
-  // The schedules start after `env_steps_now` (a resumed run does not repeat a milestone).
+  // The schedules from the run's env steps now and its evaluations kept (EvaluationSchedule's
+  // rule, as in prospec_train); the autosaves' and kept weights' first multiples after now.
   void reschedule(int64_t env_steps_now) {
+    const EvaluationsSoFar so_far{env_steps_now, eval_log->last_env_steps()};
     if (episodes) {
-      episodes->restart(env_steps_now);
+      episodes->restart(so_far);
       return;
     }
     EpisodeBookSettings s;
-    s.eval_every_env_steps = config.train.eval_every_env_steps;
-    s.eval_episodes = config.train.eval_episodes;
-    s.protocol_plans = config.evaluation_protocol_plans();
-    s.planner_enabled = config.prospec.planner_enabled;
+    s.evaluation = evaluation_settings(config);
     s.autosave_every_env_steps = config.train.checkpoint_every_env_steps;
-    episodes.emplace(static_cast<int>(streams.size()), s, env_steps_now);
+    s.keep_every_env_steps = config.train.keep_checkpoint_every_env_steps;
+    episodes.emplace(static_cast<int>(streams.size()), s, so_far);
   }
 
   double stamp = 0;  // of the latest observation taken
@@ -233,6 +235,7 @@ struct AgentRuntime::Impl {
       if (row) {
         row->env_steps = agent->progress().env_steps;
         eval_log->append(*row);
+        ++evaluations_completed;
       }
     } else {
       stats->training_episode(done.episode_return);
@@ -268,7 +271,9 @@ struct AgentRuntime::Impl {
     }
     const double discount = in.terminal ? 0.0 : in.discount;
     agent->observe(s.prev_action, in.reward, discount, obs, in.last, in.stream);
-    if (episodes->training_step(agent->progress().env_steps)) autosave();
+    const auto due = episodes->training_step(agent->progress().env_steps);
+    if (due.autosave) autosave();
+    if (due.keep) keep(*due.keep);
   }
 
   // A failed autosave (a full disk) leaves the previous one as it was and training goes on; the
@@ -282,6 +287,20 @@ struct AgentRuntime::Impl {
       autosave_failure = "autosave at " + std::to_string(agent->progress().env_steps) +
                          " env steps failed, training goes on with the previous autosave kept: " +
                          core::error_text(e);
+    }
+    learner->resume();
+  }
+
+  // The weights at `multiple` env steps (run_dir/checkpoints/<multiple>, no replay), for checks of
+  // a run's middle; a failure is said as an autosave's is.
+  void keep(int64_t multiple) {
+    learner->pause();
+    try {
+      save_to(std::filesystem::path(options.run_dir) / "checkpoints" / std::to_string(multiple),
+              /*include_replay=*/false);
+    } catch (const std::exception& e) {
+      autosave_failure = "keeping the weights at " + std::to_string(multiple) +
+                         " env steps failed, training goes on: " + core::error_text(e);
     }
     learner->resume();
   }
@@ -687,6 +706,8 @@ std::vector<double> AgentRuntime::evaluation_returns() const {
   return impl_->stats->evaluation_returns();
 }
 
+size_t AgentRuntime::training_episodes() const { return impl_->stats->training_episodes(); }
+
 uint64_t AgentRuntime::agent_steps() const { return impl_->stats->agent_steps(); }
 
 uint64_t AgentRuntime::updates() const { return impl_->learner->updates(); }
@@ -698,6 +719,21 @@ void AgentRuntime::pause_learning(bool paused) { impl_->learner->hold(paused); }
 bool AgentRuntime::learning_paused() const { return impl_->learner->held(); }
 
 bool AgentRuntime::evaluating() const { return impl_->evaluation_under_way.load(); }
+
+void AgentRuntime::finish_run() {
+  auto& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.acting_mutex);
+  if (m.final_after_evaluations) return;
+  m.episodes->evaluate_now();  // none when one is under way or due: that one is the final one
+  m.final_after_evaluations = m.evaluations_completed;
+}
+
+bool AgentRuntime::final_evaluation_done() const {
+  auto& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.acting_mutex);
+  if (!m.final_after_evaluations) return false;
+  return m.config.train.eval_episodes == 0 || m.evaluations_completed > *m.final_after_evaluations;
+}
 
 std::string AgentRuntime::set_planning(bool on) {
   return impl_->planner_requests->set_planning(on);

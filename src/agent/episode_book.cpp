@@ -2,19 +2,19 @@
 
 namespace prospec::agent {
 
-EpisodeBook::EpisodeBook(int streams, const EpisodeBookSettings& settings, int64_t env_steps_now)
+EpisodeBook::EpisodeBook(int streams, const EpisodeBookSettings& settings,
+                         const EvaluationsSoFar& so_far)
     : settings_(settings),
       episodes_(streams),
-      evaluations_(settings.eval_every_env_steps, settings.eval_episodes, settings.protocol_plans,
-                   settings.planner_enabled, env_steps_now),
-      autosaves_(settings.autosave_every_env_steps, env_steps_now) {}
+      evaluations_(settings.evaluation, so_far),
+      autosaves_(settings.autosave_every_env_steps, so_far.env_steps_now),
+      kept_(settings.keep_every_env_steps, so_far.env_steps_now) {}
 
-void EpisodeBook::restart(int64_t env_steps_now) {
+void EpisodeBook::restart(const EvaluationsSoFar& so_far) {
   for (auto& e : episodes_) e = Episode{};
-  evaluations_ =
-      EvaluationSchedule(settings_.eval_every_env_steps, settings_.eval_episodes,
-                         settings_.protocol_plans, settings_.planner_enabled, env_steps_now);
-  autosaves_ = Milestone(settings_.autosave_every_env_steps, env_steps_now);
+  evaluations_ = EvaluationSchedule(evaluations_.settings(), so_far);  // a period set live stays
+  autosaves_ = Milestone(settings_.autosave_every_env_steps, so_far.env_steps_now);
+  kept_ = Milestone(settings_.keep_every_env_steps, so_far.env_steps_now);
 }
 
 const EpisodeMode& EpisodeBook::begin(int stream) {
@@ -26,9 +26,12 @@ const EpisodeMode& EpisodeBook::begin(int stream) {
   return e.mode;
 }
 
-bool EpisodeBook::training_step(int64_t env_steps) {
+EpisodeBook::Due EpisodeBook::training_step(int64_t env_steps) {
   evaluations_.on_training_step(env_steps);
-  return autosaves_.reached(env_steps);
+  Due due;
+  due.autosave = autosaves_.reached(env_steps);
+  if (kept_.reached(env_steps)) due.keep = kept_.multiple_at(env_steps);
+  return due;
 }
 
 bool EpisodeBook::evaluation_running(int except) const {
@@ -56,9 +59,12 @@ void EpisodeBook::leave(int stream) {
   e = Episode{};
 }
 
+void EpisodeBook::evaluate_now() {
+  if (!evaluation_under_way()) evaluations_.evaluate_now();
+}
+
 void EpisodeBook::set_evaluation_every(int64_t every, int64_t env_steps_now) {
-  settings_.eval_every_env_steps = every;  // what a later restart() uses
-  evaluations_.set_every(every, env_steps_now);
+  evaluations_.set_every(every, env_steps_now);  // what a later restart() keeps
 }
 
 }  // namespace prospec::agent

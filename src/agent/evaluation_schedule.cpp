@@ -2,17 +2,35 @@
 
 namespace prospec::agent {
 
-EvaluationSchedule::EvaluationSchedule(int64_t every_env_steps, int episodes, bool protocol_plans,
-                                       bool planner_enabled, int64_t env_steps_now)
-    : milestone_(every_env_steps, env_steps_now),
-      episodes_(episodes),
-      protocol_plans_(protocol_plans),
-      planner_enabled_(planner_enabled) {}
+EvaluationSettings evaluation_settings(const core::Config& config) {
+  EvaluationSettings s;
+  s.every_env_steps = config.train.eval_every_env_steps;
+  s.episodes = config.train.eval_episodes;
+  s.protocol_plans = config.evaluation_protocol_plans();
+  s.planner_enabled = config.prospec.planner_enabled;
+  s.at_start = config.train.evaluate_at_start;
+  return s;
+}
+
+EvaluationSchedule::EvaluationSchedule(const EvaluationSettings& settings,
+                                       const EvaluationsSoFar& so_far)
+    : settings_(settings), milestone_(settings.every_env_steps, so_far.env_steps_now) {
+  restart(so_far);
+}
 
 void EvaluationSchedule::on_training_step(int64_t now) {
-  if (!milestone_.reached(now)) return;
-  queue_.assign(episodes_, protocol_plans_);
-  if (planner_enabled_) queue_.insert(queue_.end(), episodes_, !protocol_plans_);
+  if (milestone_.reached(now)) queue_evaluation();
+}
+
+void EvaluationSchedule::evaluate_now() {
+  if (queue_.empty()) queue_evaluation();
+}
+
+void EvaluationSchedule::queue_evaluation() {
+  queue_.assign(settings_.episodes, settings_.protocol_plans);
+  if (settings_.planner_enabled) {
+    queue_.insert(queue_.end(), settings_.episodes, !settings_.protocol_plans);
+  }
 }
 
 EpisodeMode EvaluationSchedule::next_episode() {
@@ -28,9 +46,16 @@ void EvaluationSchedule::retry(const EpisodeMode& abandoned) {
   if (abandoned.evaluation) queue_.push_front(abandoned.with_planner);
 }
 
-void EvaluationSchedule::restart(int64_t now) {
+void EvaluationSchedule::restart(const EvaluationsSoFar& so_far) {
   queue_.clear();
-  milestone_.restart(now);
+  if (so_far.last_evaluated) {
+    milestone_.restart(*so_far.last_evaluated);  // the first multiple after it
+  } else if (settings_.at_start) {
+    milestone_.due_at(0);
+  } else {
+    milestone_.restart(0);
+  }
+  on_training_step(so_far.env_steps_now);  // owed already: from the next episode on
 }
 
 }  // namespace prospec::agent

@@ -119,6 +119,11 @@ std::vector<double> RunStatistics::episode_returns() const {
   return returns_;
 }
 
+size_t RunStatistics::training_episodes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return returns_.size();
+}
+
 std::vector<double> RunStatistics::evaluation_returns() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return eval_returns_;

@@ -112,6 +112,7 @@ std::vector<ConfigField> make_fields() {
   train.add("total_env_steps", &TrainConfig::total_env_steps, at_least(1));
   train.add("eval_every_env_steps", &TrainConfig::eval_every_env_steps, at_least(1));
   train.add("eval_episodes", &TrainConfig::eval_episodes, at_least(0));
+  train.add("evaluate_at_start", &TrainConfig::evaluate_at_start, any_value());
   train.add("checkpoint_every_env_steps", &TrainConfig::checkpoint_every_env_steps,
             at_least(0, "0 = only at the end"));
   train.add("checkpoint_replay", &TrainConfig::checkpoint_replay, any_value());

@@ -45,7 +45,12 @@ void EvaluationLog::open() {
 
 int64_t EvaluationLog::rewind(int64_t env_steps) {
   out_.close();
-  const int64_t kept = keep_csv_rows(path_, 0, [&](int64_t steps) { return steps <= env_steps; });
+  last_env_steps_.reset();
+  const int64_t kept = keep_csv_rows(path_, 0, [&](int64_t steps) {
+    if (steps > env_steps) return false;
+    last_env_steps_ = std::max(last_env_steps_.value_or(steps), steps);
+    return true;
+  });
   open();
   if (plot_ && kept > 0) {
     plot_->draw();
@@ -60,6 +65,7 @@ void EvaluationLog::append(const EvaluationRow& r) {
        << ',' << r.protocol.hi << ',' << r.episodes << ',' << r.policy.mean << ',' << r.policy.sd
        << ',' << r.planner.mean << ',' << r.planner.sd << '\n'
        << std::flush;
+  last_env_steps_ = r.env_steps;
   if (plot_) plot_->draw();
 }
 

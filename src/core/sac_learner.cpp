@@ -248,15 +248,18 @@ void Learner::update_critic(const Batch& batch, int64_t env_steps,
   // Each optimizer's parameters clipped on their own norm, as the release does per module. The
   // critic's and encoder's norm is reported either way (train.csv's grad_norm): without a clip
   // (an infinite one) it is only measured, the gradients stay as they are.
+  // The auxiliary modules' norm likewise (aux_grad_norm).
   const auto critic_parameters = all_parameters(*critic_optimizer_);
   if (config_.sac.grad_clip_norm > 0) {
     stats["grad_norm"] =
         torch::nn::utils::clip_grad_norm_(critic_parameters, config_.sac.grad_clip_norm);
     if (auxiliary_) {
-      torch::nn::utils::clip_grad_norm_(auxiliary_->parameters(), config_.sac.grad_clip_norm);
+      stats["aux_grad_norm"] =
+          torch::nn::utils::clip_grad_norm_(auxiliary_->parameters(), config_.sac.grad_clip_norm);
     }
   } else {
     stats["grad_norm"] = gradient_norm(critic_parameters);
+    if (auxiliary_) stats["aux_grad_norm"] = gradient_norm(auxiliary_->parameters());
   }
   critic_optimizer_->step();
   if (auxiliary_) auxiliary_optimizer_->step();

@@ -345,6 +345,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   progress.total_env_steps = static_cast<uint64_t>(options_.config.train.total_env_steps);
   progress.pixels = options_.config.pixels();
   progress.device = options_.config.system.device;
+  next_progress_episodes_ = static_cast<size_t>(options_.config.train.log_every_episodes);
   progress_ = std::make_unique<agent::ProgressReporter>(
       progress,
       agent::ProgressSample{ros::WallTime::now().toSec(),
@@ -605,19 +606,54 @@ void AgentNode::act_on(const std::vector<int>& streams) {
           to_realised_marker_array(d.realised, msg.header.stamp, options_.markers));
     }
   }
+  progress_if_due();
   finish_if_done(runtime_->agent_steps() * task_.action_repeat);
 }
 
+// prospec_train's progress line: every train.log_every_episodes training episodes (acting thread).
+void AgentNode::progress_if_due() {
+  const size_t episodes = runtime_->training_episodes();
+  if (episodes < next_progress_episodes_) return;
+  const auto every = static_cast<size_t>(options_.config.train.log_every_episodes);
+  next_progress_episodes_ = (episodes / every + 1) * every;
+  print_progress();
+}
+
+void AgentNode::print_progress() {
+  std::lock_guard<std::mutex> lock(progress_mutex_);
+  const auto returns = runtime_->episode_returns();
+  const auto evals = runtime_->evaluation_returns();
+  auto& context = progress_->context();
+  context.episodes = returns.size();
+  context.last_return = returns.empty() ? NAN : returns.back();
+  context.last_eval = evals.empty() ? NAN : evals.back();
+  const double wall = ros::WallTime::now().toSec();
+  const agent::ProgressSample now{wall, runtime_->agent_steps() * task_.action_repeat,
+                                  runtime_->updates()};
+  ROS_INFO("prospec_agent: %s", progress_->line(now).c_str());
+  if (auto estimate = progress_->estimate()) ROS_INFO("prospec_agent: %s", estimate->c_str());
+  last_progress_wall_ = wall;
+}
+
+// prospec_train's end: at train.total_env_steps the final evaluation, then the checkpoint.
 void AgentNode::finish_if_done(uint64_t env_steps) {
   if (finished_ || !options_.exit_when_done ||
       env_steps < static_cast<uint64_t>(options_.config.train.total_env_steps)) {
     return;
   }
+  if (!final_evaluation_requested_) {
+    final_evaluation_requested_ = true;
+    runtime_->finish_run();
+    ROS_INFO(
+        "prospec_agent: training done at %lu env steps; the final evaluation, then the "
+        "final checkpoint",
+        static_cast<unsigned long>(env_steps));
+  }
+  if (!runtime_->final_evaluation_done()) return;
   finished_ = true;
   const auto final_dir = (std::filesystem::path(runtime_->run_dir()) / "final").string();
   auto saved = runtime_->save_checkpoint(final_dir, false);
-  ROS_INFO("prospec_agent: training done at %lu env steps; final checkpoint: %s",
-           static_cast<unsigned long>(env_steps), saved.message.c_str());
+  ROS_INFO("prospec_agent: final evaluation done; final checkpoint: %s", saved.message.c_str());
   // finished_ ends spin() after this callback.
 }
 
@@ -782,18 +818,14 @@ void AgentNode::on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& stat
   for (const auto& [name, value] : h.values) status.add(name, value);
 }
 
+// Between the episodes' lines, one when none came in the last progress_period s: a slow or
+// stalled run (a long pixel episode, a silent simulator) says how it stands.
 void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {
-  const auto returns = runtime_->episode_returns();
-  const auto evals = runtime_->evaluation_returns();
-  auto& context = progress_->context();
-  context.episodes = returns.size();
-  context.last_return = returns.empty() ? NAN : returns.back();
-  context.last_eval = evals.empty() ? NAN : evals.back();
-  const agent::ProgressSample now{ros::WallTime::now().toSec(),
-                                  runtime_->agent_steps() * task_.action_repeat,
-                                  runtime_->updates()};
-  ROS_INFO("prospec_agent: %s", progress_->line(now).c_str());
-  if (auto estimate = progress_->estimate()) ROS_INFO("prospec_agent: %s", estimate->c_str());
+  {
+    std::lock_guard<std::mutex> lock(progress_mutex_);
+    if (ros::WallTime::now().toSec() - last_progress_wall_ < options_.progress_period) return;
+  }
+  print_progress();
 }
 
 }  // namespace prospec::ros_bridge

@@ -17,11 +17,16 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include <unistd.h>
 
 #include "environment_setup.h"
 #include "planner_diagnostics.h"
+#include "prospec/agent/evaluation_schedule.h"
+#include "prospec/agent/progress_report.h"
 #include "prospec/core/agent.h"
 #include "prospec/core/checkpoint.h"
 #include "prospec/core/config.h"
@@ -29,7 +34,6 @@
 #include "prospec/core/error_text.h"
 #include "prospec/core/evaluation_log.h"
 #include "prospec/core/malloc_tuning.h"
-#include "prospec/core/next_multiple.h"
 #include "prospec/core/precision_support.h"
 #include "prospec/core/update_abandon.h"
 #include "prospec/sim/environment.h"
@@ -38,18 +42,26 @@ namespace {
 
 using prospec::core::Agent;
 using prospec::core::Config;
-using prospec::core::next_multiple;
 using prospec::core::ReturnSummary;
 using prospec::tools::agent_observation;
 namespace fs = std::filesystem;
 
-// SIGINT / SIGTERM: stop after the agent step (or evaluation step) under way, save the
-// checkpoint and exit; a second signal exits at once (the last checkpoint stays as it was).
 // train.csv's planner columns (PlannerDiagnostics, means over the episode's planned actions).
 constexpr const char* kPlannerColumns[] = {"planner_override_fraction", "planner_cq_spread",
                                            "planner_action_change", "planner_latent_mse",
                                            "planner_q_error"};
 
+// The auxiliary side at the episode's last update, after grad_norm (added later, so last): the
+// auxiliary modules' gradient norm before clipping and each ProSpec loss term (eq. 4 alone, the
+// cycle loss, the latent-consistency term), to tell which of them moves when aux_loss does.
+constexpr std::pair<const char*, const char*> kLossTermColumns[] = {
+    {"aux_grad_norm", "aux_grad_norm"},
+    {"pred_loss", "prospec/pred_loss"},
+    {"cycle_loss", "prospec/cycle_loss"},
+    {"latent_consistency", "prospec/latent_consistency"}};
+
+// SIGINT / SIGTERM: stop after the agent step (or evaluation step) under way, save the
+// checkpoint and exit; a second signal exits at once (the last checkpoint stays as it was).
 volatile std::sig_atomic_t g_stop = 0;
 // The agent's abandon flag: an update in flight stops at once (it is owed, and runs after the
 // resume), so the stop does not wait for an update of many seconds.
@@ -104,15 +116,6 @@ uint64_t eval_seed(const Config& c, int64_t round, int k) {
          k;
 }
 
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const auto s = static_cast<int64_t>(seconds);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%lldh%02lldm%02llds", static_cast<long long>(s / 3600),
-                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
-  return buf;
-}
-
 class Trainer {
  public:
   Trainer(const Config& config, const std::string& out_dir)
@@ -139,33 +142,33 @@ class Trainer {
     fs::create_directories(out_);
     std::ofstream(out_ / "config.yaml") << prospec::core::to_yaml(config_);
     const auto& t = config_.train;
-    // An evaluation is due at the first episode end past each multiple of eval_every_env_steps.
-    // A resumed run keeps the evaluations made before its checkpoint and owes the next one,
-    // at once if its step is already past it (a run stopped during an evaluation redoes it,
-    // with the same weights and episode seeds, so the same result).
-    eval_round_ = open_csv(agent_.progress().env_steps);
-    next_eval_ = eval_round_ * t.eval_every_env_steps;
-    next_checkpoint_ = next_multiple(agent_.progress().env_steps, t.checkpoint_every_env_steps);
-    next_kept_ = next_multiple(agent_.progress().env_steps, t.keep_checkpoint_every_env_steps);
+    const int64_t now = agent_.progress().env_steps;
+    // The agent runtime's schedules (src/agent), checked at episode ends: evaluations as
+    // EvaluationSchedule says (at 0, each multiple, owed after a resume: a run stopped during an
+    // evaluation redoes it, with the same weights and episode seeds, so the same result); the
+    // checkpoint and the kept weights at the first episode end past each multiple.
+    eval_round_ = open_csv(now);
+    evaluations_.emplace(prospec::agent::evaluation_settings(config_),
+                         prospec::agent::EvaluationsSoFar{now, eval_log_->last_env_steps()});
+    prospec::agent::Milestone checkpoints(t.checkpoint_every_env_steps, now);
+    prospec::agent::Milestone kept(t.keep_checkpoint_every_env_steps, now);
     start_ = std::chrono::steady_clock::now();
-    start_steps_ = agent_.progress().env_steps;
+    progress_.emplace(progress_context(), progress_sample());
     while (agent_.progress().env_steps < t.total_env_steps && !g_stop) {
-      if (agent_.progress().env_steps >= next_eval_) {
+      if (evaluations_->evaluation_pending()) {
         evaluate();
         if (g_stop) break;
-        next_eval_ += t.eval_every_env_steps;
       }
       train_episode();
-      if (t.checkpoint_every_env_steps > 0 && agent_.progress().env_steps >= next_checkpoint_) {
-        save(config_.train.checkpoint_replay);
-        next_checkpoint_ = next_multiple(agent_.progress().env_steps, t.checkpoint_every_env_steps);
-      }
-      if (t.keep_checkpoint_every_env_steps > 0 && agent_.progress().env_steps >= next_kept_) {
-        keep(next_kept_);
-        next_kept_ = next_multiple(agent_.progress().env_steps, t.keep_checkpoint_every_env_steps);
-      }
+      const int64_t steps = agent_.progress().env_steps;
+      evaluations_->on_training_step(steps);
+      if (checkpoints.reached(steps)) save(config_.train.checkpoint_replay);
+      if (kept.reached(steps)) keep(kept.multiple_at(steps));
     }
-    if (!g_stop) evaluate();
+    if (!g_stop) {
+      evaluations_->evaluate_now();  // the curve ends at the run's last step
+      evaluate();
+    }
     save(config_.train.checkpoint_replay);
     std::printf("%s at %lld env steps; checkpoint in %s\n", g_stop ? "stopped" : "done",
                 static_cast<long long>(agent_.progress().env_steps), (out_ / "checkpoint").c_str());
@@ -191,7 +194,9 @@ class Trainer {
                     "entropy,q_mean,aux_loss,wall_s";
       for (const char* key : kPlannerColumns) train_csv_ << ',' << key;
       // Last, so that a run resumed from an older train.csv keeps its columns in place.
-      train_csv_ << ",grad_norm\n";
+      train_csv_ << ",grad_norm";
+      for (const auto& [column, key] : kLossTermColumns) train_csv_ << ',' << column;
+      train_csv_ << '\n';
     }
     return evaluations;
   }
@@ -258,64 +263,82 @@ class Trainer {
     for (const char* key : kPlannerColumns) train_csv_ << ',' << stat(key);
     // The critic and encoder gradients' norm before clipping at the episode's last update: above
     // sac.grad_clip_norm, the clip is shortening that step.
-    train_csv_ << ',' << stat("grad_norm") << '\n';
+    train_csv_ << ',' << stat("grad_norm");
+    for (const auto& [column, key] : kLossTermColumns) train_csv_ << ',' << stat(key);
+    train_csv_ << '\n';
     train_csv_.flush();
     if (p.episodes % config_.train.log_every_episodes != 0) return;
-    const double env_rate = (p.env_steps - start_steps_) / std::max(wall, 1e-9);
-    const double eta = (config_.train.total_env_steps - p.env_steps) / std::max(env_rate, 1e-9);
-    std::printf(
-        "[%s] env %lld/%lld (%.1f%%) ep %lld return %.1f | last eval %.1f | %.1f agent "
-        "steps/s | alpha %.3f | ETA %s\n",
-        config_.env.task.c_str(), static_cast<long long>(p.env_steps),
-        static_cast<long long>(config_.train.total_env_steps),
-        100.0 * p.env_steps / config_.train.total_env_steps, static_cast<long long>(p.episodes),
-        episode_return, last_eval_, steps_per_s, stat("alpha"), format_duration(eta).c_str());
+    // The agent node's progress line (ProgressReporter), every train.log_every_episodes episodes.
+    auto& context = progress_->context();
+    context.episodes = static_cast<size_t>(p.episodes);
+    context.last_return = episode_return;
+    context.last_eval = last_eval_;
+    std::printf("[%s] %s\n", config_.env.task.c_str(), progress_->line(progress_sample()).c_str());
+    if (auto estimate = progress_->estimate()) {
+      std::printf("[%s] %s\n", config_.env.task.c_str(), estimate->c_str());
+    }
     std::fflush(stdout);
   }
 
-  // eval_episodes deterministic episodes, never recorded, with the policy mean or the planner.
-  ReturnSummary run_evaluation(bool with_planner) {
-    const int n = config_.train.eval_episodes;
-    const bool extras = config_.replay.store_body_positions;
-    std::vector<double> returns;
-    for (int k = 0; k < n; ++k) {
-      // The same episodes for both modes: the difference is the planner's.
-      auto ts = env_.reset(eval_seed(config_, eval_round_, k));
-      agent_.begin_evaluation_episode(agent_observation(ts, extras));
-      double total = 0;
-      while (!ts.last && !g_stop) {
-        ts = env_.step(act(true, with_planner));
-        total += ts.reward;
-        agent_.observe_evaluation(agent_observation(ts, extras));
-      }
-      if (g_stop) return ReturnSummary::of({});  // cut by a signal: evaluate() writes no row
-      returns.push_back(total);
-    }
-    return ReturnSummary::of(returns);
+  prospec::agent::ProgressContext progress_context() const {
+    prospec::agent::ProgressContext c;
+    c.total_env_steps = static_cast<uint64_t>(config_.train.total_env_steps);
+    c.pixels = config_.pixels();
+    c.device = config_.system.device;
+    return c;
+  }
+  prospec::agent::ProgressSample progress_sample() {
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return {wall, static_cast<uint64_t>(agent_.progress().env_steps),
+            static_cast<uint64_t>(agent_.learner().update_count())};
   }
 
-  // The protocol's mode (train.eval_with_planner; default the policy mean, as the paper's
-  // supplement says), and the other mode as well when the planner is enabled.
+  // One deterministic evaluation episode, never recorded, with the policy mean or the planner;
+  // NaN when a signal cut it.
+  double evaluation_episode(uint64_t seed, bool with_planner) {
+    const bool extras = config_.replay.store_body_positions;
+    auto ts = env_.reset(seed);
+    agent_.begin_evaluation_episode(agent_observation(ts, extras));
+    double total = 0;
+    while (!ts.last && !g_stop) {
+      ts = env_.step(act(true, with_planner));
+      total += ts.reward;
+      agent_.observe_evaluation(agent_observation(ts, extras));
+    }
+    return g_stop ? std::nan("") : total;
+  }
+
+  // The evaluation due: its episodes in the schedule's order (train.eval_episodes in the
+  // protocol's mode, train.eval_with_planner, then as many in the other mode when the planner is
+  // enabled), episode k of either mode on the same seed, so the difference is the planner's.
   void evaluate() {
-    const int n = config_.train.eval_episodes;
-    if (n == 0) return;
+    std::vector<double> with_planner, policy;
+    while (evaluations_->evaluation_pending()) {
+      const auto mode = evaluations_->next_episode();
+      auto& returns = mode.with_planner ? with_planner : policy;
+      const double r = evaluation_episode(
+          eval_seed(config_, eval_round_, static_cast<int>(returns.size())), mode.with_planner);
+      if (g_stop) return;  // cut by a signal: no row, the resumed run evaluates this step again
+      returns.push_back(r);
+    }
+    if (with_planner.empty() && policy.empty()) return;  // train.eval_episodes = 0
     const bool planner = config_.prospec.planner_enabled;
     const bool protocol_planner = config_.evaluation_protocol_plans();
-    const ReturnSummary main = run_evaluation(protocol_planner);
-    const ReturnSummary other = planner ? run_evaluation(!protocol_planner) : ReturnSummary::of({});
-    if (g_stop) return;  // cut by a signal: no row, the resumed run evaluates this step again
     ++eval_round_;
     prospec::core::EvaluationRow row;
     row.env_steps = agent_.progress().env_steps;
-    row.episodes = n;
-    row.protocol = main;
-    row.policy = protocol_planner ? other : main;
-    row.planner = protocol_planner ? main : other;
+    row.episodes = config_.train.eval_episodes;
+    row.policy = ReturnSummary::of(policy);
+    row.planner = ReturnSummary::of(with_planner);
+    row.protocol = protocol_planner ? row.planner : row.policy;
     eval_log_->append(row);
+    const auto& main = row.protocol;
+    const auto& other = protocol_planner ? row.policy : row.planner;
     last_eval_ = main.mean;
     std::printf("[%s] eval at %lld env steps: %.1f +- %.1f over %d episodes (%s)",
-                config_.env.task.c_str(), static_cast<long long>(agent_.progress().env_steps),
-                main.mean, main.sd, n, protocol_planner ? "planner" : "policy mean");
+                config_.env.task.c_str(), static_cast<long long>(row.env_steps), main.mean, main.sd,
+                row.episodes, protocol_planner ? "planner" : "policy mean");
     if (planner) {
       std::printf("; %s: %.1f +- %.1f", protocol_planner ? "policy mean" : "planner", other.mean,
                   other.sd);
@@ -342,7 +365,9 @@ class Trainer {
   std::ofstream train_csv_;
   std::unique_ptr<prospec::core::EvaluationLog> eval_log_;
   prospec::tools::PlannerDiagnostics planner_stats_;
-  int64_t next_eval_ = 0, next_checkpoint_ = 0, next_kept_ = 0, eval_round_ = 0, start_steps_ = 0;
+  std::optional<prospec::agent::EvaluationSchedule> evaluations_;
+  std::optional<prospec::agent::ProgressReporter> progress_;
+  int64_t eval_round_ = 0;
   double last_eval_ = std::nan("");
   std::chrono::steady_clock::time_point start_;
 };

@@ -26,5 +26,6 @@ prospec:
   cycle_rampup_end_env_steps: 200
 train:
   eval_every_env_steps: 1000000  # effectively never (tests set their own)
+  evaluate_at_start: false       # training from the first episode (tests that evaluate say so)
 system:
   seed: 7

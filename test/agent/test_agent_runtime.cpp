@@ -542,6 +542,71 @@ TEST(AgentRuntime, EvalCsvHasEachEvaluationAndFollowsALoad) {
   EXPECT_EQ(eval_rows(dir)[0], row);
 }
 
+// prospec_train's evaluation rule (EvaluationSchedule): a fresh run evaluates at 0 env steps
+// with train.evaluate_at_start, and a run resumed from an autosave saved at an evaluation's step,
+// before that evaluation ran, runs it (the runtime used to skip it: eval.csv lost that row). The
+// weights are kept at each multiple of train.keep_checkpoint_every_env_steps.
+TEST(AgentRuntime, EvaluatesAtTheStartOwesTheEvaluationItsAutosaveCameBeforeAndKeepsWeights) {
+  const auto dir = fresh_dir("eval_owed");
+  auto config = small_config(6);
+  config.train.evaluate_at_start = true;
+  config.train.eval_every_env_steps = 80;
+  config.train.eval_episodes = 1;
+  config.prospec.planner_enabled = false;        // one mode: one episode per evaluation
+  config.train.checkpoint_every_env_steps = 80;  // the autosave at each evaluation's step
+  config.train.keep_checkpoint_every_env_steps = 80;
+  {
+    sim::Environment env(state_env());
+    AgentRuntime agent(config, describe(env), options_in(dir));
+    LockStepDriver driver(env, 20);
+    driver.run(agent, 21);  // the first episode (20 steps + its last): the evaluation at 0
+    ASSERT_EQ(eval_rows(dir).size(), 1u);
+    EXPECT_EQ(eval_rows(dir)[0][0], "0");
+    EXPECT_EQ(agent.agent_steps(), 0u) << "an evaluation episode stores nothing";
+    // Train until the autosave at 80 env steps (40 agent steps), then stop at once: the
+    // evaluation due there has not run.
+    for (int i = 0; i < 200 && agent.agent_steps() < 40; ++i) driver.run(agent, 1);
+    ASSERT_EQ(agent.agent_steps(), 40u);
+    ASSERT_TRUE(fs::exists(dir + "/autosave/state.pt"));
+    EXPECT_TRUE(fs::exists(dir + "/checkpoints/80/state.pt"));
+    EXPECT_FALSE(fs::exists(dir + "/checkpoints/80/replay.pt")) << "kept weights hold no replay";
+    ASSERT_EQ(eval_rows(dir).size(), 1u);
+  }
+  sim::Environment env(state_env());
+  AgentRuntime resumed(config, describe(env), options_in(dir), dir + "/autosave");
+  LockStepDriver driver(env, 20);
+  driver.run(resumed, 21);  // the resumed run's first episode is the evaluation owed
+  ASSERT_EQ(eval_rows(dir).size(), 2u);
+  EXPECT_EQ(eval_rows(dir)[1][0], "80");
+  EXPECT_EQ(resumed.agent_steps(), 40u);
+}
+
+// The node's end with exit_when_done (prospec_train's): finish_run() makes the next episode the
+// final evaluation; final_evaluation_done() once its row is in eval.csv.
+TEST(AgentRuntime, FinishRunEndsWithOneFinalEvaluation) {
+  const auto dir = fresh_dir("finish_run");
+  auto config = small_config(6);
+  config.train.eval_episodes = 1;
+  config.prospec.planner_enabled = false;
+  sim::Environment env(state_env());
+  AgentRuntime agent(config, describe(env), options_in(dir));
+  LockStepDriver driver(env, 20);
+  driver.run(agent, 30);  // into the second training episode
+  EXPECT_FALSE(agent.final_evaluation_done()) << "not asked for";
+  agent.finish_run();
+  agent.finish_run();  // idempotent: still one evaluation
+  EXPECT_FALSE(agent.final_evaluation_done());
+  const auto steps = agent.agent_steps();
+  driver.run(agent, 12);  // the rest of the training episode (21 observations each)
+  EXPECT_FALSE(agent.final_evaluation_done());
+  driver.run(agent, 21);  // the final evaluation's episode
+  EXPECT_TRUE(agent.final_evaluation_done());
+  ASSERT_EQ(eval_rows(dir).size(), 1u);
+  EXPECT_EQ(std::stoull(eval_rows(dir)[0][0]), agent.agent_steps() * 2);  // action repeat 2
+  EXPECT_EQ(agent.evaluation_returns().size(), 1u);
+  EXPECT_GE(agent.agent_steps(), steps);
+}
+
 TEST(AgentRuntime, AsynchronousModeLearnsAndLoadsWhileRunning) {
   const auto dir = fresh_dir("async");
   RuntimeOptions o = options_in(dir);

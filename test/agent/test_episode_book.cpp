@@ -1,6 +1,8 @@
 // EpisodeBook: each stream's episode mode, return and the run's milestones (env steps).
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "prospec/agent/episode_book.h"
 
 namespace prospec::agent {
@@ -8,20 +10,23 @@ namespace {
 
 EpisodeBookSettings every_1000(int eval_episodes, int64_t autosave_every = 0) {
   EpisodeBookSettings s;
-  s.eval_every_env_steps = 1000;
-  s.eval_episodes = eval_episodes;
-  s.protocol_plans = false;
-  s.planner_enabled = false;
+  s.evaluation.every_env_steps = 1000;
+  s.evaluation.episodes = eval_episodes;
+  s.evaluation.protocol_plans = false;
+  s.evaluation.planner_enabled = false;
   s.autosave_every_env_steps = autosave_every;
   return s;
 }
 
+// A run whose evaluation at 0 env steps is done (the tests below start from there).
+const EvaluationsSoFar kStartEvaluated{0, 0};
+
 TEST(EpisodeBook, TrainsUntilAnEvaluationIsDueThenEvaluatesFromTheNextEpisode) {
-  EpisodeBook book(1, every_1000(1), 0);
+  EpisodeBook book(1, every_1000(1), kStartEvaluated);
   EXPECT_FALSE(book.begin(0).evaluation);
   book.add_reward(0, 2.0);
   book.add_reward(0, 3.0);
-  EXPECT_FALSE(book.training_step(1000));  // no autosave period: never
+  EXPECT_FALSE(book.training_step(1000).autosave);  // no autosave period: never
   auto f = book.finish(0);
   EXPECT_FALSE(f.mode.evaluation);
   EXPECT_DOUBLE_EQ(f.episode_return, 5.0);
@@ -35,22 +40,48 @@ TEST(EpisodeBook, TrainsUntilAnEvaluationIsDueThenEvaluatesFromTheNextEpisode) {
 }
 
 TEST(EpisodeBook, AutosavesAtEachMultipleOfItsPeriod) {
-  EpisodeBook book(1, every_1000(1, 500), 0);
+  EpisodeBook book(1, every_1000(1, 500), kStartEvaluated);
   book.begin(0);
-  EXPECT_FALSE(book.training_step(499));
-  EXPECT_TRUE(book.training_step(500));
-  EXPECT_FALSE(book.training_step(900));
-  EXPECT_TRUE(book.training_step(1000));
-  book.restart(1200);  // a load: the next is 1500, not 1200
+  EXPECT_FALSE(book.training_step(499).autosave);
+  EXPECT_TRUE(book.training_step(500).autosave);
+  EXPECT_FALSE(book.training_step(900).autosave);
+  EXPECT_TRUE(book.training_step(1000).autosave);
+  book.restart({1200, 1000});  // a load: the next autosave is 1500, not 1200
   book.begin(0);
-  EXPECT_FALSE(book.training_step(1499));
-  EXPECT_TRUE(book.training_step(1500));
+  EXPECT_FALSE(book.training_step(1499).autosave);
+  EXPECT_TRUE(book.training_step(1500).autosave);
+}
+
+TEST(EpisodeBook, KeepsTheWeightsAtEachMultipleNamedByIt) {
+  auto settings = every_1000(1);
+  settings.keep_every_env_steps = 400;
+  EpisodeBook book(1, settings, kStartEvaluated);
+  book.begin(0);
+  EXPECT_FALSE(book.training_step(399).keep);
+  EXPECT_EQ(book.training_step(401).keep, std::optional<int64_t>(400));
+  EXPECT_FALSE(book.training_step(500).keep);
+  EXPECT_EQ(book.training_step(1250).keep, std::optional<int64_t>(1200));  // 800 passed away
+  EXPECT_FALSE(book.training_step(1250).autosave);                         // no autosave period
+}
+
+// A fresh book evaluates first (the run's 0 env steps); one loaded at a step its last
+// evaluation's period has reached owes that evaluation from its next episode.
+TEST(EpisodeBook, AFreshRunEvaluatesFirstAndALoadedOneOwesWhatItsCheckpointCameBefore) {
+  EpisodeBook book(1, every_1000(1), EvaluationsSoFar{0, std::nullopt});
+  EXPECT_TRUE(book.begin(0).evaluation);
+  EXPECT_TRUE(book.finish(0).evaluation_complete);
+  EXPECT_FALSE(book.begin(0).evaluation);
+  book.restart({2000, 1000});  // saved at 2000 before its evaluation there
+  EXPECT_TRUE(book.begin(0).evaluation);
+  book.finish(0);
+  book.restart({2000, 2000});  // the evaluation at 2000 is in eval.csv already
+  EXPECT_FALSE(book.begin(0).evaluation);
 }
 
 // Two streams evaluate together: the evaluation is complete when the last of its episodes ends,
 // even when the other stream has already finished its episode and not yet begun the next.
 TEST(EpisodeBook, AnEvaluationCompletesWithItsLastEpisodeWhicheverStreamEndsIt) {
-  EpisodeBook book(2, every_1000(2), 0);
+  EpisodeBook book(2, every_1000(2), kStartEvaluated);
   book.begin(0);
   book.begin(1);
   book.training_step(1000);
@@ -63,7 +94,7 @@ TEST(EpisodeBook, AnEvaluationCompletesWithItsLastEpisodeWhicheverStreamEndsIt) 
 }
 
 TEST(EpisodeBook, AnEvaluationEpisodeCutShortOrLeftRunsAgain) {
-  EpisodeBook book(2, every_1000(1), 0);
+  EpisodeBook book(2, every_1000(1), kStartEvaluated);
   book.begin(0);
   book.training_step(1000);
   book.finish(0);
@@ -77,7 +108,7 @@ TEST(EpisodeBook, AnEvaluationEpisodeCutShortOrLeftRunsAgain) {
 }
 
 TEST(EpisodeBook, ANewPeriodAppliesFromNowAndSurvivesARestart) {
-  EpisodeBook book(1, every_1000(1), 0);
+  EpisodeBook book(1, every_1000(1), kStartEvaluated);
   book.begin(0);
   book.set_evaluation_every(300, 100);
   book.training_step(299);
@@ -86,7 +117,7 @@ TEST(EpisodeBook, ANewPeriodAppliesFromNowAndSurvivesARestart) {
   book.training_step(300);
   book.finish(0);
   EXPECT_TRUE(book.begin(0).evaluation);
-  book.restart(350);
+  book.restart({350, 300});
   book.begin(0);
   book.training_step(600);
   book.finish(0);

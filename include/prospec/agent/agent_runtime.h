@@ -53,7 +53,8 @@ struct RuntimeOptions {
   std::string checkpoint_name = "checkpoint";  // save_checkpoint("") writes run_dir/<this>
   // Autosaves (run_dir/autosave) follow the config as prospec_train's checkpoints do:
   // every train.checkpoint_every_env_steps (0: only at the end), with the replay when
-  // train.checkpoint_replay.
+  // train.checkpoint_replay; the weights alone every train.keep_checkpoint_every_env_steps in
+  // run_dir/checkpoints/<env steps>; evaluations as prospec_train's (EvaluationSchedule).
   bool save_on_shutdown = true;     // the end: autosave once more in shutdown()
   int max_planner_candidates = 32;  // set_planner_params refuses more (or the config's k/t)
   int max_planner_horizon = 32;
@@ -126,6 +127,7 @@ class AgentRuntime {
   // Episode returns of finished training and evaluation episodes, in order.
   std::vector<double> episode_returns() const;
   std::vector<double> evaluation_returns() const;
+  size_t training_episodes() const;  // episode_returns().size()
   uint64_t agent_steps() const;
   // Updates done so far. With overlap_updates the ones due after the last answer may still be
   // running; settle() first waits for them.
@@ -146,6 +148,13 @@ class AgentRuntime {
   // Waits for the observation under way (the acting mutex). Any thread.
   std::string set_evaluation_every(int64_t env_steps);
   int64_t evaluation_every() const;
+  // The run reached train.total_env_steps: its final evaluation (as prospec_train's, so that
+  // the curve ends at the run's last step; the one under way or due, if any, is it) starts with
+  // the next episode. Idempotent. Any thread.
+  void finish_run();
+  // finish_run() was called and the final evaluation has ended (at once without evaluation
+  // episodes, train.eval_episodes = 0). Any thread.
+  bool final_evaluation_done() const;
   // Why the learner stopped, once it failed (a non-finite loss, a libtorch error); else nullopt.
   std::optional<std::string> learner_error() const;
   void settle();

@@ -47,6 +47,7 @@ class RunStatistics {
   TrainingStatsRecord report(uint64_t updates, const ImaginationErrors& errors, bool log_csv);
   std::vector<double> episode_returns() const;
   std::vector<double> evaluation_returns() const;
+  size_t training_episodes() const;  // episode_returns().size(), without the copy
   uint64_t agent_steps() const;
 
  private:

@@ -100,6 +100,9 @@ struct TrainConfig {
   int64_t total_env_steps = 100000;      // Table 14 "training steps 100K", env steps incl. repeat
   int64_t eval_every_env_steps = 10000;  // ours (CURL evaluates every 10k env steps)
   int eval_episodes = 10;                // Table 14
+  // ours: a fresh run evaluates first at 0 env steps (its untrained policy), so that each curve
+  // starts at the same point; false: first at eval_every_env_steps.
+  bool evaluate_at_start = true;
   int64_t checkpoint_every_env_steps = 50000;  // ours
   // Periodic checkpoints also hold the replay buffer, so that a resume continues the same run
   // (without it a resumed learner restarts from an empty replay). Pixels at Table 14's

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,12 +44,15 @@ class EvaluationLog {
   int64_t rewind(int64_t env_steps);
   // One evaluation: its row, flushed, then the curve.
   void append(const EvaluationRow& row);
+  // The env steps of the last row this log kept (rewind) or appended; none before either.
+  std::optional<int64_t> last_env_steps() const { return last_env_steps_; }
 
  private:
   void open();
   std::filesystem::path path_;
   std::ofstream out_;
   std::unique_ptr<CurvePlot> plot_;  // null: no picture
+  std::optional<int64_t> last_env_steps_;
 };
 
 }  // namespace prospec::core

@@ -71,10 +71,12 @@ struct AgentNodeOptions {
   agent::RuntimeOptions runtime;
   std::string resume;  // checkpoint directory, "latest" (run_dir/autosave) or ""
   std::string describe_service = "describe_task";
-  double describe_timeout = 60;   // s (wall) to wait for the simulator
-  double stats_period = 1.0;      // s (wall) between training_stats messages
-  double progress_period = 10.0;  // s (wall) between terminal progress lines
-  int markers_every = 1;          // publish imagined trajectories every n planner actions
+  double describe_timeout = 60;  // s (wall) to wait for the simulator
+  double stats_period = 1.0;     // s (wall) between training_stats messages
+  // A terminal progress line every train.log_every_episodes training episodes, as prospec_train
+  // prints it, and one when none came in this many s (wall).
+  double progress_period = 10.0;
+  int markers_every = 1;  // publish imagined trajectories every n planner actions
   MarkerStyle markers;
   bool exit_when_done = true;  // shut down after train.total_env_steps (final checkpoint)
   double resend_after = 5.0;   // s (wall) without a new observation: resend the last answer
@@ -148,6 +150,8 @@ class AgentNode {
   // says until when (wall seconds, refreshed every 0.5 s): the simulator resends quietly then.
   void on_busy_timer(const ros::WallTimerEvent&);
   void finish_if_done(uint64_t env_steps);
+  void progress_if_due();
+  void print_progress();  // the progress line now (acting and timer threads)
 
   AgentNodeOptions options_;
   ros::NodeHandle nh_, private_nh_, service_nh_;
@@ -175,10 +179,14 @@ class AgentNode {
   std::mutex answer_mutex_;  // every stream's last_answer / resent (acting and timer threads)
   int planner_actions_ = 0;
   int realised_tracks_ = 0;
+  bool final_evaluation_requested_ = false;  // train.total_env_steps reached (exit_when_done)
   bool finished_ = false;
   // The progress line's rate is over the last interval, not since the start: the random-action
   // phase at the start runs far faster than learning and would make the ETA far too short.
-  std::unique_ptr<agent::ProgressReporter> progress_;
+  std::unique_ptr<agent::ProgressReporter> progress_;  // under progress_mutex_
+  std::mutex progress_mutex_;
+  double last_progress_wall_ = 0;      // wall s of the last progress line, under progress_mutex_
+  size_t next_progress_episodes_ = 0;  // the next episode count with a line (acting thread)
 };
 
 }  // namespace prospec::ros_bridge
