@@ -116,6 +116,9 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/agent_async_differs_streams.test
       DEPENDENCIES agent_reproducible_test_node)
   endif()
+  # A learner that diverges mid-run: /diagnostics ERROR, acting and services go on (issue 30).
+  prospec_add_rostest(agent_learner_failure_test_node TEST test/ros/agent_learner_failure.test
+    SOURCES test/ros/agent_learner_failure_test_node.cpp NODES mujoco_sim prospec_agent)
   # Stray observations and actions from a foreign node against a real lock-step run (issue 12).
   prospec_add_rostest(agent_fuzz_test_node TEST test/ros/agent_fuzz.test
     SOURCES test/ros/agent_fuzz_test_node.cpp LIBS prospec_sim NODES mujoco_sim prospec_agent)

@@ -24,6 +24,20 @@ std::vector<torch::Tensor> all_parameters(const torch::optim::Optimizer& optimiz
   return params;
 }
 
+// Throws NonFiniteUpdate unless `value` (the named loss or norm of update `update`) is finite;
+// `left` says what of the update was not applied.
+void require_finite(double value, const char* what, int64_t update, const char* left) {
+  if (std::isfinite(value)) return;
+  throw NonFiniteUpdate("update " + std::to_string(update) + ": the " + what + " is " +
+                        std::to_string(value) + " (the learner diverged; " + left + ")");
+}
+constexpr const char* kCriticStage =
+    "the update was not applied, the weights are the last "
+    "finite ones";
+constexpr const char* kActorStage =
+    "its actor and temperature steps were not applied, its "
+    "critic step (finite) was";
+
 // The L2 norm of the parameters' gradients together, as clip_grad_norm_ measures it, unchanged.
 double gradient_norm(const std::vector<torch::Tensor>& parameters) {
   std::vector<torch::Tensor> norms;
@@ -261,9 +275,17 @@ void Learner::update_critic(const Batch& batch, int64_t env_steps,
     stats["grad_norm"] = gradient_norm(critic_parameters);
     if (auxiliary_) stats["aux_grad_norm"] = gradient_norm(auxiliary_->parameters());
   }
+  // Before the first step: a diverged update changes nothing (the norms cover the gradients).
+  stats["critic_loss"] = critic_loss.item<double>();
+  require_finite(stats["critic_loss"], "critic loss", update_count_, kCriticStage);
+  if (auxiliary_) {
+    require_finite(stats["aux_loss"], "auxiliary loss", update_count_, kCriticStage);
+    require_finite(stats["aux_grad_norm"], "auxiliary gradient norm", update_count_, kCriticStage);
+  }
+  require_finite(stats["grad_norm"], "critic and encoder gradient norm", update_count_,
+                 kCriticStage);
   critic_optimizer_->step();
   if (auxiliary_) auxiliary_optimizer_->step();
-  stats["critic_loss"] = critic_loss.item<double>();
   stats["q_mean"] = q1.detach().mean().item<double>();
 }
 
@@ -289,14 +311,16 @@ void Learner::update_actor_and_alpha(const Batch& batch, std::map<std::string, d
   }
   auto losses =
       actor_and_alpha_losses(*actor_, *critic_, z, log_alpha_, target_entropy_, policy_generator_);
+  stats["actor_loss"] = losses.actor.item<double>();
+  stats["alpha_loss"] = losses.alpha.item<double>();
+  require_finite(stats["actor_loss"], "actor loss", update_count_, kActorStage);
+  require_finite(stats["alpha_loss"], "temperature loss", update_count_, kActorStage);
   actor_optimizer_->zero_grad();
   losses.actor.backward();
   actor_optimizer_->step();
   alpha_optimizer_->zero_grad();
   losses.alpha.backward();
   alpha_optimizer_->step();
-  stats["actor_loss"] = losses.actor.item<double>();
-  stats["alpha_loss"] = losses.alpha.item<double>();
   stats["entropy"] = -losses.log_prob.mean().item<double>();
 }
 

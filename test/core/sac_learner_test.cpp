@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "prospec/core/agent.h"
+#include "prospec/core/sac_learner.h"
 #include "prospec/core/update_abandon.h"
 #include "toy_agent_spec.h"
 
@@ -98,6 +99,42 @@ TEST(LearnerAbandon, AnAbandonedUpdateChangesNothingAndTheNextIsAsIfItNeverStart
   for (size_t i = 0; i < before.size(); ++i) EXPECT_TRUE(torch::equal(before[i], after[i])) << i;
   abandoning.abandon_flag().store(false);
   expect_same_after_updates(plain, abandoning, 3);
+}
+
+// A diverging learner (here: learning rates of 1e30, with the ProSpec losses on) is stopped at
+// the first update whose loss or gradient norm is not finite, before that update's first
+// optimiser step: it throws NonFiniteUpdate naming what was not finite, and every weight,
+// optimiser state and the update count are those after the last finite update, all finite.
+TEST(LearnerNonFinite, ADivergingUpdateThrowsBeforeItChangesAnything) {
+  const auto config = small_state_config(
+      {"sac.critic_lr=1e30", "sac.encoder_lr=1e30", "aux.lr=1e30", "sac.actor_lr=1e30",
+       "prospec.prediction_loss=true", "prospec.cycle_loss=true", "prospec.cycle_batch=4",
+       "prospec.virtual_trajectories=2"});
+  Agent agent(config, toy_agent_spec(3));
+  fill(agent, 40);
+  std::string message;
+  std::vector<torch::Tensor> before;
+  int64_t count_before = 0;
+  for (int i = 0; i < 50 && message.empty(); ++i) {
+    before = agent.learner().state_tensors();
+    count_before = agent.learner().update_count();
+    try {
+      agent.learner().update(100);
+    } catch (const NonFiniteUpdate& e) {
+      message = e.what();
+    }
+  }
+  ASSERT_FALSE(message.empty()) << "50 updates at lr 1e30 stayed finite: the test shows nothing";
+  EXPECT_NE(message.find("update " + std::to_string(count_before)), std::string::npos) << message;
+  EXPECT_NE(message.find("not applied"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(agent.learner().update_count(), count_before);
+  const auto after = agent.learner().state_tensors();
+  ASSERT_EQ(before.size(), after.size());
+  for (size_t i = 0; i < after.size(); ++i) {
+    EXPECT_TRUE(torch::equal(before[i], after[i])) << "tensor " << i << " changed";
+    EXPECT_TRUE(torch::isfinite(after[i]).all().item<bool>()) << "tensor " << i << " not finite";
+  }
 }
 
 // The gradient norm train.csv reports (grad_norm) is measured with and without clipping: with a

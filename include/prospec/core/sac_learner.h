@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,13 @@ ActorLosses actor_and_alpha_losses(ActorImpl& actor, CriticImpl& critic, const t
                                    const torch::Tensor& log_alpha, double target_entropy,
                                    at::Generator& gen);
 
+// A learner update refused because a loss or the gradient norm was not finite: the message
+// names which, its value and the update's index, in one line.
+class NonFiniteUpdate : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Learner {
  public:
   // Builds networks (targets start as copies), optimizers and the replay buffer; the generators
@@ -79,7 +87,11 @@ class Learner {
   // loss's schedules count them). Returns training statistics (losses, alpha, Q, entropy, aux
   // stats). Holds weights_mutex() while it changes weights. Throws std::logic_error when the
   // replay is empty. Throws UpdateAbandoned (update_abandon.h), with nothing of the update done,
-  // when the abandon flag is raised before its first optimiser step.
+  // when the abandon flag is raised before its first optimiser step. Throws NonFiniteUpdate
+  // when a loss or the gradient norm is NaN or infinite (a diverging learner), before the step
+  // it would spoil: no weight takes a non-finite value, so the acting copy, the autosaves and a
+  // checkpoint keep finite weights (found in the critic's losses or norms: the update changed
+  // nothing; in the actor's loss: that update's critic step, taken with finite values, stays).
   std::map<std::string, double> update(int64_t env_steps);
   // The flag that abandons updates while it is true (checked between encoder chunks and before
   // the first optimiser step; nullptr: never). Not owned; it must outlive its use here.

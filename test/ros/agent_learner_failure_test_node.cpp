@@ -1,0 +1,94 @@
+// A learner that diverges while the pair runs over ROS (agent_learner_failure.test: learning
+// rates of 1e30): its first non-finite update is refused (core::NonFiniteUpdate), /diagnostics
+// turns ERROR with the reason in one line, learning stops, and acting, the autosaves and the
+// services go on with the last finite weights.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <filesystem>
+#include <mutex>
+#include <string>
+
+#include "prospec/SaveCheckpoint.h"
+#include "prospec/TrainingStats.h"
+
+namespace {
+
+template <typename Predicate>
+bool wait_for(Predicate done, double seconds) {
+  const auto end = ros::WallTime::now() + ros::WallDuration(seconds);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    if (done()) return true;
+    ros::WallDuration(0.05).sleep();
+  }
+  return done();
+}
+
+TEST(AgentLearnerFailure, DivergenceIsAnErrorOnDiagnosticsAndActingGoesOn) {
+  std::mutex mutex;
+  diagnostic_msgs::DiagnosticStatus agent;
+  prospec::TrainingStats stats;
+  ros::NodeHandle nh;
+  auto diag_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 50, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& array) {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const auto& status : array->status) {
+          if (status.name == "prospec: agent") agent = status;
+        }
+      });
+  auto stats_sub = nh.subscribe<prospec::TrainingStats>(
+      "/prospec/training_stats", 50, [&](const prospec::TrainingStats::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        stats = *msg;
+      });
+  ASSERT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return agent.level == diagnostic_msgs::DiagnosticStatus::ERROR;
+      },
+      120))
+      << "no ERROR on /diagnostics: " << agent.message;
+  prospec::TrainingStats at_failure;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_NE(agent.message.find("learner failed"), std::string::npos) << agent.message;
+    EXPECT_NE(agent.message.find("not applied"), std::string::npos) << agent.message;
+    EXPECT_EQ(agent.message.find('\n'), std::string::npos) << agent.message;
+    at_failure = stats;
+  }
+  // Acting goes on (the simulator keeps stepping), learning does not.
+  ASSERT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return stats.agent_steps >= at_failure.agent_steps + 40;
+      },
+      60))
+      << "acting stopped with the learner";
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_LE(stats.updates, at_failure.updates + 1) << "updates went on after the failure";
+  }
+  // The services answer; the checkpoint holds the last finite weights (its loads are checked by
+  // the core tests: a non-finite update changes no weight).
+  auto client = nh.serviceClient<prospec::SaveCheckpoint>("/prospec/save_checkpoint");
+  ASSERT_TRUE(client.waitForExistence(ros::Duration(30)));
+  prospec::SaveCheckpoint save;
+  save.request.path = "";
+  save.request.include_replay = false;
+  ASSERT_TRUE(client.call(save));
+  EXPECT_TRUE(save.response.success) << save.response.message;
+  EXPECT_TRUE(std::filesystem::exists(save.response.path + "/state.pt")) << save.response.path;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "agent_learner_failure_test_node");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  return result;
+}
