@@ -18,3 +18,10 @@ variants:
   lc_dynamics_decay: [prospec.latent_consistency_weight=1,
                       prospec.latent_consistency_gradient=dynamics,
                       prospec.latent_consistency_decay=0.5, prospec.latent_consistency_steps=3]
+  # grids/imagination_walker_lc.yaml: the term made the cycle loss blow up through the
+  # couplings' log-scales (soft clamp at 2); with the clamp at 0.5 the cycle loss and the term
+  # both fell, and the imagined next latent came to the no-change error, by 20k env steps
+  lc_bound05: [prospec.latent_consistency_weight=1,
+               prospec.latent_consistency_gradient=dynamics,
+               prospec.latent_consistency_decay=0.5, prospec.latent_consistency_steps=3,
+               prospec.flow_scale_bound=0.5]
