@@ -62,6 +62,7 @@ endif()
 add_library(prospec_ros_agent STATIC
   src/ros/agent_conversions.cpp
   src/ros/agent_node_params.cpp
+  src/ros/agent_node_options.cpp
   src/ros/agent_node.cpp)
 target_include_directories(prospec_ros_agent PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
