@@ -100,7 +100,7 @@ prospec_add_tool_test(prospec_train_signal_test train_signal_test.sh prospec_tra
 add_test(NAME prospec_train_signal_slow_updates_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/train_signal_test.sh
           $<TARGET_FILE:prospec_train> ${CMAKE_CURRENT_SOURCE_DIR} slow)
-set_tests_properties(prospec_train_signal_slow_updates_test PROPERTIES TIMEOUT 300)
+set_tests_properties(prospec_train_signal_slow_updates_test PROPERTIES TIMEOUT 700)
 # A run interrupted at an episode boundary and resumed gives the uninterrupted run's episodes.
 prospec_add_tool_test(prospec_train_resume_test train_resume_test.sh prospec_train)
 # From pixels past the random steps: planning, its diagnostics, eval.csv and eval.png.

@@ -667,6 +667,7 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
   m.learner->restart_at(m.agent->learner().update_count());
   m.break_all_segments();  // each stream's next observation starts a new segment
   m.stats->abandon_evaluation();
+  m.final_after_evaluations.reset();  // a final evaluation asked for before is the old run's
   m.eval_log->rewind(progress.env_steps);
   m.reschedule(progress.env_steps);  // and no episode under way
   m.publish_counters();

@@ -30,7 +30,8 @@ EpisodeBook::Due EpisodeBook::training_step(int64_t env_steps) {
   evaluations_.on_training_step(env_steps);
   Due due;
   due.autosave = autosaves_.reached(env_steps);
-  if (kept_.reached(env_steps)) due.keep = kept_.multiple_at(env_steps);
+  const int64_t keep_at = kept_.next();
+  if (kept_.reached(env_steps)) due.keep = keep_at;
   return due;
 }
 

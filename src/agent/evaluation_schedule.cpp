@@ -19,7 +19,9 @@ EvaluationSchedule::EvaluationSchedule(const EvaluationSettings& settings,
 }
 
 void EvaluationSchedule::on_training_step(int64_t now) {
-  if (milestone_.reached(now)) queue_evaluation();
+  // One still to start (another stream's training step, several simulators): it stands for this
+  // milestone too, rather than starting over with more episodes than one evaluation has.
+  if (milestone_.reached(now) && queue_.empty()) queue_evaluation();
 }
 
 void EvaluationSchedule::evaluate_now() {

@@ -3,6 +3,7 @@
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,8 +36,8 @@ constexpr const char* kCriticStage =
     "the update was not applied, the weights are the last "
     "finite ones";
 constexpr const char* kActorStage =
-    "its actor and temperature steps were not applied, its "
-    "critic step (finite) was";
+    "its actor and temperature steps were not applied, its critic step (taken with finite "
+    "values) was";
 
 // The L2 norm of the parameters' gradients together, as clip_grad_norm_ measures it, unchanged.
 double gradient_norm(const std::vector<torch::Tensor>& parameters) {
@@ -359,15 +360,24 @@ std::map<std::string, double> Learner::update(int64_t env_steps) {
   return stats;
 }
 
-// After the critic step: runs to the end, so that an update is either whole or not at all.
+// After the critic step: runs to the end, so that an update is either whole or not at all. A
+// non-finite actor or temperature loss skips those two steps only: the update is finished and
+// counted (its critic step stands), then the failure is thrown, so a checkpoint after it is
+// consistent.
 void Learner::finish_update(const Batch& batch, std::map<std::string, double>& stats) {
   AbandonScope never(nullptr);
+  std::optional<NonFiniteUpdate> failure;
   if (update_count_ % config_.sac.actor_update_every_updates == 0) {
-    update_actor_and_alpha(batch, stats);
+    try {
+      update_actor_and_alpha(batch, stats);
+    } catch (const NonFiniteUpdate& e) {
+      failure = e;
+    }
   }
   update_targets();
   ++update_count_;
   stats["alpha"] = log_alpha_.detach().exp().item<double>();
+  if (failure) throw *failure;
 }
 
 void Learner::save(torch::serialize::OutputArchive& archive) const {

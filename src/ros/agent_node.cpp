@@ -453,6 +453,10 @@ void AgentNode::progress_if_due() {
 
 void AgentNode::print_progress() {
   std::lock_guard<std::mutex> lock(progress_mutex_);
+  print_progress_locked();
+}
+
+void AgentNode::print_progress_locked() {
   const auto returns = runtime_->episode_returns();
   const auto evals = runtime_->evaluation_returns();
   auto& context = progress_->context();
@@ -473,9 +477,9 @@ void AgentNode::finish_if_done(uint64_t env_steps) {
       env_steps < static_cast<uint64_t>(options_.config.train.total_env_steps)) {
     return;
   }
+  runtime_->finish_run();  // idempotent; again after a checkpoint load has cleared it
   if (!final_evaluation_requested_) {
     final_evaluation_requested_ = true;
-    runtime_->finish_run();
     ROS_INFO(
         "prospec_agent: training done at %lu env steps; the final evaluation, then the "
         "final checkpoint",
@@ -653,11 +657,9 @@ void AgentNode::on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& stat
 // Between the episodes' lines, one when none came in the last progress_period s: a slow or
 // stalled run (a long pixel episode, a silent simulator) says how it stands.
 void AgentNode::on_progress_timer(const ros::WallTimerEvent&) {
-  {
-    std::lock_guard<std::mutex> lock(progress_mutex_);
-    if (ros::WallTime::now().toSec() - last_progress_wall_ < options_.progress_period) return;
-  }
-  print_progress();
+  std::lock_guard<std::mutex> lock(progress_mutex_);
+  if (ros::WallTime::now().toSec() - last_progress_wall_ < options_.progress_period) return;
+  print_progress_locked();
 }
 
 }  // namespace prospec::ros_bridge

@@ -163,7 +163,8 @@ class Trainer {
       const int64_t steps = agent_.progress().env_steps;
       evaluations_->on_training_step(steps);
       if (checkpoints.reached(steps)) save(config_.train.checkpoint_replay);
-      if (kept.reached(steps)) keep(kept.multiple_at(steps));
+      const int64_t keep_at = kept.next();  // named by the first multiple passed
+      if (kept.reached(steps)) keep(keep_at);
     }
     if (!g_stop) {
       evaluations_->evaluate_now();  // the curve ends at the run's last step
@@ -187,18 +188,37 @@ class Trainer {
       // next episode): it runs again.
       evaluations = eval_log_->rewind(resumed_at - 1);
     }
-    const bool train_exists = fs::exists(out_ / "train.csv");
-    train_csv_.open(out_ / "train.csv", std::ios::app);
-    if (!train_exists) {
-      train_csv_ << "episode,env_steps,return,agent_steps_per_s,critic_loss,actor_loss,alpha,"
-                    "entropy,q_mean,aux_loss,wall_s";
-      for (const char* key : kPlannerColumns) train_csv_ << ',' << key;
-      // Last, so that a run resumed from an older train.csv keeps its columns in place.
-      train_csv_ << ",grad_norm";
-      for (const auto& [column, key] : kLossTermColumns) train_csv_ << ',' << column;
-      train_csv_ << '\n';
-    }
+    const auto path = out_ / "train.csv";
+    const bool train_exists = fs::exists(path);
+    if (train_exists) widen_header(path);
+    train_csv_.open(path, std::ios::app);
+    if (!train_exists) train_csv_ << train_header() << '\n';
     return evaluations;
+  }
+
+  static std::string train_header() {
+    std::string header =
+        "episode,env_steps,return,agent_steps_per_s,critic_loss,actor_loss,alpha,entropy,q_mean,"
+        "aux_loss,wall_s";
+    for (const char* key : kPlannerColumns) header += std::string(",") + key;
+    // Last, so that a run resumed from an older train.csv keeps its columns in place.
+    header += ",grad_norm";
+    for (const auto& [column, key] : kLossTermColumns) header += std::string(",") + column;
+    return header;
+  }
+
+  // A run resumed from an older train.csv: its header gains the columns added since (its old
+  // rows stay shorter, which CSV readers fill with blanks), so that every row has a name for
+  // each of its fields.
+  static void widen_header(const fs::path& path) {
+    std::ifstream in(path);
+    std::string first, rest, line;
+    std::getline(in, first);
+    const auto header = train_header();
+    if (first == header || header.rfind(first + ",", 0) != 0) return;  // current, or not ours
+    while (std::getline(in, line)) rest += line + '\n';
+    in.close();
+    std::ofstream(path, std::ios::trunc) << header << '\n' << rest;
   }
 
   // Acting runs with its own thread count (batch 1 is fastest on one thread).

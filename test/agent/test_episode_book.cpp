@@ -60,8 +60,8 @@ TEST(EpisodeBook, KeepsTheWeightsAtEachMultipleNamedByIt) {
   EXPECT_FALSE(book.training_step(399).keep);
   EXPECT_EQ(book.training_step(401).keep, std::optional<int64_t>(400));
   EXPECT_FALSE(book.training_step(500).keep);
-  EXPECT_EQ(book.training_step(1250).keep, std::optional<int64_t>(1200));  // 800 passed away
-  EXPECT_FALSE(book.training_step(1250).autosave);                         // no autosave period
+  EXPECT_EQ(book.training_step(1250).keep, std::optional<int64_t>(800));  // 800 and 1200 passed
+  EXPECT_FALSE(book.training_step(1250).autosave);                        // no autosave period
 }
 
 // A fresh book evaluates first (the run's 0 env steps); one loaded at a step its last

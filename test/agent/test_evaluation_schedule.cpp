@@ -136,6 +136,22 @@ TEST(EvaluationSchedule, AResumedRunOwesTheEvaluationAfterItsLastOne) {
   EXPECT_TRUE(behind.evaluation_pending());
 }
 
+// Several simulators: another stream's training steps pass the next multiple while an evaluation
+// still has episodes to start. It stands for that milestone too: no more episodes than one
+// evaluation has.
+TEST(EvaluationSchedule, AMilestoneReachedWhileOneIsPendingAddsNoEpisodes) {
+  EvaluationSchedule s(settings(1000, 2, false, false), kStartEvaluated);
+  s.on_training_step(1000);
+  EXPECT_TRUE(s.next_episode().evaluation);  // one of its two episodes started
+  s.on_training_step(2000);                  // the other stream trains on past 2000
+  EXPECT_TRUE(s.next_episode().evaluation);
+  EXPECT_FALSE(s.next_episode().evaluation) << "the evaluation grew past its 2 episodes";
+  s.on_training_step(2999);
+  EXPECT_FALSE(s.evaluation_pending());
+  s.on_training_step(3000);
+  EXPECT_TRUE(s.evaluation_pending());
+}
+
 TEST(EvaluationSchedule, EvaluateNowAddsOneUnlessOneIsPending) {
   EvaluationSchedule s(settings(1000, 2, false, true), kStartEvaluated);
   s.evaluate_now();

@@ -101,15 +101,14 @@ TEST(LearnerAbandon, AnAbandonedUpdateChangesNothingAndTheNextIsAsIfItNeverStart
   expect_same_after_updates(plain, abandoning, 3);
 }
 
-// A diverging learner (here: learning rates of 1e30, with the ProSpec losses on) is stopped at
-// the first update whose loss or gradient norm is not finite, before that update's first
-// optimiser step: it throws NonFiniteUpdate naming what was not finite, and every weight,
+// A diverging learner (here: the auxiliary modules' rate at 1e30, the ProSpec losses on) is
+// stopped at the first update whose loss or gradient norm is not finite, before that update's
+// first optimiser step: it throws NonFiniteUpdate naming what was not finite, and every weight,
 // optimiser state and the update count are those after the last finite update, all finite.
 TEST(LearnerNonFinite, ADivergingUpdateThrowsBeforeItChangesAnything) {
-  const auto config = small_state_config(
-      {"sac.critic_lr=1e30", "sac.encoder_lr=1e30", "aux.lr=1e30", "sac.actor_lr=1e30",
-       "prospec.prediction_loss=true", "prospec.cycle_loss=true", "prospec.cycle_batch=4",
-       "prospec.virtual_trajectories=2"});
+  const auto config =
+      small_state_config({"aux.lr=1e30", "prospec.prediction_loss=true", "prospec.cycle_loss=true",
+                          "prospec.cycle_batch=4", "prospec.virtual_trajectories=2"});
   Agent agent(config, toy_agent_spec(3));
   fill(agent, 40);
   std::string message;
@@ -125,6 +124,7 @@ TEST(LearnerNonFinite, ADivergingUpdateThrowsBeforeItChangesAnything) {
     }
   }
   ASSERT_FALSE(message.empty()) << "50 updates at lr 1e30 stayed finite: the test shows nothing";
+  EXPECT_NE(message.find("auxiliary"), std::string::npos) << message;
   EXPECT_NE(message.find("update " + std::to_string(count_before)), std::string::npos) << message;
   EXPECT_NE(message.find("not applied"), std::string::npos) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
@@ -135,6 +135,36 @@ TEST(LearnerNonFinite, ADivergingUpdateThrowsBeforeItChangesAnything) {
     EXPECT_TRUE(torch::equal(before[i], after[i])) << "tensor " << i << " changed";
     EXPECT_TRUE(torch::isfinite(after[i]).all().item<bool>()) << "tensor " << i << " not finite";
   }
+}
+
+// The critic's step itself diverging (critic rate 1e30, no auxiliary losses): the critic's loss
+// was finite, its step was taken, and the actor's loss on the stepped critic is not. The actor
+// and temperature steps are skipped, the rest of the update is done and counted, then it throws.
+TEST(LearnerNonFinite, AnActorLossFoundNonFiniteSkipsOnlyTheActorAndTemperatureSteps) {
+  Agent agent(small_state_config({"sac.critic_lr=1e30", "sac.actor_update_every_updates=1"}),
+              toy_agent_spec(3));
+  fill(agent, 40);
+  std::string message;
+  std::vector<torch::Tensor> actor_before;
+  double alpha_before = 0;
+  int64_t count_before = 0;
+  for (int i = 0; i < 50 && message.empty(); ++i) {
+    actor_before = copy_of(*agent.learner().actor());
+    alpha_before = agent.learner().alpha();
+    count_before = agent.learner().update_count();
+    try {
+      agent.learner().update(100);
+    } catch (const NonFiniteUpdate& e) {
+      message = e.what();
+    }
+  }
+  ASSERT_FALSE(message.empty()) << "50 updates at critic lr 1e30 stayed finite";
+  ASSERT_NE(message.find("actor"), std::string::npos) << "not the actor stage: " << message;
+  EXPECT_NE(message.find("critic step (taken with finite values) was"), std::string::npos)
+      << message;
+  EXPECT_EQ(agent.learner().update_count(), count_before + 1) << "the update was not finished";
+  EXPECT_TRUE(unchanged(actor_before, *agent.learner().actor())) << "the actor stepped";
+  EXPECT_EQ(agent.learner().alpha(), alpha_before) << "the temperature stepped";
 }
 
 // The gradient norm train.csv reports (grad_norm) is measured with and without clipping: with a

@@ -29,10 +29,12 @@ run_and_signal() {
   shift 2
   "$train" "$@" >"$out/log" 2>&1 &
   local pid=$!
-  local deadline=$((SECONDS + 120))
+  # The wait until training runs is not what is measured: a slow-mode resume (3 x 2048 networks
+  # and their optimiser state to read and check) took over 120 s on a loaded 2-core machine.
+  local deadline=$((SECONDS + 300))
   until eval "$ready"; do
     kill -0 "$pid" 2>/dev/null || fail "prospec_train exited before: $ready"
-    [ "$SECONDS" -lt "$deadline" ] || { kill -9 "$pid"; fail "not within 120 s: $ready"; }
+    [ "$SECONDS" -lt "$deadline" ] || { kill -9 "$pid"; fail "not within 300 s: $ready"; }
     sleep 0.2
   done
   sleep 2  # well inside an episode: 1000 agent steps take longer than this

@@ -150,7 +150,7 @@ class AgentRuntime {
   int64_t evaluation_every() const;
   // The run reached train.total_env_steps: its final evaluation (as prospec_train's, so that
   // the curve ends at the run's last step; the one under way or due, if any, is it) starts with
-  // the next episode. Idempotent. Any thread.
+  // the next episode. Idempotent; a checkpoint load clears it. Any thread.
   void finish_run();
   // finish_run() was called and the final evaluation has ended (at once without evaluation
   // episodes, train.eval_episodes = 0). Any thread.

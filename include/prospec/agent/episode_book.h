@@ -33,7 +33,7 @@ class EpisodeBook {
   // What a training step that brought the run to `env_steps` makes due now.
   struct Due {
     bool autosave = false;
-    std::optional<int64_t> keep;  // weights to keep, named by this multiple of their period
+    std::optional<int64_t> keep;  // weights to keep, named by the first multiple passed
   };
   // A training step brought the run to `env_steps`: an evaluation due starts with the next
   // episode; the autosave and kept weights due now.

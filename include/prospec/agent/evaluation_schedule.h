@@ -1,5 +1,6 @@
-// When the runtime evaluates and autosaves, in env steps, and which mode each evaluation episode
-// acts in. No torch, no threads: the acting thread owns it.
+// When a run evaluates (prospec_train and the agent runtime alike), in env steps, and which mode
+// each evaluation episode acts in; Milestone, the period both count their other events by. No
+// torch, no threads: one thread (the trainer's, the runtime's acting thread) owns each.
 #pragma once
 
 #include <cstdint>
@@ -27,8 +28,8 @@ class Milestone {
     restart(now);
     return true;
   }
-  // The multiple of the period at or before `now` (what an event reached at `now` is named by).
-  int64_t multiple_at(int64_t now) const { return every_ > 0 ? now / every_ * every_ : 0; }
+  // The next event's env steps (what an event reached is named by: the first multiple passed).
+  int64_t next() const { return next_; }
 
  private:
   int64_t every_ = 0;

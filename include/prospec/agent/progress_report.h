@@ -56,7 +56,8 @@ class ProgressReporter {
   // same figure as that line's ETA), plus advice for pixels on a CPU.
   std::optional<std::string> estimate();
   ProgressContext& context() { return context_; }
-  // Samples the pace spans at most (with the node's 10 s progress period, 5 minutes).
+  // Samples the pace spans at most (a line per episode: the last 30 episodes; per 10 s of the
+  // node's timer: 5 minutes).
   static constexpr size_t kPaceSamples = 31;
 
  private:

@@ -89,9 +89,10 @@ class Learner {
   // replay is empty. Throws UpdateAbandoned (update_abandon.h), with nothing of the update done,
   // when the abandon flag is raised before its first optimiser step. Throws NonFiniteUpdate
   // when a loss or the gradient norm is NaN or infinite (a diverging learner), before the step
-  // it would spoil: no weight takes a non-finite value, so the acting copy, the autosaves and a
-  // checkpoint keep finite weights (found in the critic's losses or norms: the update changed
-  // nothing; in the actor's loss: that update's critic step, taken with finite values, stays).
+  // it would spoil, so that no step is taken with non-finite values: found in the critic's or
+  // auxiliary losses or the gradient norms, no weight or optimiser state changed (the random
+  // streams did move); found in the actor's or temperature's loss, those two steps were skipped
+  // and the rest of the update (its critic step, the targets, the count) was done.
   std::map<std::string, double> update(int64_t env_steps);
   // The flag that abandons updates while it is true (checked between encoder chunks and before
   // the first optimiser step; nullptr: never). Not owned; it must outlive its use here.

@@ -78,8 +78,9 @@ struct AgentNodeOptions {
   double progress_period = 10.0;
   int markers_every = 1;  // publish imagined trajectories every n planner actions
   MarkerStyle markers;
-  bool exit_when_done = true;  // shut down after train.total_env_steps (final checkpoint)
-  double resend_after = 5.0;   // s (wall) without a new observation: resend the last answer
+  // At train.total_env_steps: the final evaluation, then the final checkpoint, then shut down.
+  bool exit_when_done = true;
+  double resend_after = 5.0;  // s (wall) without a new observation: resend the last answer
   std::vector<std::string> allowed_observation_publishers;  // besides the simulator; resolved
   // Simulator node names (e.g. "sim0/mujoco_sim"), one stream each; empty: one stream on the
   // node's own (remapped) observation/action topics and describe_service.
@@ -151,7 +152,8 @@ class AgentNode {
   void on_busy_timer(const ros::WallTimerEvent&);
   void finish_if_done(uint64_t env_steps);
   void progress_if_due();
-  void print_progress();  // the progress line now (acting and timer threads)
+  void print_progress();         // the progress line now (acting and timer threads)
+  void print_progress_locked();  // the same, progress_mutex_ held
 
   AgentNodeOptions options_;
   ros::NodeHandle nh_, private_nh_, service_nh_;
@@ -179,7 +181,7 @@ class AgentNode {
   std::mutex answer_mutex_;  // every stream's last_answer / resent (acting and timer threads)
   int planner_actions_ = 0;
   int realised_tracks_ = 0;
-  bool final_evaluation_requested_ = false;  // train.total_env_steps reached (exit_when_done)
+  bool final_evaluation_requested_ = false;  // said once: total_env_steps reached
   bool finished_ = false;
   // The progress line's rate is over the last interval, not since the start: the random-action
   // phase at the start runs far faster than learning and would make the ETA far too short.
