@@ -25,3 +25,5 @@ variants:
                prospec.latent_consistency_gradient=dynamics,
                prospec.latent_consistency_decay=0.5, prospec.latent_consistency_steps=3,
                prospec.flow_scale_bound=0.5]
+  # The clamp at 0.5 alone (no term): whether the term or the tighter clamp costs the return
+  bound05: [prospec.flow_scale_bound=0.5]
