@@ -279,28 +279,31 @@ struct AgentRuntime::Impl {
   // A failed autosave (a full disk) leaves the previous one as it was and training goes on; the
   // next answer's note says why.
   void autosave() {
-    learner->pause();
-    try {
-      save_to(std::filesystem::path(options.run_dir) / "autosave", config.train.checkpoint_replay,
-              /*keep_previous=*/true);
-    } catch (const std::exception& e) {
-      autosave_failure = "autosave at " + std::to_string(agent->progress().env_steps) +
-                         " env steps failed, training goes on with the previous autosave kept: " +
-                         core::error_text(e);
-    }
-    learner->resume();
+    save_during_training(std::filesystem::path(options.run_dir) / "autosave",
+                         config.train.checkpoint_replay, /*keep_previous=*/true,
+                         "autosave at " + std::to_string(agent->progress().env_steps) +
+                             " env steps failed, training goes on with the previous autosave kept");
   }
 
   // The weights at `multiple` env steps (run_dir/checkpoints/<multiple>, no replay), for checks of
   // a run's middle; a failure is said as an autosave's is.
   void keep(int64_t multiple) {
+    save_during_training(
+        std::filesystem::path(options.run_dir) / "checkpoints" / std::to_string(multiple),
+        /*include_replay=*/false, /*keep_previous=*/false,
+        "keeping the weights at " + std::to_string(multiple) +
+            " env steps failed, training goes on");
+  }
+
+  // A save the acting thread makes on its own schedule: the learner paused around it; a failure
+  // becomes the next answer's note (`failure`: what failed), not an exception.
+  void save_during_training(const std::filesystem::path& dir, bool include_replay,
+                            bool keep_previous, const std::string& failure) {
     learner->pause();
     try {
-      save_to(std::filesystem::path(options.run_dir) / "checkpoints" / std::to_string(multiple),
-              /*include_replay=*/false);
+      save_to(dir, include_replay, keep_previous);
     } catch (const std::exception& e) {
-      autosave_failure = "keeping the weights at " + std::to_string(multiple) +
-                         " env steps failed, training goes on: " + core::error_text(e);
+      autosave_failure = failure + ": " + core::error_text(e);
     }
     learner->resume();
   }
