@@ -6,7 +6,8 @@ obs: pixels
 profile: config/profiles/cpu_pixels.yaml
 tasks: [cartpole_swingup]
 seeds: [1, 2, 3]
-set: [train.total_env_steps=100000, train.checkpoint_every_env_steps=5000]
+# The encoder's and auxiliary heads' rate as these runs had it (the profile's until 2026-12-23)
+set: [sac.encoder_lr=1.0e-4, aux.lr=1.0e-4, train.total_env_steps=100000, train.checkpoint_every_env_steps=5000]
 variants:
   prospec: []
   prospec_np: [prospec.planner_enabled=false]

@@ -13,6 +13,9 @@ seeds: [1, 2, 3]
 set: [train.total_env_steps=100000, train.checkpoint_every_env_steps=5000]
 variants:
   prospec_enc1e3: [sac.encoder_lr=1.0e-3, aux.lr=1.0e-3]
+  # The rate is the CPU pixel profile's since 2026-12-23: with the line above, issue 25's
+  # ProSpec / ProSpec-NP evidence pair (3 seeds each, 100k env steps)
+  prospec_np_enc1e3: [sac.encoder_lr=1.0e-3, aux.lr=1.0e-3, prospec.planner_enabled=false]
   # train.csv's grad_norm showed the clip at 10 binding 5-16x from 10k env steps on (the critic,
   # encoder and auxiliary gradients clipped together): the same without the clip
   prospec_enc1e3_noclip: [sac.encoder_lr=1.0e-3, aux.lr=1.0e-3, sac.grad_clip_norm=0]

@@ -7,7 +7,8 @@ obs: pixels
 profile: config/profiles/cpu_pixels.yaml
 tasks: [cartpole_swingup]
 seeds: [1, 2]
-set: [train.total_env_steps=30000, train.checkpoint_every_env_steps=5000]
+# The encoder's and auxiliary heads' rate as these runs had it (the profile's until 2026-12-23)
+set: [sac.encoder_lr=1.0e-4, aux.lr=1.0e-4, train.total_env_steps=30000, train.checkpoint_every_env_steps=5000]
 variants:
   bf16: []
   fp32: [system.encoder_precision=fp32, system.encoder_channels_last=false,

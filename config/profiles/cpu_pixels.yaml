@@ -17,9 +17,14 @@ sac:
   actor_lr: 1.0e-3            # CURL's DMC rate (Table 14: 1e-4): the smaller batch takes 4x
   critic_lr: 1.0e-3           #   fewer samples per update
   alpha_lr: 1.0e-3
-  encoder_lr: 1.0e-4          # Table 14; the collapsed run had 1e-3 (the state profile's)
+  encoder_lr: 1.0e-3          # Table 14: 1e-4. At 1e-4 beside the critic's 1e-3 ProSpec sat at
+                              # 200-275 from 40k env steps (252 at 100k); at 1e-3 (DrQ's, CURL's:
+                              # the critic moves the encoder at its own rate) 250-390 over
+                              # 20k-75k and 437-518 at 80k-90k, no collapse (cartpole, seed 1;
+                              # grids/pixels_cartpole_lr.yaml). The ROS run that collapsed at 28k
+                              # had 1e-3 without the clip and the state profile's networks
 aux:
-  lr: 1.0e-4                  # Table 14, with the encoder it shapes
+  lr: 1.0e-3                  # with the encoder it shapes (same runs)
 train:
   eval_every_env_steps: 5000  # the 25k and 50k returns measured, not interpolated
   eval_episodes: 5            # Table 14: 10 (each evaluation runs them twice: policy, planner)

@@ -2,6 +2,7 @@
 // trip, and the shipped config files.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <utility>
 #include <variant>
 
@@ -268,6 +269,23 @@ TEST(ConfigTest, EveryTaskHasItsConfigFile) {
     EXPECT_EQ(load_config_file(dir + task + ".yaml").env.task, task);
     EXPECT_NO_THROW(parse_config("env: {task: " + task + "}")) << task;
   }
+}
+
+// Every shipped profile applies on top of every task's config: a key a profile misspells or a
+// value out of range would stop a user's run at its first line.
+TEST(ConfigTest, EveryShippedProfileAppliesToEveryTask) {
+  const std::filesystem::path dir = std::filesystem::path(PROSPEC_SOURCE_DIR) / "config";
+  int profiles = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "profiles")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++profiles;
+    for (const auto name : kTaskNames) {
+      Config config = load_config_file((dir / (std::string(name) + ".yaml")).string());
+      EXPECT_NO_THROW(apply_profile_file(config, entry.path().string()))
+          << entry.path() << " on " << name;
+    }
+  }
+  EXPECT_GE(profiles, 2);  // cpu_state and cpu_pixels at least
 }
 
 }  // namespace
