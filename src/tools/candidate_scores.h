@@ -18,6 +18,11 @@ struct CandidateScores {
   // actions led to), and the MSE of "nothing changes" (z_0) against it, the baseline a model
   // must beat to predict anything.
   std::vector<double> latent_mse, still_mse;
+  // Two more scores of each candidate, so that a pick by them is compared with the planner's on
+  // the same candidates: the critic alone, minQ(z_0, a_0) (the planner at t = 0), and the real
+  // return: the rewards the simulator gives for a_0..a_{t-1}, discounted, plus gamma^t
+  // minQ(z_t, a_t) on the real latent (TD-MPC's score, a perfect reward and dynamics model).
+  std::vector<double> critic_q, real_return;
 };
 
 }  // namespace prospec::tools

@@ -60,7 +60,8 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
     s.restore_error = std::max(s.restore_error, restore(physics_state, observation));
     // The same actions in the restored simulator: the real CQ, and each step's imagined latent
     // (and z_0, "nothing changes") against the real one.
-    const auto real = real_latents(plan.actions[i]);
+    const auto rollout = real_rollout(plan.actions[i]);
+    const auto& real = rollout.latents;
     double real_cq = 0;
     for (size_t j = 0; j < real.size(); ++j) {
       real_cq += std::pow(planner_discount_, j) * min_q(real[j], plan.actions[i][j]);
@@ -72,6 +73,16 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
           (plan.latents[i][0].to(torch::kFloat64) - z).pow(2).mean().item<double>();
       ++counts[j - 1];
     }
+    double real_return = 0;
+    for (size_t j = 0; j < rollout.rewards.size(); ++j) {
+      real_return += std::pow(planner_discount_, j) * rollout.rewards[j];
+    }
+    if (rollout.complete) {  // bootstrapped at z_t; not after a terminal or unstable step
+      const size_t t = real.size() - 1;
+      real_return += std::pow(planner_discount_, t) * min_q(real[t], plan.actions[i][t]);
+    }
+    s.real_return.push_back(real_return);
+    s.critic_q.push_back(min_q(plan.latents[i][0], plan.actions[i][0]));
     s.real_cq.push_back(real_cq);
     std::vector<double> values;
     for (int r = 0; r < options_.value_rollouts; ++r) {
@@ -112,17 +123,19 @@ double PlannerCheck::min_q(const torch::Tensor& z, const torch::Tensor& action) 
       .item<double>();
 }
 
-std::vector<torch::Tensor> PlannerCheck::real_latents(const torch::Tensor& actions) {
-  std::vector<torch::Tensor> latents;
+PlannerCheck::RealRollout PlannerCheck::real_rollout(const torch::Tensor& actions) {
+  RealRollout rollout;
   for (int64_t j = 0; j < actions.size(0); ++j) {
     if (j > 0) {
       const auto ts = probe_.step(to_vector(actions[j - 1]));
+      rollout.rewards.push_back(ts.reward);
       agent_.observe_evaluation({{}, ts.state, {}}, options_.probe_stream);
       if (ts.last) break;  // the task ended (or went unstable): nothing to score after it
     }
-    latents.push_back(agent_.latent_now(options_.probe_stream));
+    rollout.latents.push_back(agent_.latent_now(options_.probe_stream));
   }
-  return latents;
+  rollout.complete = int64_t(rollout.latents.size()) == actions.size(0);
+  return rollout;
 }
 
 double PlannerCheck::value(const torch::Tensor& first_action) {

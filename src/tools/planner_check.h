@@ -14,6 +14,11 @@
 //                tells first actions apart by where the chaos takes them, not by what the
 //                policy can expect of them; value_noise (the rollouts' standard error) says how
 //                much of value_spread is that.
+//   critic Q     minQ(z_0, a_0): the critic alone, what the planner scores at t = 0;
+//   real return  the simulator's rewards for a_0..a_{t-1}, discounted, + gamma^t minQ(z_t, a_t)
+//                on the real latent: the score of a planner with a perfect reward and dynamics
+//                model that sums rewards and bootstraps once (TD-MPC's) instead of eq. 32's
+//                sum of Q-values;
 //   mean distance  how far the candidate's first action is from the policy mean (L2): whether
 //                the pick explores as much as the policy sample ProSpec-NP would execute.
 //   latent MSE   per horizon step, the imagined latent against the real one, beside the MSE of
@@ -56,9 +61,15 @@ class PlannerCheck {
   // difference between the probe's observation and `observation`.
   double restore(const std::vector<double>& physics_state, const std::vector<float>& observation);
   double min_q(const torch::Tensor& z, const torch::Tensor& action);  // z [D], action [A]
-  // The latents of the observations a_0..a_{t-1} (of actions [t+1, A]) really lead to from the
-  // restored state, z_0 first; fewer than t+1 where the task ended.
-  std::vector<torch::Tensor> real_latents(const torch::Tensor& actions);
+  // What a_0..a_{t-1} (of actions [t+1, A]) really lead to from the restored state: the latents
+  // of the observations, z_0 first, and the rewards on the way; fewer than t+1 latents where
+  // the task ended or went unstable (complete: false).
+  struct RealRollout {
+    std::vector<torch::Tensor> latents;
+    std::vector<double> rewards;
+    bool complete = false;
+  };
+  RealRollout real_rollout(const torch::Tensor& actions);
   double value(const torch::Tensor& first_action);  // one rollout, a_0 [A]
 
   core::Agent& agent_;

@@ -73,7 +73,8 @@ int run(const Options& o) {
     fs::create_directories(o.out_dir);
     rows.open(fs::path(o.out_dir) / "planner_check.csv");
     if (!rows) throw std::runtime_error("cannot write " + o.out_dir + "/planner_check.csv");
-    rows << "episode,step,candidate,chosen,imagined_cq,real_cq,value,mean_distance\n";
+    rows << "episode,step,candidate,chosen,imagined_cq,real_cq,value,mean_distance,critic_q,"
+            "real_return\n";
   }
   std::printf(
       "%s, %lld env steps, k = %d, t = %d, %s candidates, value: %d rollout(s) of %d agent steps "
@@ -94,7 +95,7 @@ int run(const Options& o) {
         for (size_t i = 0; i < s.value.size(); ++i) {
           rows << e << ',' << step << ',' << i << ',' << (int64_t(i) == s.chosen) << ','
                << s.imagined_cq[i] << ',' << s.real_cq[i] << ',' << s.value[i] << ','
-               << s.mean_distance[i] << '\n';
+               << s.mean_distance[i] << ',' << s.critic_q[i] << ',' << s.real_return[i] << '\n';
         }
       }
       ts = env.step(result.action);

@@ -92,6 +92,15 @@ void PlannerCheckSummary::add(const CandidateScores& s) {
   // NaN (left out) without distances, or when every candidate is the mean (k = 1, evaluation).
   mean("pick_distance")
       .add(s.mean_distance.empty() ? kNaN : s.mean_distance[s.chosen] / mean_of(s.mean_distance));
+  // The other two pickers on the same candidates (left out where a caller gave no such scores).
+  if (s.critic_q.size() == s.value.size()) {
+    mean("gain_critic").add(s.value[argmax(s.critic_q)] - mean_value);
+    mean("critic_rank_value").add(spearman(s.critic_q, s.value));
+  }
+  if (s.real_return.size() == s.value.size()) {
+    mean("gain_real_return").add(s.value[argmax(s.real_return)] - mean_value);
+    mean("real_return_rank_value").add(spearman(s.real_return, s.value));
+  }
   for (size_t h = 0; h < s.latent_mse.size(); ++h) {
     mean("latent_mse_h" + std::to_string(h + 1)).add(s.latent_mse[h]);
     mean("still_mse_h" + std::to_string(h + 1)).add(s.still_mse[h]);

@@ -10,6 +10,12 @@
 //   gain_vs_first    value of the pick - value of candidate 0: in evaluation (candidate 0 the
 //                    policy mean) what the planner adds to the paper's evaluation protocol;
 //   gain_real        as gain, for the real CQ's best (the planner with a perfect dynamics model);
+//   gain_critic      as gain, for the best by the critic alone, minQ(z_0, a_0) (the planner at
+//                    t = 0, on these candidates);
+//   gain_real_return as gain, for the best by the real return (rewards for a_0..a_{t-1} +
+//                    gamma^t minQ(z_t, a_t)): a planner with a perfect reward and dynamics model
+//                    that sums rewards instead of Q-values;
+//   critic_rank_value, real_return_rank_value   Spearman of those two scores with value;
 //   gain_oracle      best value - mean value (the most any choice among these k can add);
 //   value_spread     best value - worst value;
 //   value_noise      the standard error of a candidate's value over its rollouts (compare it

@@ -28,9 +28,9 @@ TEST(Spearman, OrderTiesAndConstants) {
 TEST(PlannerCheckSummary, MeansOverSteps) {
   PlannerCheckSummary s;
   // Step 1: the planner picks candidate 2, which real CQ and value also rank best.
-  s.add({{1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0, {1, 2, 0.5}, {}, {}});
+  s.add({{1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0, {1, 2, 0.5}, {}, {}, {}, {}});
   // Step 2: it picks candidate 0; real CQ ranks candidate 1 best; candidate 2 has the best value.
-  s.add({{3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9, {2, 1, 0}, {}, {}});
+  s.add({{3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9, {2, 1, 0}, {}, {}, {}, {}});
   const auto m = as_map(s);
   EXPECT_EQ(s.steps(), 2);
   EXPECT_DOUBLE_EQ(m.at("agree_real"), 0.5);
@@ -56,7 +56,7 @@ TEST(PlannerCheckSummary, MeansOverSteps) {
 
 TEST(PlannerCheckSummary, ImaginationErrorPerHorizonStepAgainstNothingChanges) {
   PlannerCheckSummary s;
-  CandidateScores a{{1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1}, {}, {}};
+  CandidateScores a{{1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1}, {}, {}, {}, {}};
   a.latent_mse = {0.1, 0.4};
   a.still_mse = {0.2, 0.3};
   CandidateScores b = a;
@@ -74,14 +74,38 @@ TEST(PlannerCheckSummary, ImaginationErrorPerHorizonStepAgainstNothingChanges) {
 
 TEST(PlannerCheckSummary, ConstantScoresLeaveCorrelationsOut) {
   PlannerCheckSummary s;
-  s.add(
-      {{1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0, {}, {}, {}});  // k = 2, imagined CQ tied, one rollout
+  s.add({{1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0, {}, {}, {}, {}, {}});  // k = 2, imagined CQ tied,
+                                                                      // one rollout
   const auto m = as_map(s);
   EXPECT_TRUE(std::isnan(m.at("rank_real")));
   EXPECT_TRUE(std::isnan(m.at("value_noise")));
   EXPECT_TRUE(std::isnan(m.at("gain_se")));  // one step: no standard error
   EXPECT_DOUBLE_EQ(m.at("gain"), 2.0 - 3.0);
   EXPECT_TRUE(std::isnan(m.at("pick_distance")));  // no distances given
+}
+
+TEST(PlannerCheckSummary, TheCriticAloneAndTheRealReturnPickOnTheSameCandidates) {
+  PlannerCheckSummary s;
+  CandidateScores a{{1, 2, 3}, {1, 2, 3}, {10, 20, 60}, 0, 2, 0, 0, {1, 1, 1}, {}, {}, {}, {}};
+  a.critic_q = {5, 4, 3};     // the critic alone picks candidate 0: 10 - 30 = -20
+  a.real_return = {0, 9, 1};  // the real return picks candidate 1: 20 - 30 = -10
+  CandidateScores b = a;
+  b.critic_q = {1, 2, 3};  // both pick candidate 2: 60 - 30 = 30
+  b.real_return = {1, 2, 3};
+  s.add(a);
+  s.add(b);
+  const auto m = as_map(s);
+  EXPECT_DOUBLE_EQ(m.at("gain_critic"), (-20.0 + 30.0) / 2);
+  EXPECT_DOUBLE_EQ(m.at("gain_real_return"), (-10.0 + 30.0) / 2);
+  EXPECT_DOUBLE_EQ(m.at("gain"), 30.0);  // the planner's pick, candidate 2, both times
+  // Ranks against value 1, 2, 3: critic 3, 2, 1 -> -1, then 1; real return 1, 3, 2 -> 0.5, then 1.
+  EXPECT_DOUBLE_EQ(m.at("critic_rank_value"), 0.0);
+  EXPECT_DOUBLE_EQ(m.at("real_return_rank_value"), 0.75);
+  // Scores without them (older callers) leave the fields out.
+  PlannerCheckSummary none;
+  none.add({{1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1}, {}, {}, {}, {}});
+  EXPECT_FALSE(as_map(none).count("gain_critic"));
+  EXPECT_FALSE(as_map(none).count("gain_real_return"));
 }
 
 }  // namespace

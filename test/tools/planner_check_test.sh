@@ -2,8 +2,9 @@
 # prospec_planner_check on a small trained cartpole checkpoint (tiny profile, state):
 #  - its self-checks: the restored probe's observation is the episode's, and the imagined CQ it
 #    recomputes with the learner's critic is the planner's own;
-#  - t = 0: a candidate's imagined and real CQ are both minQ(z_0, a_0) of the same observation,
-#    so every row has them equal and the real CQ's best is always the planner's pick;
+#  - t = 0: a candidate's imagined and real CQ, its critic Q and its real return are all
+#    minQ(z_0, a_0) of the same observation, so every row has them equal and the real CQ's best
+#    is always the planner's pick;
 #  - k = 1: no choice, so nothing gained, the pick is the best value and explores as the
 #    candidates do; as in evaluation, candidate 0 is the policy mean (distance 0);
 #  - the value rollouts sample the policy (4 of them do not agree to the last digit);
@@ -42,12 +43,19 @@ assert len(rows) == 3 * steps, f"{len(rows)} rows for {steps} steps of k = 3"
 assert float(s["restore_error"]) < 1e-6, f"restore_error {s['restore_error']}"
 assert float(s["planner_cq_error"]) < 1e-3, f"planner_cq_error {s['planner_cq_error']}"
 for r in rows:
-    assert all(math.isfinite(float(r[k])) for k in ("imagined_cq", "real_cq", "value")), r
+    assert all(math.isfinite(float(r[k]))
+               for k in ("imagined_cq", "real_cq", "value", "critic_q", "real_return")), r
     assert float(r["mean_distance"]) > 0, f"a sampled first action is the policy mean: {r}"
+# t = 2: the real return sums the simulator's rewards for a_0, a_1 and bootstraps at z_2, so it
+# is not the real CQ (a sum of three Q-values), nor the critic alone's minQ(z_0, a_0), which is
+# the first term of the imagined CQ.
+assert any(abs(float(r["real_return"]) - float(r["real_cq"])) > 1e-3 for r in rows)
+assert all(float(r["critic_q"]) != float(r["imagined_cq"]) for r in rows)
 assert sum(int(r["chosen"]) for r in rows) == steps, "one pick per step"
-for k in ("agree_real", "agree_value", "gain", "gain_oracle"):
+for k in ("agree_real", "agree_value", "gain", "gain_oracle", "gain_critic", "gain_real_return"):
     assert math.isfinite(float(s[k])), f"{k} {s[k]}"
-assert float(s["gain_oracle"]) >= float(s["gain"]) - 1e-9, "no pick beats the best"
+for k in ("gain", "gain_critic", "gain_real_return", "gain_real"):
+    assert float(s["gain_oracle"]) >= float(s[k]) - 1e-9, f"{k}: no pick beats the best"
 assert float(s["value_noise"]) > 0, f"4 sampled rollouts agree exactly: {s['value_noise']}"
 # The imagination's error per horizon step (the tiny profile's t = 2), and that of "nothing
 # changes" beside it.
@@ -64,8 +72,11 @@ python3 - "$out/t0" <<'PY' || fail "t = 0: imagined and real CQ differ"
 import csv, os, sys
 d = sys.argv[1]
 for r in csv.DictReader(open(os.path.join(d, "planner_check.csv"))):
-    a, b = float(r["imagined_cq"]), float(r["real_cq"])
-    assert abs(a - b) <= 1e-5 * max(1.0, abs(a)), r
+    # At t = 0 every score is minQ(z_0, a_0): imagined and real CQ, the critic alone, and the
+    # real return (no reward yet, bootstrapped at once).
+    a = float(r["imagined_cq"])
+    for k in ("real_cq", "critic_q", "real_return"):
+        assert abs(a - float(r[k])) <= 1e-5 * max(1.0, abs(a)), (k, r)
 PY
 [ "$(field "$out/t0/planner_check_summary.csv" agree_real)" = 1 ] || fail "t = 0: agree_real not 1"
 head -1 "$out/t0/planner_check_summary.csv" | grep -qv latent_mse_h || fail "t = 0: a horizon step"
