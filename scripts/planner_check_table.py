@@ -5,7 +5,11 @@ error over the scored steps), the imagined ranking's agreement with the real dyn
 (rank_real) and what the real dynamics' CQ would gain (gain_real), then the mean over the
 checkpoints of each group with the spread over them (sample standard deviation). A second table
 (checks that have them, as run: t6): the imagined latent's MSE against the real one per horizon
-step beside that of "nothing changes" (z_0 against the real one), and their ratio.
+step beside that of "nothing changes" (z_0 against the real one), and their ratio. A third
+(checks that have them): on the same candidates, the gain of each way to pick one: the planner
+(imagined CQ), the critic alone (minQ(z_0, a_0)), the real CQ (a perfect dynamics model) and the
+real return (the simulator's rewards + a bootstrap at z_t: a perfect reward and dynamics model),
+beside the most any pick could gain (gain_oracle).
 
 usage: scripts/planner_check_table.py DIR NAME [NAME ...]
   NAME: the prefix planner_check_variants.sh wrote: DIR/NAME_<setting>/planner_check_summary.csv
@@ -72,7 +76,31 @@ def main():
             means.append("-")
     print("| mean over checkpoints | " + " | ".join(means) + " | | |")
     horizon_table(runs, names)
+    pickers_table(runs, names)
     return 0
+
+
+PICKERS = [("gain", "planner (imagined CQ)"), ("gain_critic", "critic alone"),
+           ("gain_real", "real CQ"), ("gain_real_return", "real return"),
+           ("gain_oracle", "best possible")]
+
+
+def pickers_table(runs, names):
+    rows = []
+    for name in names:
+        path = summary(runs, name, "t6")
+        row = read(path) if path is not None else {}
+        if "gain_critic" in row:
+            rows.append((name, row))
+    if not rows:
+        return
+    print("\nOn the same candidates, what each way to pick one gains against a random candidate "
+          "(value units, mean +- standard error over the scored steps), as run:\n")
+    print("| checkpoint | " + " | ".join(label for _, label in PICKERS) + " |")
+    print("|---" * (len(PICKERS) + 1) + "|")
+    for name, row in rows:
+        cells = [f"{float(row[k]):+.3f} +- {float(row[k + '_se']):.3f}" for k, _ in PICKERS]
+        print(f"| {name} | " + " | ".join(cells) + " |")
 
 
 def horizon_table(runs, names):
