@@ -82,7 +82,8 @@ def main():
 
 PICKERS = [("gain", "planner (imagined CQ)"), ("gain_critic", "critic alone"),
            ("gain_real", "real CQ"), ("gain_real_return", "real return"),
-           ("gain_oracle", "best possible")]
+           ("gain_oracle", "best possible"), ("planner_over_critic", "planner - critic, paired"),
+           ("real_return_over_critic", "real return - critic, paired")]
 
 
 def pickers_table(runs, names):
@@ -99,7 +100,8 @@ def pickers_table(runs, names):
     print("| checkpoint | " + " | ".join(label for _, label in PICKERS) + " |")
     print("|---" * (len(PICKERS) + 1) + "|")
     for name, row in rows:
-        cells = [f"{float(row[k]):+.3f} +- {float(row[k + '_se']):.3f}" for k, _ in PICKERS]
+        cells = [f"{float(row[k]):+.3f} +- {float(row[k + '_se']):.3f}" if k in row else "-"
+                 for k, _ in PICKERS]
         print(f"| {name} | " + " | ".join(cells) + " |")
 
 

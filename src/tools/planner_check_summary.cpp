@@ -94,8 +94,13 @@ void PlannerCheckSummary::add(const CandidateScores& s) {
       .add(s.mean_distance.empty() ? kNaN : s.mean_distance[s.chosen] / mean_of(s.mean_distance));
   // The other two pickers on the same candidates (left out where a caller gave no such scores).
   if (s.critic_q.size() == s.value.size()) {
-    mean("gain_critic").add(s.value[argmax(s.critic_q)] - mean_value);
+    const double critic_pick = s.value[argmax(s.critic_q)];
+    mean("gain_critic").add(critic_pick - mean_value);
     mean("critic_rank_value").add(spearman(s.critic_q, s.value));
+    mean("planner_over_critic").add(s.value[s.chosen] - critic_pick);  // paired, step by step
+    if (s.real_return.size() == s.value.size()) {
+      mean("real_return_over_critic").add(s.value[argmax(s.real_return)] - critic_pick);
+    }
   }
   if (s.real_return.size() == s.value.size()) {
     mean("gain_real_return").add(s.value[argmax(s.real_return)] - mean_value);

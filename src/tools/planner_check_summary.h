@@ -16,6 +16,10 @@
 //                    gamma^t minQ(z_t, a_t)): a planner with a perfect reward and dynamics model
 //                    that sums rewards instead of Q-values;
 //   critic_rank_value, real_return_rank_value   Spearman of those two scores with value;
+//   planner_over_critic, real_return_over_critic   value of the planner's pick (of the real
+//                    return's best) - value of the critic alone's pick, step by step: whether
+//                    looking ahead beats the critic on the same candidates (paired, so its
+//                    standard error is smaller than the two gains' apart);
 //   gain_oracle      best value - mean value (the most any choice among these k can add);
 //   value_spread     best value - worst value;
 //   value_noise      the standard error of a candidate's value over its rollouts (compare it

@@ -98,6 +98,9 @@ TEST(PlannerCheckSummary, TheCriticAloneAndTheRealReturnPickOnTheSameCandidates)
   EXPECT_DOUBLE_EQ(m.at("gain_critic"), (-20.0 + 30.0) / 2);
   EXPECT_DOUBLE_EQ(m.at("gain_real_return"), (-10.0 + 30.0) / 2);
   EXPECT_DOUBLE_EQ(m.at("gain"), 30.0);  // the planner's pick, candidate 2, both times
+  // Paired against the critic's pick: 60 - 10, then 60 - 60; 20 - 10, then 60 - 60.
+  EXPECT_DOUBLE_EQ(m.at("planner_over_critic"), 25.0);
+  EXPECT_DOUBLE_EQ(m.at("real_return_over_critic"), 5.0);
   // Ranks against value 1, 2, 3: critic 3, 2, 1 -> -1, then 1; real return 1, 3, 2 -> 0.5, then 1.
   EXPECT_DOUBLE_EQ(m.at("critic_rank_value"), 0.0);
   EXPECT_DOUBLE_EQ(m.at("real_return_rank_value"), 0.75);
