@@ -80,29 +80,64 @@ def main():
     return 0
 
 
-PICKERS = [("gain", "planner (imagined CQ)"), ("gain_critic", "critic alone"),
-           ("gain_real", "real CQ"), ("gain_real_return", "real return"),
-           ("gain_oracle", "best possible"), ("planner_over_critic", "planner - critic, paired"),
-           ("real_return_over_critic", "real return - critic, paired")]
+PICKERS = [("planner", "planner (imagined CQ)"), ("critic_q", "critic alone"),
+           ("real_cq", "real CQ"), ("real_return", "real return")]
+PICKER_SETTINGS = [("t6", "k=3 t=6"), ("k8", "k=8"), ("mean", "k=3 t=6, mean continuations")]
+
+
+def candidate_rows(runs, name, setting):
+    """The per-candidate rows of one check in either layout, or None."""
+    for path in (runs / f"{name}_{setting}" / "planner_check.csv",
+                 runs / f"{name}_{setting}.csv"):
+        if path.exists():
+            with open(path) as f:
+                return list(csv.DictReader(f))
+    return None
+
+
+def mean_se(values):
+    return statistics.mean(values), statistics.stdev(values) / len(values) ** 0.5
 
 
 def pickers_table(runs, names):
-    rows = []
+    """Per checkpoint and setting, from the per-candidate rows: what each picker's choice gains
+    against a random candidate, and the planner's and the real return's choice against the
+    critic alone's on the same step (paired)."""
+    lines = []
     for name in names:
-        path = summary(runs, name, "t6")
-        row = read(path) if path is not None else {}
-        if "gain_critic" in row:
-            rows.append((name, row))
-    if not rows:
+        for setting, label in PICKER_SETTINGS:
+            rows = candidate_rows(runs, name, setting)
+            if not rows or "critic_q" not in rows[0]:
+                continue
+            steps = {}
+            for r in rows:
+                steps.setdefault((r["episode"], r["step"]), []).append(r)
+            gains = {key: [] for key, _ in PICKERS}
+            paired = {"planner": [], "real_return": []}
+            for cands in steps.values():
+                value = [float(c["value"]) for c in cands]
+                mean = statistics.mean(value)
+                best = {key: value[max(range(len(cands)), key=lambda i: float(cands[i][key]))]
+                        for key in ("critic_q", "real_cq", "real_return")}
+                best["planner"] = value[[c["chosen"] for c in cands].index("1")]
+                for key in gains:
+                    gains[key].append(best[key] - mean)
+                for key in paired:
+                    paired[key].append(best[key] - best["critic_q"])
+            cells = [f"{m:+.3f} +- {se:.3f}" for m, se in
+                     (mean_se(gains[key]) for key, _ in PICKERS)]
+            cells += [f"{m:+.3f} +- {se:.3f}" for m, se in
+                      (mean_se(paired[key]) for key in ("planner", "real_return"))]
+            lines.append(f"| {name}, {label} | {len(steps)} | " + " | ".join(cells) + " |")
+    if not lines:
         return
     print("\nOn the same candidates, what each way to pick one gains against a random candidate "
-          "(value units, mean +- standard error over the scored steps), as run:\n")
-    print("| checkpoint | " + " | ".join(label for _, label in PICKERS) + " |")
-    print("|---" * (len(PICKERS) + 1) + "|")
-    for name, row in rows:
-        cells = [f"{float(row[k]):+.3f} +- {float(row[k + '_se']):.3f}" if k in row else "-"
-                 for k, _ in PICKERS]
-        print(f"| {name} | " + " | ".join(cells) + " |")
+          "(value units, mean +- standard error over the scored steps), and the planner's and the "
+          "real return's pick against the critic alone's, step by step:\n")
+    print("| checkpoint, setting | steps | " + " | ".join(label for _, label in PICKERS) +
+          " | planner - critic | real return - critic |")
+    print("|---" * (len(PICKERS) + 4) + "|")
+    print("\n".join(lines))
 
 
 def horizon_table(runs, names):
