@@ -38,8 +38,13 @@ double ProbeHead::train_step(core::Learner& learner, int64_t batch) {
   if (!raw.extras.defined() || raw.extras.size(1) != kProbeTargetDim) {
     throw std::logic_error("ProbeHead: the replay stores no probe targets (extras_dim != 3)");
   }
-  auto z = encode_batch(learner, raw.obs).cpu();
-  auto loss = torch::mse_loss(net_->forward(z), raw.extras.to(torch::kFloat32));
+  // Steps loaded from a replay stored without targets (a prospec_train checkpoint resumed in the
+  // node) have NaN targets: the step trains on the others, or not at all.
+  auto targets = raw.extras.to(torch::kFloat32);
+  const auto recorded = torch::isfinite(targets).all(1).nonzero().squeeze(1);
+  if (recorded.numel() == 0) return std::numeric_limits<double>::quiet_NaN();
+  auto z = encode_batch(learner, raw.obs.index_select(0, recorded)).cpu();
+  auto loss = torch::mse_loss(net_->forward(z), targets.index_select(0, recorded).cpu());
   optimizer_->zero_grad();
   loss.backward();
   optimizer_->step();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -357,7 +358,17 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
       {int64_t{layout_.pixels}, layout_.frame_height, layout_.frame_width, layout_.state_dim,
        layout_.action_dim, layout_.extras_dim, layout_.frame_stack, layout_.capacity},
       torch::kInt64);
-  if (!layout.sizes().equals(expected.sizes()) || !torch::equal(layout, expected)) {
+  if (!layout.sizes().equals(expected.sizes())) {
+    throw std::runtime_error("ReplayBuffer::load: the stored replay has another layout");
+  }
+  // A replay stored without per-step extras (prospec_train's, no probe) loads into one that
+  // keeps them (the node's, for its probe): those steps' extras are NaN, "not recorded", and a
+  // reader of the extras leaves them out. Any other difference is another layout.
+  const int64_t kExtras = 5;  // the extras_dim entry of `expected`
+  auto stored_layout = layout.clone();
+  const bool extras_missing = stored_layout[kExtras].item<int64_t>() == 0 && layout_.extras_dim > 0;
+  if (extras_missing) stored_layout[kExtras] = layout_.extras_dim;
+  if (!torch::equal(stored_layout, expected)) {
     throw std::runtime_error("ReplayBuffer::load: the stored replay has another layout");
   }
   const int64_t total = read_scalar(archive, "total");
@@ -375,7 +386,7 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
   torch::Tensor frames, states, extras;
   if (layout_.pixels) frames = read("frames", frames_);
   if (!layout_.pixels) states = read("states", states_);
-  if (layout_.extras_dim > 0) extras = read("extras", extras_);
+  if (layout_.extras_dim > 0 && !extras_missing) extras = read("extras", extras_);
   auto actions = read("actions", actions_);
   auto rewards = read("rewards", rewards_);
   auto discounts = read("discounts", discounts_);
@@ -388,6 +399,7 @@ void ReplayBuffer::load(torch::serialize::InputArchive& archive) {
   if (frames.defined()) frames_.narrow(0, 0, stored).copy_(frames);
   if (states.defined()) states_.narrow(0, 0, stored).copy_(states);
   if (extras.defined()) extras_.narrow(0, 0, stored).copy_(extras);
+  if (extras_missing) extras_.narrow(0, 0, stored).fill_(std::numeric_limits<float>::quiet_NaN());
   actions_.narrow(0, 0, stored).copy_(actions);
   rewards_.narrow(0, 0, stored).copy_(rewards);
   discounts_.narrow(0, 0, stored).copy_(discounts);

@@ -8,6 +8,8 @@
 
 #include <torch/torch.h>
 
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
@@ -108,6 +110,56 @@ TEST(ProbeHead, DecodesHeldOutLatentsFarBetterThanTheTargetsMean) {
   // Predicting the held-out mean (the best constant) scores `variance`; below a quarter of it
   // the probe explains more than three quarters of what it decodes (R^2 > 0.75).
   EXPECT_LT(error, 0.25 * variance) << "variance " << variance;
+}
+
+// Steps whose targets were not recorded (NaN: loaded from a replay stored without them) are left
+// out of the probe's step; a batch of nothing else changes nothing.
+TEST(ProbeHead, LeavesOutStepsWithoutTargets) {
+  auto config =
+      core::load_config_file(std::string(PROSPEC_SOURCE_DIR) + "/test/agent/small_state.yaml");
+  config.env.task = "cartpole_swingup";
+  config.replay.store_body_positions = true;
+  core::AgentSpec spec;
+  spec.task = config.env.task;
+  spec.state_dim = 5;
+  spec.action_dim = 1;
+  spec.action_low = {-1};
+  spec.action_high = {1};
+  spec.extras_dim = kProbeTargetDim;
+  core::Agent agent(config, spec);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const auto all = episodes(3, 1, 40);
+  const auto& episode = all.front();
+  for (size_t n = 0; n < episode.size(); ++n) {
+    core::AgentObservation obs;
+    obs.state = std::vector<float>(episode[n].state.begin(), episode[n].state.end());
+    obs.extras.assign(kProbeTargetDim, nan);
+    if (n == 0) {
+      agent.begin_episode(obs);
+    } else {
+      agent.observe({0.0}, 0, 1, obs, n + 1 == episode.size());
+    }
+  }
+  ProbeHead probe(config.network.latent_dim, 32, 1e-3, 3);
+  const auto z = torch::zeros({1, config.network.latent_dim});
+  const auto before = probe.decode(z);
+  EXPECT_TRUE(std::isnan(probe.train_step(agent.learner(), 16)));
+  EXPECT_TRUE(torch::equal(probe.decode(z), before));  // nothing to learn from: no step
+  // With recorded targets in the replay too, the step trains on them and its loss is finite.
+  for (size_t n = 0; n < episode.size(); ++n) {
+    core::AgentObservation obs;
+    obs.state = std::vector<float>(episode[n].state.begin(), episode[n].state.end());
+    obs.extras = std::vector<float>(episode[n].targets.begin(), episode[n].targets.end());
+    if (n == 0) {
+      agent.begin_episode(obs);
+    } else {
+      agent.observe({0.0}, 0, 1, obs, n + 1 == episode.size());
+    }
+  }
+  double loss = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 20 && std::isnan(loss); ++i) loss = probe.train_step(agent.learner(), 16);
+  EXPECT_TRUE(std::isfinite(loss));
+  EXPECT_FALSE(torch::equal(probe.decode(z), before));
 }
 
 }  // namespace

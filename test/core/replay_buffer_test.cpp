@@ -288,5 +288,49 @@ TEST(ReplayBufferTest, SaveLoadRoundTripAndLayoutMismatch) {
   EXPECT_EQ(other.total_steps_added(), 0);
 }
 
+// prospec_train keeps no extras; the node keeps the probe's targets in them. A replay of the
+// first loads into the second with its steps' extras NaN (not recorded), everything else equal;
+// extras stored where the loader keeps none, or of another width, are another layout.
+TEST(ReplayBufferTest, AReplayWithoutExtrasLoadsIntoOneThatKeepsThemAsNotRecorded) {
+  ReplayBuffer plain(pixel_layout(16));
+  fill(plain, 2, 5);
+  torch::serialize::OutputArchive out;
+  plain.save(out);
+  std::stringstream bytes;
+  out.save_to(bytes);
+  auto with_extras = [](int64_t dim) {
+    auto l = pixel_layout(16);
+    l.extras_dim = dim;
+    return l;
+  };
+  ReplayBuffer keeping(with_extras(3));
+  torch::serialize::InputArchive in;
+  in.load_from(bytes);
+  keeping.load(in);
+  EXPECT_EQ(keeping.total_steps_added(), plain.total_steps_added());
+  auto g1 = make_generator(4, GeneratorRole::kReplay);
+  auto g2 = make_generator(4, GeneratorRole::kReplay);
+  auto a = plain.sample(32, 0, g1), b = keeping.sample(32, 0, g2);
+  EXPECT_TRUE(torch::equal(a.obs, b.obs));
+  EXPECT_TRUE(torch::equal(a.action, b.action));
+  EXPECT_TRUE(torch::equal(a.reward, b.reward));
+  ASSERT_TRUE(b.extras.defined());
+  EXPECT_EQ(b.extras.size(1), 3);
+  EXPECT_TRUE(torch::isnan(b.extras).all().item<bool>());
+  // The other way round (extras stored, none kept) and another width stay refused.
+  torch::serialize::OutputArchive out2;
+  keeping.save(out2);
+  std::stringstream bytes2;
+  out2.save_to(bytes2);
+  for (auto layout : {pixel_layout(16), with_extras(6)}) {
+    ReplayBuffer other(layout);
+    bytes2.seekg(0);
+    torch::serialize::InputArchive in2;
+    in2.load_from(bytes2);
+    EXPECT_THROW(other.load(in2), std::runtime_error);
+    EXPECT_EQ(other.total_steps_added(), 0);
+  }
+}
+
 }  // namespace
 }  // namespace prospec::core

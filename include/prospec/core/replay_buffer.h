@@ -39,7 +39,8 @@ struct ReplayBatch {
   torch::Tensor action;    // [B, A]
   torch::Tensor reward;    // [B, 1]
   torch::Tensor discount;  // [B, 1]: the environment's (1, or 0 after a terminal state)
-  torch::Tensor extras;    // [B, E] of obs, undefined when extras_dim == 0
+  torch::Tensor extras;    // [B, E] of obs, undefined when extras_dim == 0; NaN rows: not
+                           // recorded (steps loaded from a replay stored without extras)
   // Filled when sequence_length U > 0: o_1..o_U, a_0..a_{U-1}, r_1..r_U, valid (float).
   torch::Tensor future_obs, future_actions, future_rewards, future_valid;
   torch::Tensor indices;  // [B] int64 global step index of o_0 (for tests and debugging)
