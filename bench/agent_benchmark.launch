@@ -36,7 +36,8 @@
     <arg name="output" value="log"/>
   </include>
   <param name="prospec/autosave_every_env_steps" value="0"/>
-  <param name="prospec/eval_every_env_steps" value="0"/>
+  <!-- no evaluation episodes: the benchmark times training steps only -->
+  <param name="prospec/eval_episodes" value="0"/>
   <param name="prospec/exit_when_done" value="false"/>
   <param name="prospec/probe" value="$(arg probe)"/>
   <param name="prospec/overlap_updates" value="$(arg overlap)"/>
