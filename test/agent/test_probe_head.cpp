@@ -59,20 +59,31 @@ std::vector<std::vector<Step>> episodes(uint64_t seed, int count, int length) {
   return out;
 }
 
-TEST(ProbeHead, DecodesHeldOutLatentsFarBetterThanTheTargetsMean) {
+// The small state config on cartpole_swingup, keeping the probe's targets as the runtime does.
+core::Config probe_config() {
   auto config =
       core::load_config_file(std::string(PROSPEC_SOURCE_DIR) + "/test/agent/small_state.yaml");
   config.env.task = "cartpole_swingup";
-  config.replay.capacity = 4000;
   config.replay.store_body_positions = true;  // the extras, as the runtime sets it
+  return config;
+}
+
+// Cartpole's dimensions, with the probe's targets as the replay's extras.
+core::AgentSpec cartpole_probe_spec() {
   core::AgentSpec spec;
-  spec.task = config.env.task;
+  spec.task = "cartpole_swingup";
   spec.state_dim = 5;
   spec.action_dim = 1;
   spec.action_low = {-1};
   spec.action_high = {1};
   spec.extras_dim = kProbeTargetDim;
-  core::Agent agent(config, spec);
+  return spec;
+}
+
+TEST(ProbeHead, DecodesHeldOutLatentsFarBetterThanTheTargetsMean) {
+  auto config = probe_config();
+  config.replay.capacity = 4000;
+  core::Agent agent(config, cartpole_probe_spec());
   for (const auto& episode : episodes(1, 8, 250)) {
     for (size_t n = 0; n < episode.size(); ++n) {
       core::AgentObservation obs;
@@ -115,18 +126,8 @@ TEST(ProbeHead, DecodesHeldOutLatentsFarBetterThanTheTargetsMean) {
 // Steps whose targets were not recorded (NaN: loaded from a replay stored without them) are left
 // out of the probe's step; a batch of nothing else changes nothing.
 TEST(ProbeHead, LeavesOutStepsWithoutTargets) {
-  auto config =
-      core::load_config_file(std::string(PROSPEC_SOURCE_DIR) + "/test/agent/small_state.yaml");
-  config.env.task = "cartpole_swingup";
-  config.replay.store_body_positions = true;
-  core::AgentSpec spec;
-  spec.task = config.env.task;
-  spec.state_dim = 5;
-  spec.action_dim = 1;
-  spec.action_low = {-1};
-  spec.action_high = {1};
-  spec.extras_dim = kProbeTargetDim;
-  core::Agent agent(config, spec);
+  const auto config = probe_config();
+  core::Agent agent(config, cartpole_probe_spec());
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const auto all = episodes(3, 1, 40);
   const auto& episode = all.front();
