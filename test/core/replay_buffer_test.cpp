@@ -3,6 +3,9 @@
 // saved before streams existed.
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <string>
+
 #include "prospec/core/generators.h"
 #include "prospec/core/replay_buffer.h"
 
@@ -39,6 +42,22 @@ int64_t fill(ReplayBuffer& replay, int episodes, int length, int64_t start = 0) 
     }
   }
   return g;
+}
+
+// A replay's checkpoint bytes, and a replay loaded from such bytes (throws as load() does).
+std::string saved(const ReplayBuffer& replay) {
+  torch::serialize::OutputArchive out;
+  replay.save(out);
+  std::stringstream bytes;
+  out.save_to(bytes);
+  return bytes.str();
+}
+
+void load_bytes(ReplayBuffer& replay, const std::string& bytes) {
+  std::stringstream stream(bytes);
+  torch::serialize::InputArchive in;
+  in.load_from(stream);
+  replay.load(in);
 }
 
 TEST(ReplayBufferTest, StacksNeverCrossEpisodesAndRepeatTheFirstFrame) {
@@ -266,14 +285,9 @@ TEST(ReplayBufferTest, BadInputIsRefusedAndChangesNothing) {
 TEST(ReplayBufferTest, SaveLoadRoundTripAndLayoutMismatch) {
   ReplayBuffer replay(pixel_layout(16));
   fill(replay, 3, 6);
-  torch::serialize::OutputArchive out;
-  replay.save(out);
-  std::stringstream bytes;
-  out.save_to(bytes);
+  const std::string bytes = saved(replay);
   ReplayBuffer copy(pixel_layout(16));
-  torch::serialize::InputArchive in;
-  in.load_from(bytes);
-  copy.load(in);
+  load_bytes(copy, bytes);
   auto g1 = make_generator(9, GeneratorRole::kReplay);
   auto g2 = make_generator(9, GeneratorRole::kReplay);
   auto a = replay.sample(64, 3, g1), b = copy.sample(64, 3, g2);
@@ -281,10 +295,7 @@ TEST(ReplayBufferTest, SaveLoadRoundTripAndLayoutMismatch) {
   EXPECT_TRUE(torch::equal(a.future_obs, b.future_obs));
   EXPECT_TRUE(torch::equal(a.action, b.action));
   ReplayBuffer other(pixel_layout(32));
-  bytes.seekg(0);
-  torch::serialize::InputArchive in2;
-  in2.load_from(bytes);
-  EXPECT_THROW(other.load(in2), std::runtime_error);
+  EXPECT_THROW(load_bytes(other, bytes), std::runtime_error);
   EXPECT_EQ(other.total_steps_added(), 0);
 }
 
@@ -294,19 +305,13 @@ TEST(ReplayBufferTest, SaveLoadRoundTripAndLayoutMismatch) {
 TEST(ReplayBufferTest, AReplayWithoutExtrasLoadsIntoOneThatKeepsThemAsNotRecorded) {
   ReplayBuffer plain(pixel_layout(16));
   fill(plain, 2, 5);
-  torch::serialize::OutputArchive out;
-  plain.save(out);
-  std::stringstream bytes;
-  out.save_to(bytes);
   auto with_extras = [](int64_t dim) {
     auto l = pixel_layout(16);
     l.extras_dim = dim;
     return l;
   };
   ReplayBuffer keeping(with_extras(3));
-  torch::serialize::InputArchive in;
-  in.load_from(bytes);
-  keeping.load(in);
+  load_bytes(keeping, saved(plain));
   EXPECT_EQ(keeping.total_steps_added(), plain.total_steps_added());
   auto g1 = make_generator(4, GeneratorRole::kReplay);
   auto g2 = make_generator(4, GeneratorRole::kReplay);
@@ -318,16 +323,10 @@ TEST(ReplayBufferTest, AReplayWithoutExtrasLoadsIntoOneThatKeepsThemAsNotRecorde
   EXPECT_EQ(b.extras.size(1), 3);
   EXPECT_TRUE(torch::isnan(b.extras).all().item<bool>());
   // The other way round (extras stored, none kept) and another width stay refused.
-  torch::serialize::OutputArchive out2;
-  keeping.save(out2);
-  std::stringstream bytes2;
-  out2.save_to(bytes2);
+  const std::string with_targets = saved(keeping);
   for (auto layout : {pixel_layout(16), with_extras(6)}) {
     ReplayBuffer other(layout);
-    bytes2.seekg(0);
-    torch::serialize::InputArchive in2;
-    in2.load_from(bytes2);
-    EXPECT_THROW(other.load(in2), std::runtime_error);
+    EXPECT_THROW(load_bytes(other, with_targets), std::runtime_error);
     EXPECT_EQ(other.total_steps_added(), 0);
   }
 }
