@@ -3,6 +3,7 @@
 
 set(PROSPEC_CORE_SOURCES
   src/core/networks.cpp
+  src/core/convolution_check.cpp  # oneDNN's convolutions against libtorch's reference kernels
   src/core/config.cpp
   src/core/config_field.cpp
   src/core/config_fields.cpp
@@ -71,7 +72,8 @@ target_link_libraries(prospec_core_benchmark prospec_warnings)
 
 
 prospec_add_gtest(prospec_core_test
-  SOURCES test/core/networks_test.cpp test/core/replay_buffer_test.cpp
+  SOURCES test/core/networks_test.cpp test/core/convolution_check_test.cpp
+          test/core/replay_buffer_test.cpp
           test/core/config_test.cpp
           test/core/checkpoint_test.cpp test/core/prospec_integration_test.cpp
           test/core/sac_learner_test.cpp

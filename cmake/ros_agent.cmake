@@ -116,6 +116,10 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/agent_reproducible_streams.test DEPENDENCIES agent_reproducible_test_node)
     add_rostest(test/ros/agent_async_differs_streams.test
       DEPENDENCIES agent_reproducible_test_node)
+    # The simulators' lock-step recovery firing often: observations that come twice are
+    # answered once, the same (Debian 13's CTest met a republish at the first observation).
+    add_rostest(test/ros/agent_reproducible_republish.test
+      DEPENDENCIES agent_reproducible_test_node)
   endif()
   # A learner that diverges mid-run: /diagnostics ERROR, acting and services go on (issue 30).
   prospec_add_rostest(agent_learner_failure_test_node TEST test/ros/agent_learner_failure.test

@@ -54,7 +54,7 @@ ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
   validate(config);
   check_spec(spec);
   const auto shape = observation_shape(config, spec);
-  encoder_ = Encoder(config.network, shape, encoder_compute(config.system));
+  encoder_ = Encoder(config.network, shape, encoder_compute(config, shape));
   actor_ = Actor(config.network.latent_dim, spec.action_dim, config.network);
   critic_ = Critic(config.network.latent_dim, spec.action_dim, config.network);
   encoder_->to(device_);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "prospec/core/checkpoint.h"
+#include "prospec/core/convolution_check.h"
 #include "prospec/core/generators.h"
 #include "prospec/core/latent_dynamics.h"
 #include "prospec/core/precision_support.h"
@@ -61,12 +62,19 @@ torch::Device resolve_device(const SystemConfig& config) {
   throw std::invalid_argument("system.device must be 'cpu' or 'cuda', got '" + config.device + "'");
 }
 
-EncoderCompute encoder_compute(const SystemConfig& config, std::string* note) {
-  const std::string fallback = encoder_precision_note(config);
-  if (note) *note = fallback;
+EncoderCompute encoder_compute(const Config& config, const ObservationShape& shape,
+                               std::string* note) {
+  const auto& system = config.system;
+  const std::string fallback = encoder_precision_note(system);
   EncoderCompute compute;
-  compute.channels_last = config.encoder_channels_last;
-  if (config.encoder_precision == "bf16" && fallback.empty()) compute.dtype = torch::kBFloat16;
+  compute.channels_last = system.encoder_channels_last;
+  if (system.encoder_precision == "bf16" && fallback.empty()) compute.dtype = torch::kBFloat16;
+  std::string layout;
+  if (system.device == "cpu") {
+    compute = checked_encoder_compute(config.network, shape, compute, &layout);
+  }
+  if (note)
+    *note = fallback.empty() ? layout : layout.empty() ? fallback : fallback + "; " + layout;
   return compute;
 }
 
@@ -144,7 +152,7 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
     ~RestoreGlobal() { set_generator_state(gen, state); }
   } restore{const_cast<at::Generator&>(global), caller_state};
   const auto shape = observation_shape(config, spec);
-  const auto compute = encoder_compute(config.system);
+  const auto compute = encoder_compute(config, shape);
   encoder_ = Encoder(config.network, shape, compute);
   target_encoder_ = Encoder(config.network, shape, compute);
   actor_ = Actor(config.network.latent_dim, spec.action_dim, config.network);

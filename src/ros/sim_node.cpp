@@ -215,13 +215,13 @@ void MujocoSimNode::on_republish_timer(const ros::WallTimerEvent&) {
   }
   if (agent_busy()) {
     ROS_DEBUG_THROTTLE(10.0,
-                       "mujoco_sim: observation %lu unanswered for %.1f s, the agent is busy with "
+                       "mujoco_sim: observation %lu unanswered for %.3g s, the agent is busy with "
                        "it (updating): publishing it again",
                        static_cast<unsigned long>(latest_observation_->seq),
                        options_.republish_after);
   } else {
     ROS_WARN_THROTTLE(
-        10.0, "mujoco_sim: no valid answer to observation %lu for %.1f s: publishing it again",
+        10.0, "mujoco_sim: no valid answer to observation %lu for %.3g s: publishing it again",
         static_cast<unsigned long>(latest_observation_->seq), options_.republish_after);
   }
   observation_pub_.publish(latest_observation_);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "prospec/core/augmentation.h"
+#include "prospec/core/convolution_check.h"
 #include "prospec/core/generators.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/sac_learner.h"
@@ -37,48 +38,75 @@ TEST(EncoderTest, PixelShapesRangeAndGradients) {
   EXPECT_EQ(encoder->named_parameters()["fc.weight"].size(1), 8 * 35 * 35);
 }
 
-// The bf16 and channels-last paths compute the same encoder from the same fp32 weights, to
-// bf16's rounding, and their gradients reach those fp32 weights.
-TEST(EncoderTest, Bf16AndChannelsLastPathsAgreeWithFp32AndTrainTheFp32Weights) {
+// libtorch with its oneDNN kernels switched off, for a reference that does not share them.
+class OneDnnOff {
+ public:
+  OneDnnOff() : was_(at::globalContext().userEnabledMkldnn()) {
+    at::globalContext().setUserEnabledMkldnn(false);
+  }
+  ~OneDnnOff() { at::globalContext().setUserEnabledMkldnn(was_); }
+
+ private:
+  bool was_;
+};
+
+// Every path encoder_compute() chooses (fp32 or bf16, NCHW or channels-last asked for) computes
+// the same encoder from the same fp32 weights as libtorch's reference kernels do, to bf16's
+// rounding, in its latents and in every weight gradient, and those gradients are fp32. Debian
+// 13's oneDNN gets NCHW convolutions with this test's 8 filters wrong: the chosen path must not.
+TEST(EncoderTest, EveryChosenPathAgreesWithTheReferenceKernelsInLatentsAndGradients) {
   Encoder reference(small_network(), pixel_shape());
   const auto obs = torch::randint(0, 256, {6, 9, 84, 84}, torch::kUInt8);
-  const auto z_ref = reference->forward(obs);
-  for (const EncoderCompute compute :
-       {EncoderCompute{torch::kFloat32, true}, EncoderCompute{torch::kBFloat16, false},
-        EncoderCompute{torch::kBFloat16, true}}) {
-    Encoder encoder(small_network(), pixel_shape(), compute);
-    copy_parameters(*reference, *encoder);
-    const auto z = encoder->forward(obs);
-    ASSERT_EQ(z.scalar_type(), torch::kFloat32);
-    const double err = (z - z_ref).abs().max().item<double>();
-    // fp32 channels-last: float summation order only; bf16: 8 significant bits through 4 convs
-    // and an fc (measured ~1e-2 of a latent in [-1, 1]).
-    const double bound = compute.dtype == torch::kFloat32 ? 1e-5 : 0.08;
-    EXPECT_LT(err, bound) << "dtype " << compute.dtype << " channels_last "
-                          << compute.channels_last;
-    EXPECT_GT(torch::nn::functional::cosine_similarity(
-                  z.flatten(), z_ref.flatten(),
-                  torch::nn::functional::CosineSimilarityFuncOptions().dim(0))
-                  .item<double>(),
-              0.999);
-    z.pow(2).sum().backward();
-    for (const auto& p : encoder->named_parameters()) {
-      ASSERT_TRUE(p.value().grad().defined()) << p.key();
-      EXPECT_EQ(p.value().scalar_type(), torch::kFloat32) << p.key();
-      EXPECT_EQ(p.value().grad().scalar_type(), torch::kFloat32) << p.key();
-      EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0) << p.key();
+  torch::Tensor z_ref;
+  {
+    OneDnnOff off;
+    z_ref = reference->forward(obs);
+    z_ref.pow(2).sum().backward();
+  }
+  auto grads_ref = reference->named_parameters();
+  for (const std::string precision : {"fp32", "bf16"}) {
+    for (const bool channels_last : {false, true}) {
+      Config config = parse_config("");
+      config.network = small_network();
+      config.system.encoder_precision = precision;
+      config.system.encoder_channels_last = channels_last;
+      std::string note;
+      const auto compute = encoder_compute(config, pixel_shape(), &note);
+      const std::string path = precision + (channels_last ? " channels-last" : " NCHW") + " (" +
+                               (note.empty() ? "as asked" : note) + ")";
+      Encoder encoder(small_network(), pixel_shape(), compute);
+      copy_parameters(*reference, *encoder);
+      const auto z = encoder->forward(obs);
+      ASSERT_EQ(z.scalar_type(), torch::kFloat32);
+      // fp32: float summation order only; bf16: 8 significant bits through 4 convs and an fc
+      // (measured ~1e-2 of a latent in [-1, 1]).
+      const bool bf16 = compute.dtype == torch::kBFloat16;
+      EXPECT_LT((z - z_ref).abs().max().item<double>(), bf16 ? 0.08 : 1e-5) << path;
+      z.pow(2).sum().backward();
+      for (const auto& p : encoder->named_parameters()) {
+        ASSERT_TRUE(p.value().grad().defined()) << p.key();
+        EXPECT_EQ(p.value().scalar_type(), torch::kFloat32) << p.key();
+        EXPECT_EQ(p.value().grad().scalar_type(), torch::kFloat32) << p.key();
+        // bf16 measures 0.997-0.9999 against the reference here (its rounding through the fc
+        // and LayerNorm's backward); Debian 13's wrong NCHW paths gave zero gradients or NaN.
+        EXPECT_GT(lowest_cosine({p.value().grad()}, {grads_ref[p.key()].grad()}),
+                  bf16 ? 0.99 : 1 - 1e-6)
+            << p.key() << ", " << path;
+      }
     }
   }
 }
 
 TEST(EncoderTest, Bf16IsUsedWhereTheCpuHasItAndOtherwiseFallsBackWithANote) {
-  SystemConfig system;
+  // A state encoder: this test is about the precision, not the convolutions' layout.
+  const ObservationShape state{false, 0, 0, 0, 5};
+  Config config = parse_config("");
   std::string note = "stale";
-  EXPECT_EQ(encoder_compute(system, &note).dtype, torch::kFloat32);
+  EXPECT_EQ(encoder_compute(config, state, &note).dtype, torch::kFloat32);
   EXPECT_TRUE(note.empty());
-  system.encoder_precision = "bf16";
-  system.encoder_channels_last = true;
-  const auto compute = encoder_compute(system, &note);
+  config.system.encoder_precision = "bf16";
+  config.system.encoder_channels_last = true;
+  const auto compute = encoder_compute(config, state, &note);
   EXPECT_TRUE(compute.channels_last);
   if (cpu_has_native_bf16()) {
     EXPECT_EQ(compute.dtype, torch::kBFloat16);

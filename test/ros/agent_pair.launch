@@ -5,10 +5,12 @@
   <arg name="ns"/>
   <arg name="mode"/>
   <arg name="sims" default="1"/>
+  <arg name="republish_after" default="2.0"/>
   <group if="$(eval arg('sims') == 1)">
     <include file="$(find prospec)/test/ros/agent_pair_sim.launch">
       <arg name="ns" value="$(arg ns)"/>
       <arg name="seed" value="3"/>
+      <arg name="republish_after" value="$(arg republish_after)"/>
     </include>
   </group>
   <group if="$(eval arg('sims') == 2)">
@@ -16,12 +18,14 @@
       <include file="$(find prospec)/test/ros/agent_pair_sim.launch">
         <arg name="ns" value="$(arg ns)"/>
         <arg name="seed" value="3"/>
+        <arg name="republish_after" value="$(arg republish_after)"/>
       </include>
     </group>
     <group ns="sim1">
       <include file="$(find prospec)/test/ros/agent_pair_sim.launch">
         <arg name="ns" value="$(arg ns)"/>
         <arg name="seed" value="4"/>
+        <arg name="republish_after" value="$(arg republish_after)"/>
       </include>
     </group>
   </group>

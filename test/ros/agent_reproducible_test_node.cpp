@@ -27,8 +27,9 @@ struct RunRecorder {
   std::mutex mutex;
   std::map<uint64_t, std::vector<float>> actions;  // by the seq they answer
   std::map<uint64_t, float> rewards;               // by observation seq (not first steps)
-  std::vector<double> returns;                     // finished episodes
+  std::vector<double> returns;  // episodes seen whole, from their first observation on
   double episode_return = 0;
+  bool seen_first = false;  // a recorder that connects mid-episode sees only its end
   prospec::TrainingStats stats;
   ros::Subscriber action_sub, obs_sub, stats_sub;
 
@@ -47,11 +48,12 @@ struct RunRecorder {
     std::lock_guard<std::mutex> lock(mutex);
     if (o->first) {
       episode_return = 0;
+      seen_first = true;
       return;
     }
     if (!rewards.emplace(o->seq, o->reward).second) return;  // a re-send
     episode_return += o->reward;
-    if (o->last) returns.push_back(episode_return);
+    if (o->last && seen_first) returns.push_back(episode_return);
   }
   void on_stats(const prospec::TrainingStats::ConstPtr& s) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -105,12 +107,15 @@ TEST(AgentOverRos, SameSeedGivesTheSameRun) {
   ros::AsyncSpinner spinner(2);
   spinner.start();
   const auto end = ros::WallTime::now() + ros::WallDuration(240);
-  // Until every stream finished an episode and both learned: in reproducible mode the updates
-  // come with the steps; in async mode the learners run at their own pace, which acting may
-  // outrun.
+  // Until every stream finished an episode seen whole, 500 of its actions can be compared and
+  // both learned: in reproducible mode the updates come with the steps; in async mode the
+  // learners run at their own pace, which acting may outrun. A slow start (a loaded machine, a
+  // first answer after the simulator's republish) only makes this take longer.
   auto done = [&] {
     for (size_t s = 0; s < names.size(); ++s) {
       if (a[s]->episodes() < 1 || b[s]->episodes() < 1) return false;
+      std::scoped_lock lock(a[s]->mutex, b[s]->mutex);
+      if (compare(*a[s], *b[s]).compared < 500u) return false;
     }
     return a[0]->updates() > 100u && b[0]->updates() > 100u;
   };

@@ -42,11 +42,14 @@ AgentSpec agent_spec(const TaskDescription& task, int64_t extras_dim = 0);
 
 // Resolves the device of `config` (throws std::runtime_error for cuda without a GPU).
 torch::Device resolve_device(const SystemConfig& config);
-// How the encoders compute under `config` (system.encoder_precision, encoder_channels_last).
-// bf16 on a CPU without native bf16 instructions (emulated bf16 is slower than fp32) falls back
-// to fp32; `note`, when given, then receives the one line that says so (empty otherwise:
-// encoder_precision_note in precision_support.h).
-EncoderCompute encoder_compute(const SystemConfig& config, std::string* note = nullptr);
+// How the encoders of input `shape` compute under `config` (system.encoder_precision,
+// encoder_channels_last). bf16 on a CPU without native bf16 instructions (emulated bf16 is
+// slower than fp32) falls back to fp32 (encoder_precision_note in precision_support.h); on the
+// CPU, a layout whose convolutions libtorch gets wrong gives way to the other one
+// (checked_encoder_compute in convolution_check.h). `note`, when given, receives the one line
+// that says what changed (empty where nothing did).
+EncoderCompute encoder_compute(const Config& config, const ObservationShape& shape,
+                               std::string* note = nullptr);
 // The encoder's input shape for `config` (stacked, cropped frames or the state vector).
 ObservationShape observation_shape(const Config& config, const AgentSpec& spec);
 ReplayLayout replay_layout(const Config& config, const AgentSpec& spec);
