@@ -160,7 +160,7 @@ void precision_benchmark(int batch, bool prospec, int reps, double gemm) {
     }
     apply_overrides(c, o);
     std::string note;
-    encoder_compute(c.system, &note);
+    encoder_compute(c, observation_shape(c, walker_spec()), &note);
     if (!note.empty()) {
       std::printf("  %s: skipped: %s\n", path.name, note.c_str());
       continue;

@@ -325,7 +325,7 @@ void breakdown(bool pixels, int reps) {
   const auto config = make_config(pixels, {});
   const auto spec = walker_spec();
   const auto shape = observation_shape(config, spec);
-  const auto compute = encoder_compute(config.system);
+  const auto compute = encoder_compute(config, shape);
   Encoder encoder(config.network, shape, compute), target_encoder(config.network, shape, compute);
   auto dynamics = make_latent_dynamics(config.prospec, 50, 6);
   ProSpecObjective objective(config.prospec, dynamics, 50, 6, config.system.seed);
@@ -403,7 +403,7 @@ void update_parts(int reps) {
   const int64_t b = config.sac.batch_size, u = config.prospec.prediction_steps;
   const int64_t latent = config.network.latent_dim, actions = spec.action_dim;
   const auto shape = observation_shape(config, spec);
-  const auto compute = encoder_compute(config.system);
+  const auto compute = encoder_compute(config, shape);
   Encoder target_encoder(config.network, shape, compute);
   auto dynamics = make_latent_dynamics(config.prospec, latent, actions);
   ProSpecObjective objective(config.prospec, dynamics, latent, actions, config.system.seed);
