@@ -35,6 +35,7 @@
   <depend>yaml-cpp</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>diagnostic_aggregator</exec_depend>  <!-- launch/diagnostics.launch -->
   <exec_depend>rviz</exec_depend>
   <exec_depend>roslaunch</exec_depend>
 

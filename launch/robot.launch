@@ -14,6 +14,8 @@
   <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/robot"/>
   <arg name="output" default="screen"/>
   <arg name="required" default="true"/>
+  <!-- /diagnostics_agg for rqt_robot_monitor (launch/diagnostics.launch) -->
+  <arg name="diagnostics_aggregator" default="true"/>
 
   <node pkg="prospec" type="observation_assembler" name="observation_assembler"
         output="$(arg output)" required="$(arg required)">
@@ -33,4 +35,5 @@
   </include>
   <!-- No body positions come from a robot's topics: no probe targets. -->
   <param name="prospec/probe" value="false"/>
+  <include if="$(arg diagnostics_aggregator)" file="$(find prospec)/launch/diagnostics.launch"/>
 </launch>

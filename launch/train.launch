@@ -19,6 +19,8 @@
   <arg name="task" default="walker_walk"/>
   <arg name="obs" default="pixels"/>
   <arg name="rviz" default="false"/>
+  <!-- /diagnostics_agg for rqt_robot_monitor (launch/diagnostics.launch) -->
+  <arg name="diagnostics_aggregator" default="true"/>
   <arg name="robot_state_publisher" default="true"/>
   <arg name="sim_respawn" default="true"/>
   <arg name="sim_respawn_delay" default="1.0"/>  <!-- s before a dead simulator is restarted -->
@@ -93,4 +95,5 @@
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find prospec)/rviz/prospec.rviz"/>
+  <include if="$(arg diagnostics_aggregator)" file="$(find prospec)/launch/diagnostics.launch"/>
 </launch>

@@ -26,6 +26,7 @@ PACKAGES=(
   librostest-dev ros-message-generation libstd-msgs-dev libsensor-msgs-dev
   libvisualization-msgs-dev libgeometry-msgs-dev libstd-srvs-dev libtrajectory-msgs-dev
   libmessage-filters-dev libdiagnostic-updater-dev libdiagnostic-msgs-dev
+  libdiagnostic-aggregator-dev libdiagnostic-aggregator-tools  # /diagnostics_agg (rqt_robot_monitor)
   libimage-transport-dev libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   libtf2-dev libtf2-ros-dev libtf2-geometry-msgs-dev liburdfdom-dev
   ros-robot-state-publisher librobot-state-publisher-dev

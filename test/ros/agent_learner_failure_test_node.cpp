@@ -1,12 +1,15 @@
 // A learner that diverges while the pair runs over ROS (agent_learner_failure.test: learning
 // rates of 1e30): its first non-finite update is refused (core::NonFiniteUpdate), /diagnostics
 // turns ERROR with the reason in one line, learning stops, and acting, the autosaves and the
-// services go on with the last finite weights.
+// services go on with the last finite weights; diagnostic_aggregator with prospec's analyzers
+// (launch/diagnostics.launch) carries the ERROR up to /prospec/Agent and /prospec on
+// /diagnostics_agg, what rqt_robot_monitor shows, and files the simulator under Simulators.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <string>
 
@@ -37,6 +40,12 @@ TEST(AgentLearnerFailure, DivergenceIsAnErrorOnDiagnosticsAndActingGoesOn) {
           if (status.name == "prospec: agent") agent = status;
         }
       });
+  std::map<std::string, diagnostic_msgs::DiagnosticStatus> aggregated;  // by path
+  auto agg_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics_agg", 50, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& array) {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const auto& status : array->status) aggregated[status.name] = status;
+      });
   auto stats_sub = nh.subscribe<prospec::TrainingStats>(
       "/prospec/training_stats", 50, [&](const prospec::TrainingStats::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -56,6 +65,24 @@ TEST(AgentLearnerFailure, DivergenceIsAnErrorOnDiagnosticsAndActingGoesOn) {
     EXPECT_NE(agent.message.find("not applied"), std::string::npos) << agent.message;
     EXPECT_EQ(agent.message.find('\n'), std::string::npos) << agent.message;
     at_failure = stats;
+  }
+  // The aggregator's view of the same failure (its analyzers' paths and groups).
+  ASSERT_TRUE(wait_for(
+      [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        const auto it = aggregated.find("/prospec/Agent/prospec: agent");
+        return it != aggregated.end() &&
+               it->second.level == diagnostic_msgs::DiagnosticStatus::ERROR;
+      },
+      30))
+      << "no ERROR for the agent on /diagnostics_agg (" << aggregated.size() << " statuses)";
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_EQ(aggregated["/prospec/Agent"].level, diagnostic_msgs::DiagnosticStatus::ERROR);
+    EXPECT_EQ(aggregated["/prospec"].level, diagnostic_msgs::DiagnosticStatus::ERROR);
+    EXPECT_TRUE(aggregated.count("/prospec/Simulators/mujoco_sim: simulator"))
+        << "the simulator is not under /prospec/Simulators";
+    EXPECT_FALSE(aggregated.count("/Other/prospec: agent")) << "the agent fell to Other";
   }
   // Acting goes on (the simulator keeps stepping), learning does not.
   ASSERT_TRUE(wait_for(
