@@ -70,18 +70,20 @@ TEST(AgentLearnerFailure, DivergenceIsAnErrorOnDiagnosticsAndActingGoesOn) {
   ASSERT_TRUE(wait_for(
       [&] {
         std::lock_guard<std::mutex> lock(mutex);
+        // The simulator's first status may come after the agent's ERROR (its updater's own
+        // period, in wall time, while the lock-step pair runs far faster than real time).
         const auto it = aggregated.find("/prospec/Agent/prospec: agent");
         return it != aggregated.end() &&
-               it->second.level == diagnostic_msgs::DiagnosticStatus::ERROR;
+               it->second.level == diagnostic_msgs::DiagnosticStatus::ERROR &&
+               aggregated.count("/prospec/Simulators/mujoco_sim: simulator");
       },
       30))
-      << "no ERROR for the agent on /diagnostics_agg (" << aggregated.size() << " statuses)";
+      << "no ERROR for the agent, or no simulator under /prospec/Simulators, on /diagnostics_agg ("
+      << aggregated.size() << " statuses)";
   {
     std::lock_guard<std::mutex> lock(mutex);
     EXPECT_EQ(aggregated["/prospec/Agent"].level, diagnostic_msgs::DiagnosticStatus::ERROR);
     EXPECT_EQ(aggregated["/prospec"].level, diagnostic_msgs::DiagnosticStatus::ERROR);
-    EXPECT_TRUE(aggregated.count("/prospec/Simulators/mujoco_sim: simulator"))
-        << "the simulator is not under /prospec/Simulators";
     EXPECT_FALSE(aggregated.count("/Other/prospec: agent")) << "the agent fell to Other";
   }
   // Acting goes on (the simulator keeps stepping), learning does not.
