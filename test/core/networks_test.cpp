@@ -55,6 +55,7 @@ class OneDnnOff {
 // rounding, in its latents and in every weight gradient, and those gradients are fp32. Debian
 // 13's oneDNN gets NCHW convolutions with this test's 8 filters wrong: the chosen path must not.
 TEST(EncoderTest, EveryChosenPathAgreesWithTheReferenceKernelsInLatentsAndGradients) {
+  torch::manual_seed(7);  // one draw of weights and frames on every run
   Encoder reference(small_network(), pixel_shape());
   const auto obs = torch::randint(0, 256, {6, 9, 84, 84}, torch::kUInt8);
   torch::Tensor z_ref;
@@ -87,10 +88,12 @@ TEST(EncoderTest, EveryChosenPathAgreesWithTheReferenceKernelsInLatentsAndGradie
         ASSERT_TRUE(p.value().grad().defined()) << p.key();
         EXPECT_EQ(p.value().scalar_type(), torch::kFloat32) << p.key();
         EXPECT_EQ(p.value().grad().scalar_type(), torch::kFloat32) << p.key();
-        // bf16 measures 0.997-0.9999 against the reference here (its rounding through the fc
-        // and LayerNorm's backward); Debian 13's wrong NCHW paths gave zero gradients or NaN.
+        // bf16's own rounding (the fc over 9800 inputs, then LayerNorm's backward) leaves the
+        // first convolutions' gradients at cosine 0.94-0.9999 of the reference over draws of
+        // this small network (Debian 12 and 13); Debian 13's wrong NCHW paths gave zero
+        // gradients or NaN (cosine 0).
         EXPECT_GT(lowest_cosine({p.value().grad()}, {grads_ref[p.key()].grad()}),
-                  bf16 ? 0.99 : 1 - 1e-6)
+                  bf16 ? 0.9 : 1 - 1e-6)
             << p.key() << ", " << path;
       }
     }
