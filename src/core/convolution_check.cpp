@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -51,11 +52,10 @@ double lowest_cosine(const std::vector<torch::Tensor>& a, const std::vector<torc
         !torch::isfinite(y).all().item<bool>()) {
       return 0.0;
     }
-    const double norms = x.norm().item<double>() * y.norm().item<double>();
-    // Two zero tensors agree; one zero tensor against another does not.
+    const double nx = x.norm().item<double>(), ny = y.norm().item<double>();
+    // Two zero tensors agree; a zero tensor against a non-zero one does not.
     const double cosine =
-        norms > 0 ? x.dot(y).item<double>() / norms
-                  : (x.abs().max().item<double>() == y.abs().max().item<double>() ? 1.0 : 0.0);
+        nx > 0 && ny > 0 ? x.dot(y).item<double>() / (nx * ny) : (nx == 0 && ny == 0 ? 1.0 : 0.0);
     lowest = std::min(lowest, cosine);
   }
   return lowest;
@@ -115,11 +115,10 @@ EncoderCompute checked_encoder_compute(const NetworkConfig& network, const Obser
   }
   line << ": the encoder computes " << describe(other) << " (agrees, " << instead << ")";
   static std::mutex said_mutex;
-  static std::map<std::string, bool> said;
+  static std::set<std::string> said;  // the learner's and the acting copy's encoders: one line
   {
     std::lock_guard<std::mutex> lock(said_mutex);
-    if (!said[line.str()]) std::fprintf(stderr, "prospec: %s\n", line.str().c_str());
-    said[line.str()] = true;
+    if (said.insert(line.str()).second) std::fprintf(stderr, "prospec: %s\n", line.str().c_str());
   }
   if (note) *note = line.str();
   return other;
