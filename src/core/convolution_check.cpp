@@ -74,9 +74,10 @@ std::vector<torch::Tensor> convolution_stack_results(const NetworkConfig& networ
   int64_t in = shape.channels;
   for (int i = 0; i < network.num_conv_layers; ++i) {
     // He-scaled, so the activations neither vanish nor grow through the stack.
-    const double scale = std::sqrt(2.0 / static_cast<double>(in * 9));
+    const int64_t k = kEncoderConvKernel;
+    const double scale = std::sqrt(2.0 / static_cast<double>(in * k * k));
     weights.push_back(
-        (at::randn({network.num_filters, in, 3, 3}, gen) * scale).to(master).requires_grad_());
+        (at::randn({network.num_filters, in, k, k}, gen) * scale).to(master).requires_grad_());
     biases.push_back((at::randn({network.num_filters}, gen) * 0.01).to(master).requires_grad_());
     in = network.num_filters;
   }
@@ -85,7 +86,7 @@ std::vector<torch::Tensor> convolution_stack_results(const NetworkConfig& networ
   for (int i = 0; i < network.num_conv_layers; ++i) {
     x = torch::relu(
         F::conv2d(x, weights[i].to(dtype),
-                  F::Conv2dFuncOptions().bias(biases[i].to(dtype)).stride(i == 0 ? 2 : 1)));
+                  F::Conv2dFuncOptions().bias(biases[i].to(dtype)).stride(encoder_conv_stride(i))));
   }
   const auto out = x.contiguous().to(master);
   out.pow(2).sum().backward();

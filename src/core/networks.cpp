@@ -38,9 +38,8 @@ EncoderImpl::EncoderImpl(const NetworkConfig& config, const ObservationShape& sh
   if (shape.pixels) {
     int64_t in = shape.channels;
     for (int i = 0; i < config.num_conv_layers; ++i) {
-      // First conv stride 2, the rest stride 1 (84 -> 41 -> 39 -> 37 -> 35).
-      convs_.emplace_back(
-          torch::nn::Conv2dOptions(in, config.num_filters, 3).stride(i == 0 ? 2 : 1));
+      convs_.emplace_back(torch::nn::Conv2dOptions(in, config.num_filters, kEncoderConvKernel)
+                              .stride(encoder_conv_stride(i)));
       body_->push_back(convs_.back());
       body_->push_back(torch::nn::ReLU());
       in = config.num_filters;

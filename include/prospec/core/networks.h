@@ -37,6 +37,12 @@ struct EncoderCompute {
   bool channels_last = false;  // NHWC activations for the convolutions (oneDNN's own layout)
 };
 
+// The pixel encoder's convolutions (DrQ/CURL): square kernels of this size, stride 2 for the first
+// layer and 1 after it (84 -> 41 -> 39 -> 37 -> 35). The encoder and convolution_check.cpp's
+// stand-in stack both read them here.
+constexpr int64_t kEncoderConvKernel = 3;
+constexpr int64_t encoder_conv_stride(int layer) { return layer == 0 ? 2 : 1; }
+
 // Pixels: x/255 -> conv 3x3 s2 -> (num_conv_layers-1) x conv 3x3 s1, ReLU each -> fc -> LayerNorm
 // -> tanh. State: MLP -> fc -> LayerNorm -> tanh, so the latent means the same kind of thing.
 class EncoderImpl : public torch::nn::Module {
