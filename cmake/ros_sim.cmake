@@ -54,6 +54,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/sim_robot_state_publisher.test DEPENDENCIES sim_test_node)
   prospec_add_rostest(sim_test_free_running TEST test/ros/sim_free_running.test
     SOURCES test/ros/sim_test_free_running.cpp LIBS prospec_ros_sim gtest_main NODES mujoco_sim)
+  prospec_add_rostest(clocked_diagnostics_test TEST test/ros/clocked_diagnostics.test
+    SOURCES test/ros/clocked_diagnostics_test.cpp LIBS prospec_ros_common)
 else()
   message(STATUS "prospec: CATKIN_ENABLE_TESTING is off, the simulator's rostests are not registered")
 endif()

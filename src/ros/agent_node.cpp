@@ -167,8 +167,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
   show_live_settings();
   reconfigure_->setCallback(
       [this](prospec::AgentConfig& config, uint32_t level) { on_reconfigure(config, level); });
-  diagnostics_.setHardwareID(task_.task);
-  diagnostics_.add("agent", this, &AgentNode::on_diagnostics);
+  diagnostics_.set_task(task_.task, "agent", [this](auto& status) { on_diagnostics(status); });
   stats_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.stats_period),
                                              &AgentNode::on_stats_timer, this);
   progress_timer_ = service_nh_.createWallTimer(ros::WallDuration(options_.progress_period),
@@ -628,7 +627,7 @@ void AgentNode::on_stats_timer(const ros::WallTimerEvent&) {
     std::lock_guard<std::mutex> lock(health_mutex_);
     last_stats_ = record;
   }
-  diagnostics_.update();  // at most every ~diagnostic_period s (diagnostic_updater's own)
+  diagnostics_.update();  // at most every ~diagnostic_period s (the updater's own)
 }
 
 void AgentNode::on_diagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {

@@ -105,8 +105,8 @@ MujocoSimNode::MujocoSimNode(ros::NodeHandle nh, ros::NodeHandle private_nh, Sim
                                       ros::TransportHints().tcpNoDelay());
   reset_srv_ = private_nh_.advertiseService("reset", &MujocoSimNode::on_reset, this);
   describe_srv_ = private_nh_.advertiseService("describe", &MujocoSimNode::on_describe, this);
-  diagnostics_.setHardwareID(options_.environment.task);
-  diagnostics_.add("simulator", this, &MujocoSimNode::on_diagnostics);
+  diagnostics_.set_task(options_.environment.task, "simulator",
+                        [this](auto& status) { on_diagnostics(status); });
   interval_start_ = ros::WallTime::now();
   diagnostics_timer_ = nh_.createWallTimer(
       ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_.update(); });

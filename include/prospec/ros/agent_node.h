@@ -35,7 +35,7 @@
 // action is being computed; the learner has its own std::thread inside the runtime.
 #pragma once
 
-#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/DiagnosticStatusWrapper.h>
 #include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
 #include <ros/callback_queue.h>
@@ -62,6 +62,7 @@
 #include "prospec/agent/progress_report.h"
 #include "prospec/core/config.h"
 #include "prospec/ros/agent_conversions.h"
+#include "prospec/ros/clocked_diagnostics.h"
 #include "prospec/ros/publisher_filter.h"
 
 namespace prospec::ros_bridge {
@@ -159,7 +160,7 @@ class AgentNode {
   ros::NodeHandle nh_, private_nh_, service_nh_;
   ros::CallbackQueue service_queue_;
   // /diagnostics: the agent's health (agent_health.h), updated on the stats timer.
-  diagnostic_updater::Updater diagnostics_;
+  ClockedDiagnostics diagnostics_;
   std::mutex health_mutex_;
   agent::TrainingStatsRecord last_stats_;    // under health_mutex_
   std::atomic<double> last_observation_{0};  // wall s of the last accepted one; 0: none yet

@@ -44,7 +44,7 @@
 // lies ahead, the resend is quiet (a debug line), since a slow update is not a fault.
 #pragma once
 
-#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/DiagnosticStatusWrapper.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -60,6 +60,7 @@
 #include "prospec/DescribeTask.h"
 #include "prospec/Observation.h"
 #include "prospec/ResetEpisode.h"
+#include "prospec/ros/clocked_diagnostics.h"
 #include "prospec/ros/publisher_filter.h"
 #include "prospec/ros/sim_health.h"
 #include "prospec/ros/sim_lock_step.h"
@@ -136,7 +137,7 @@ class MujocoSimNode {
   ros::WallTimer timer_, republish_timer_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   // /diagnostics over the interval since the last report (the node's one thread).
-  diagnostic_updater::Updater diagnostics_;
+  ClockedDiagnostics diagnostics_;
   ros::WallTimer diagnostics_timer_;
   ros::WallTime interval_start_;
   double interval_sim_start_ = 0, latest_sim_time_ = 0;
