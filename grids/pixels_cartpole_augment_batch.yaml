@@ -1,0 +1,21 @@
+# Issue 25, the stall (docs/BENCHMARKS.md, "The plateau"): from state the same SAC schedule
+# (discount, critic EMA, action repeat 8, 12.5k updates, batch 128) reaches 813 by 20k env steps,
+# so what holds the pixel agents at 200-550 is learning from pixels. Two suspects, one change each
+# against SAC alone under the CPU pixel profile (encoder at 1e-3, planner and ProSpec losses off:
+# the cheapest agent that shows the stall, 0.2 s per update), to 50k env steps:
+#   scripts/prospec_grid.py run grids/pixels_cartpole_augment_batch.yaml --seeds 1
+# - the augmentation: CURL's random 100-to-84 crop (the profile's; CURL reaches 582 at 100k)
+#   against DrQ's 4-pixel shift of the centre crop (DrQ reaches 759);
+# - the batch: 128 (the profile's) against Table 14's and DrQ's 512 (4x the encoder's samples
+#   per update, ~3.5x its time).
+name: pixels_cartpole_augment_batch
+obs: pixels
+profile: config/profiles/cpu_pixels.yaml
+tasks: [cartpole_swingup]
+seeds: [1, 2]
+set: [train.total_env_steps=50000, train.checkpoint_every_env_steps=5000,
+      prospec.planner_enabled=false, prospec.prediction_loss=false, prospec.cycle_loss=false]
+variants:
+  sac_crop: []
+  sac_shift: [augmentation.mode=shift]
+  sac_crop_b512: [sac.batch_size=512]
