@@ -142,6 +142,9 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_prospec_grid.py
                    --trainer $<TARGET_FILE:prospec_train>)
   set_tests_properties(prospec_grid_resume PROPERTIES TIMEOUT 900)
+  # scripts/test.sh's list of skipped gtests, on both gtest versions' XML.
+  add_test(NAME list_skipped
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_list_skipped.py)
 else()
-  message(STATUS "prospec: no python3, the experiment runner's test (prospec_grid_resume) is not registered")
+  message(STATUS "prospec: no python3, the tests of prospec_grid_resume and list_skipped are not registered")
 endif()

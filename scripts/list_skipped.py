@@ -27,8 +27,10 @@ def skipped_cases(directory):
             reason = ""
             element = case.find("skipped")
             if element is not None:
-                # gtest's message is "<file>:<line>\n<the GTEST_SKIP text>": the text alone.
-                reason = (element.get("message") or "").split("\n")[-1].strip()
+                # gtest's message is "<file>:<line>\n<the GTEST_SKIP text>" (gtest 1.12, Debian
+                # 12) or the same with a newline after it (1.15, Debian 13): the text alone.
+                lines = (element.get("message") or "").strip().split("\n")
+                reason = lines[-1].strip() if len(lines) > 1 else ""
             out.append(("%s.%s" % (case.get("classname"), case.get("name")), reason))
     return out
 
