@@ -5,7 +5,7 @@
 # the cheapest agent that shows the stall, 0.2 s per update), to 50k env steps:
 #   scripts/prospec_grid.py run grids/pixels_cartpole_augment_batch.yaml --seeds 1
 # - the augmentation: CURL's random 100-to-84 crop (the profile's; CURL reaches 582 at 100k)
-#   against DrQ's 4-pixel shift of the centre crop (DrQ reaches 759);
+#   against DrQ's 4-pixel shift (DrQ renders 84x84, pads 4 and crops 84 back; 759 at 100k);
 # - the batch: 128 (the profile's) against Table 14's and DrQ's 512 (4x the encoder's samples
 #   per update, ~3.5x its time).
 name: pixels_cartpole_augment_batch
@@ -17,5 +17,5 @@ set: [train.total_env_steps=50000, train.checkpoint_every_env_steps=5000,
       prospec.planner_enabled=false, prospec.prediction_loss=false, prospec.cycle_loss=false]
 variants:
   sac_crop: []
-  sac_shift: [augmentation.mode=shift]
+  sac_shift: [augmentation.mode=shift, env.render_size=84]
   sac_crop_b512: [sac.batch_size=512]
