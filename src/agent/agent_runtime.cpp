@@ -710,6 +710,10 @@ std::vector<double> AgentRuntime::evaluation_returns() const {
   return impl_->stats->evaluation_returns();
 }
 
+double AgentRuntime::last_evaluation_return() const {
+  return impl_->stats->last_evaluation_return();
+}
+
 size_t AgentRuntime::training_episodes() const { return impl_->stats->training_episodes(); }
 
 uint64_t AgentRuntime::agent_steps() const { return impl_->stats->agent_steps(); }

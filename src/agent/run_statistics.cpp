@@ -129,6 +129,11 @@ std::vector<double> RunStatistics::evaluation_returns() const {
   return eval_returns_;
 }
 
+double RunStatistics::last_evaluation_return() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_eval_;
+}
+
 uint64_t RunStatistics::agent_steps() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return agent_steps_;

@@ -457,11 +457,10 @@ void AgentNode::print_progress() {
 
 void AgentNode::print_progress_locked() {
   const auto returns = runtime_->episode_returns();
-  const auto evals = runtime_->evaluation_returns();
   auto& context = progress_->context();
   context.episodes = returns.size();
   context.last_return = returns.empty() ? NAN : returns.back();
-  context.last_eval = evals.empty() ? NAN : evals.back();
+  context.last_eval = runtime_->last_evaluation_return();
   const double wall = ros::WallTime::now().toSec();
   const agent::ProgressSample now{wall, runtime_->agent_steps() * task_.action_repeat,
                                   runtime_->updates()};

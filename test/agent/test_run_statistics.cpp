@@ -38,6 +38,18 @@ TEST(RunStatistics, AnEvaluationsMeansPerModeAppearWhenItsLastEpisodeEnds) {
   EXPECT_FLOAT_EQ(planning.report(0, none, false).eval_return, 7);
 }
 
+TEST(RunStatistics, TheLastEvaluationReturnIsTheFinishedEvaluationsMeanNotItsLastEpisode) {
+  RunStatistics s(fresh_csv("last_eval.csv"), /*protocol_plans=*/false);
+  EXPECT_TRUE(std::isnan(s.last_evaluation_return()));
+  s.evaluation_episode(false, 10, false);
+  s.evaluation_episode(false, 30, false);
+  EXPECT_TRUE(std::isnan(s.last_evaluation_return()));  // not finished yet
+  s.evaluation_episode(true, 90, true);
+  EXPECT_DOUBLE_EQ(s.last_evaluation_return(), 20);  // the policy's mean, not the planner's 90
+  s.evaluation_episode(false, 100, false);           // the next one, unfinished
+  EXPECT_DOUBLE_EQ(s.last_evaluation_return(), 20);
+}
+
 TEST(RunStatistics, TheLastEpisodeReturnsTheEvaluationsRow) {
   RunStatistics s(fresh_csv("row_eval.csv"), /*protocol_plans=*/false);
   EXPECT_FALSE(s.evaluation_episode(false, 10, false));

@@ -127,7 +127,8 @@ class AgentRuntime {
   // Episode returns of finished training and evaluation episodes, in order.
   std::vector<double> episode_returns() const;
   std::vector<double> evaluation_returns() const;
-  size_t training_episodes() const;  // episode_returns().size()
+  double last_evaluation_return() const;  // RunStatistics::last_evaluation_return()
+  size_t training_episodes() const;       // episode_returns().size()
   uint64_t agent_steps() const;
   // Updates done so far. With overlap_updates the ones due after the last answer may still be
   // running; settle() first waits for them.

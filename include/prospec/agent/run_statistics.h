@@ -47,6 +47,9 @@ class RunStatistics {
   TrainingStatsRecord report(uint64_t updates, const ImaginationErrors& errors, bool log_csv);
   std::vector<double> episode_returns() const;
   std::vector<double> evaluation_returns() const;
+  // The protocol's mean of the latest finished evaluation (eval.csv's last mean_return), NaN
+  // before the first: what the progress line calls "last eval", as prospec_train's does.
+  double last_evaluation_return() const;
   size_t training_episodes() const;  // episode_returns().size(), without the copy
   uint64_t agent_steps() const;
 
