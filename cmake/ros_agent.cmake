@@ -24,6 +24,8 @@ add_library(prospec_agent_runtime STATIC
   src/agent/probe_visualiser.cpp
   src/agent/imagination_check.cpp
   src/agent/imagination_probe.cpp
+  src/agent/probe_binding.cpp
+  src/agent/checkpoint_writer.cpp
   src/agent/training_stats.cpp
   src/agent/run_statistics.cpp
   src/agent/progress_report.cpp
@@ -50,7 +52,8 @@ prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
   test/agent/test_run_statistics.cpp
   LIBS prospec_agent_runtime)
 prospec_add_gtest(test_agent_runtime SOURCES test/agent/test_agent_runtime.cpp
-  test/agent/test_probe_head.cpp
+  test/agent/test_probe_head.cpp test/agent/test_checkpoint_writer.cpp
+  test/agent/test_probe_binding.cpp
   LIBS prospec_agent_runtime prospec_sim)
 
 # Everything below needs ROS (CMakeLists.txt includes this file in the ROS-free build too).

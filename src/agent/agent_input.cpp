@@ -49,4 +49,18 @@ std::optional<std::string> reward_problem(const AgentInput& input) {
   return std::nullopt;
 }
 
+std::optional<std::string> streams_problem(const std::vector<AgentInput>& inputs, int streams) {
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const int s = inputs[i].stream;
+    if (s < 0 || s >= streams) {
+      return "observation " + std::to_string(inputs[i].seq) + " names stream " + std::to_string(s) +
+             ", but the agent has " + std::to_string(streams);
+    }
+    for (size_t j = 0; j < i; ++j) {
+      if (inputs[j].stream == s) return "stream " + std::to_string(s) + " given twice";
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace prospec::agent

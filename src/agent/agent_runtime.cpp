@@ -10,9 +10,11 @@
 #include <mutex>
 #include <optional>
 
+#include "prospec/agent/checkpoint_writer.h"
 #include "prospec/agent/episode_book.h"
 #include "prospec/agent/imagination_probe.h"
 #include "prospec/agent/observation_sequencer.h"
+#include "prospec/agent/probe_binding.h"
 #include "prospec/agent/probe_head.h"
 #include "prospec/agent/run_statistics.h"
 #include "prospec/core/agent.h"
@@ -74,22 +76,6 @@ void check_options(const RuntimeOptions& options) {
   }
 }
 
-// The index of the body the probe decodes among the simulator's bodies.
-int probe_body_index(const core::TaskDescription& task, const std::string& name) {
-  if (task.body_names.empty())
-    throw std::invalid_argument("probe: the simulator reports no bodies (set probe: false)");
-  auto it = name.empty() ? task.body_names.begin()
-                         : std::find(task.body_names.begin(), task.body_names.end(), name);
-  if (it == task.body_names.end())
-    throw std::invalid_argument("probe_body '" + name + "' is not among the simulator's bodies");
-  return static_cast<int>(it - task.body_names.begin());
-}
-
-Latent to_latent(const torch::Tensor& z) {
-  auto flat = z.to(torch::kCPU, torch::kFloat32).contiguous().reshape({-1});
-  return Latent(flat.data_ptr<float>(), flat.data_ptr<float>() + flat.numel());
-}
-
 std::vector<double> to_doubles(const torch::Tensor& t) {
   auto flat = t.to(torch::kCPU, torch::kFloat64).contiguous().reshape({-1});
   return std::vector<double>(flat.data_ptr<double>(), flat.data_ptr<double>() + flat.numel());
@@ -115,8 +101,7 @@ struct AgentRuntime::Impl {
   // The acting thread's state, under acting_mutex.
   std::mutex acting_mutex;
   std::vector<Stream> streams;
-  std::optional<EpisodeBook> episodes;          // made once the agent's progress is known
-  std::optional<std::string> autosave_failure;  // said with the next answer, then cleared
+  std::optional<EpisodeBook> episodes;  // made once the agent's progress is known
   bool shut_down = false;
   int64_t evaluations_completed = 0;               // eval.csv rows this runtime wrote
   std::optional<int64_t> final_after_evaluations;  // finish_run(): done past this many
@@ -130,6 +115,7 @@ struct AgentRuntime::Impl {
   // Its thread runs one_update(), which uses the members above: stopped first of all in ~Impl,
   // so the order of the members does not matter.
   std::unique_ptr<LearnerSchedule> learner;
+  std::unique_ptr<CheckpointWriter> saves;  // pauses `learner` around scheduled saves
 
   Impl(const core::Config& c, const core::TaskDescription& t, const RuntimeOptions& o)
       : config(c), task(t), options(o) {}
@@ -169,32 +155,9 @@ struct AgentRuntime::Impl {
   }
 
   void make_probe() {
-    if (!options.probe) return;
-    ProbeOptions o;
-    o.latent_dim = config.network.latent_dim;
-    o.hidden = options.probe_hidden;
-    o.lr = options.probe_lr;
-    o.batch = options.probe_batch;
-    o.seed = config.system.seed;
-    o.body_index = probe_body_index(task, options.probe_body);
-    o.control_timestep = task.control_timestep;
-    probe = std::make_unique<ImaginationProbe>(
-        o, static_cast<int>(streams.size()),
-        [this](const Latent& z0, const std::vector<std::vector<double>>& actions) {
-          auto z = torch::from_blob(const_cast<float*>(z0.data()),
-                                    {static_cast<int64_t>(z0.size())}, torch::kFloat32);
-          std::vector<float> flat;  // one copy, not a tensor index per element
-          flat.reserve(actions.size() * task.action_dim);
-          for (const auto& a : actions) flat.insert(flat.end(), a.begin(), a.end());
-          auto a =
-              torch::from_blob(flat.data(), {static_cast<int64_t>(actions.size()), task.action_dim},
-                               torch::kFloat32);
-          const Latent rolled = to_latent(agent->imagine(z, a));  // [T+1, D] row-major
-          std::vector<Latent> out;
-          for (size_t i = 0; i < rolled.size(); i += z0.size())
-            out.emplace_back(rolled.begin() + i, rolled.begin() + i + z0.size());
-          return out;
-        });
+    if (options.probe)
+      probe =
+          make_imagination_probe(options, config, task, static_cast<int>(streams.size()), *agent);
   }
 
   // The schedules from the run's env steps now and its evaluations kept (EvaluationSchedule's
@@ -210,6 +173,13 @@ struct AgentRuntime::Impl {
     s.autosave_every_env_steps = config.train.checkpoint_every_env_steps;
     s.keep_every_env_steps = config.train.keep_checkpoint_every_env_steps;
     episodes.emplace(static_cast<int>(streams.size()), s, so_far);
+  }
+
+  // A resumed or loaded run goes on from its checkpoint: eval.csv's later rows are no longer its
+  // past, and the progress line's last evaluation is the last row kept.
+  void rewind_evaluations(int64_t env_steps) {
+    eval_log->rewind(env_steps);
+    stats->set_last_evaluation(eval_log->last_row());
   }
 
   double stamp = 0;  // of the latest observation taken
@@ -272,47 +242,8 @@ struct AgentRuntime::Impl {
     const double discount = in.terminal ? 0.0 : in.discount;
     agent->observe(s.prev_action, in.reward, discount, obs, in.last, in.stream);
     const auto due = episodes->training_step(agent->progress().env_steps);
-    if (due.autosave) autosave();
-    if (due.keep) keep(*due.keep);
-  }
-
-  // A failed autosave (a full disk) leaves the previous one as it was and training goes on; the
-  // next answer's note says why.
-  void autosave() {
-    save_during_training(std::filesystem::path(options.run_dir) / "autosave",
-                         config.train.checkpoint_replay, /*keep_previous=*/true,
-                         "autosave at " + std::to_string(agent->progress().env_steps) +
-                             " env steps failed, training goes on with the previous autosave kept");
-  }
-
-  // The weights at `multiple` env steps (run_dir/checkpoints/<multiple>, no replay), for checks of
-  // a run's middle; a failure is said as an autosave's is.
-  void keep(int64_t multiple) {
-    save_during_training(
-        std::filesystem::path(options.run_dir) / "checkpoints" / std::to_string(multiple),
-        /*include_replay=*/false, /*keep_previous=*/false,
-        "keeping the weights at " + std::to_string(multiple) +
-            " env steps failed, training goes on");
-  }
-
-  // A save the acting thread makes on its own schedule: the learner paused around it; a failure
-  // becomes the next answer's note (`failure`: what failed), not an exception.
-  void save_during_training(const std::filesystem::path& dir, bool include_replay,
-                            bool keep_previous, const std::string& failure) {
-    learner->pause();
-    try {
-      save_to(dir, include_replay, keep_previous);
-    } catch (const std::exception& e) {
-      autosave_failure = failure + ": " + core::error_text(e);
-    }
-    learner->resume();
-  }
-
-  // The core checkpoint with the probe's file inside the same atomic write.
-  void save_to(const std::filesystem::path& dir, bool include_replay, bool keep_previous = false) {
-    std::function<void(const std::string&)> extra;
-    if (probe) extra = [this](const std::string& tmp_dir) { probe->save(tmp_dir); };
-    agent->save_checkpoint(dir.string(), include_replay, extra, keep_previous);
+    if (due.autosave) saves->autosave(agent->progress().env_steps);
+    if (due.keep) saves->keep(*due.keep);
   }
 
   void apply_planner_params() {
@@ -338,11 +269,7 @@ struct AgentRuntime::Impl {
     if (!probe) return;
     probe->check(
         in, result && result->plan, probe_held_out(in.stream),
-        [&] {
-          return to_latent(result && result->latent.defined() ? result->latent
-                                                              : agent->latent_now());
-        },
-        d);
+        [&] { return step_latent(*agent, result); }, d);
   }
 
   // Acts on the inputs marked in `acting` (taken and stored already), one batched pass for all
@@ -442,25 +369,10 @@ struct AgentRuntime::Impl {
     return streams.size() > 1 ? " of stream " + std::to_string(stream) : "";
   }
 
-  // Why `inputs` cannot be taken together (a stream outside the runtime's, or twice).
-  std::optional<std::string> stream_problem(const std::vector<AgentInput>& inputs) const {
-    for (size_t i = 0; i < inputs.size(); ++i) {
-      const int s = inputs[i].stream;
-      if (s < 0 || s >= static_cast<int>(streams.size())) {
-        return "observation " + std::to_string(inputs[i].seq) + " names stream " +
-               std::to_string(s) + ", but the agent has " + std::to_string(streams.size());
-      }
-      for (size_t j = 0; j < i; ++j) {
-        if (inputs[j].stream == s) return "stream " + std::to_string(s) + " given twice";
-      }
-    }
-    return std::nullopt;
-  }
-
   std::vector<Decision> observe(const std::vector<AgentInput>& inputs) {
     const auto start = Clock::now();
     std::vector<Decision> out(inputs.size());
-    if (auto problem = stream_problem(inputs)) {
+    if (auto problem = streams_problem(inputs, static_cast<int>(streams.size()))) {
       for (size_t i = 0; i < inputs.size(); ++i) {
         out[i].stream = inputs[i].stream;
         out[i].seq = inputs[i].seq;
@@ -501,10 +413,8 @@ struct AgentRuntime::Impl {
       } else {
         begin_segment(in);
       }
-      if (autosave_failure) {
-        notes.push_back({NoteKind::kAutosave, *autosave_failure});
-        autosave_failure.reset();
-      }
+      if (auto failure = saves->take_failure())
+        notes.push_back({NoteKind::kAutosave, std::move(*failure)});
       if (probe) probe->set_step_targets_valid(in.stream, admission.continues);
       if (in.last) finish_episode(in.stream);
       out[i].stream = in.stream;
@@ -562,11 +472,12 @@ AgentRuntime::AgentRuntime(const core::Config& config, const core::TaskDescripti
       (std::filesystem::path(options.run_dir) / "training_stats.csv").string(),
       m.config.evaluation_protocol_plans());
   m.eval_log = std::make_unique<core::EvaluationLog>(options.run_dir, m.config);
-  // A resumed run goes on from its checkpoint: later evaluations are no longer its past.
-  if (!resume.empty()) m.eval_log->rewind(m.agent->progress().env_steps);
+  if (!resume.empty()) m.rewind_evaluations(m.agent->progress().env_steps);
   m.reschedule(m.agent->progress().env_steps);
   m.publish_counters();
   m.make_learner();
+  m.saves = std::make_unique<CheckpointWriter>(*m.agent, m.probe.get(), *m.learner, options.run_dir,
+                                               m.config.train.checkpoint_replay);
 }
 
 AgentRuntime::~AgentRuntime() {
@@ -627,7 +538,7 @@ ServiceResult AgentRuntime::save_checkpoint(const std::string& path, bool includ
   m.learner->settle(m.agent_steps());
   m.learner->pause();
   try {
-    m.save_to(result.path, include_replay);
+    m.saves->save(result.path, include_replay);
     result.success = true;
     result.agent_steps = m.agent->progress().agent_steps;
     result.message = "saved " + std::to_string(result.agent_steps) + " agent steps, " +
@@ -671,7 +582,7 @@ ServiceResult AgentRuntime::load_checkpoint(const std::string& path) {
   m.break_all_segments();  // each stream's next observation starts a new segment
   m.stats->abandon_evaluation();
   m.final_after_evaluations.reset();  // a final evaluation asked for before is the old run's
-  m.eval_log->rewind(progress.env_steps);
+  m.rewind_evaluations(progress.env_steps);
   m.reschedule(progress.env_steps);  // and no episode under way
   m.publish_counters();
   m.learner->resume();
@@ -782,9 +693,7 @@ void AgentRuntime::shutdown() {
   m.learner->stop();
   if (m.options.save_on_shutdown) {
     use_torch_threads(m.config.system.acting_threads);
-    m.save_to(std::filesystem::path(m.options.run_dir) / "autosave",
-              m.config.train.checkpoint_replay,
-              /*keep_previous=*/true);
+    m.saves->final_autosave();
   }
 }
 

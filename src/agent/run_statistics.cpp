@@ -124,6 +124,14 @@ size_t RunStatistics::training_episodes() const {
   return returns_.size();
 }
 
+void RunStatistics::set_last_evaluation(const std::optional<core::EvaluationRow>& last) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto none = core::ReturnSummary::of({});
+  last_eval_ = (last ? last->protocol : none).mean;
+  last_eval_policy_ = (last ? last->policy : none).mean;
+  last_eval_planner_ = (last ? last->planner : none).mean;
+}
+
 std::vector<double> RunStatistics::evaluation_returns() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return eval_returns_;

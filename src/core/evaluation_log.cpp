@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 #include "prospec/core/csv_rows.h"
@@ -20,6 +21,36 @@ ReturnSummary ReturnSummary::of(const std::vector<double>& returns) {
   const auto [lo, hi] = std::minmax_element(returns.begin(), returns.end());
   return {mean, std::sqrt(var / n), *lo, *hi};
 }
+
+namespace {
+
+// The last data row of eval.csv (append()'s columns; a sd, min or max it does not write stays
+// NaN), none when it has no row. Rows are in env-step order: append() writes them so and
+// rewind() keeps a prefix.
+std::optional<EvaluationRow> last_csv_row(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  for (bool header = true; std::getline(in, line); header = false) {
+    if (!header && !line.empty()) last = line;
+  }
+  if (last.empty()) return std::nullopt;
+  std::vector<double> v;
+  std::stringstream fields(last);
+  for (std::string field; std::getline(fields, field, ',');)
+    v.push_back(std::strtod(field.c_str(), nullptr));
+  v.resize(10, std::numeric_limits<double>::quiet_NaN());
+  EvaluationRow r;
+  r.env_steps = static_cast<int64_t>(v[0]);
+  r.protocol = {v[1], v[2], v[3], v[4]};
+  r.episodes = static_cast<int>(v[5]);
+  r.policy.mean = v[6];
+  r.policy.sd = v[7];
+  r.planner.mean = v[8];
+  r.planner.sd = v[9];
+  return r;
+}
+
+}  // namespace
 
 EvaluationLog::EvaluationLog(const std::filesystem::path& dir, const Config& config)
     : path_(dir / "eval.csv") {
@@ -45,12 +76,8 @@ void EvaluationLog::open() {
 
 int64_t EvaluationLog::rewind(int64_t env_steps) {
   out_.close();
-  last_env_steps_.reset();
-  const int64_t kept = keep_csv_rows(path_, 0, [&](int64_t steps) {
-    if (steps > env_steps) return false;
-    last_env_steps_ = std::max(last_env_steps_.value_or(steps), steps);
-    return true;
-  });
+  const int64_t kept = keep_csv_rows(path_, 0, [&](int64_t steps) { return steps <= env_steps; });
+  last_row_ = last_csv_row(path_);
   open();
   if (plot_ && kept > 0) {
     plot_->draw();
@@ -65,7 +92,7 @@ void EvaluationLog::append(const EvaluationRow& r) {
        << ',' << r.protocol.hi << ',' << r.episodes << ',' << r.policy.mean << ',' << r.policy.sd
        << ',' << r.planner.mean << ',' << r.planner.sd << '\n'
        << std::flush;
-  last_env_steps_ = r.env_steps;
+  last_row_ = r;
   if (plot_) plot_->draw();
 }
 

@@ -187,6 +187,8 @@ class Trainer {
       // The evaluation due at the checkpoint's step came after it (evaluations run before the
       // next episode): it runs again.
       evaluations = eval_log_->rewind(resumed_at - 1);
+      // The progress line's "last eval" goes on from the last evaluation kept, not from NaN.
+      if (const auto& last = eval_log_->last_row()) last_eval_ = last->protocol.mean;
     }
     const auto path = out_ / "train.csv";
     const bool train_exists = fs::exists(path);

@@ -79,6 +79,21 @@ TEST(CheckInput, RewardProblemIgnoresTheFirstReward) {
   EXPECT_FALSE(reward_problem(in));
 }
 
+TEST(StreamsProblem, NamesAStreamOutsideTheAgentsAndOneGivenTwice) {
+  auto at = [](int stream, uint64_t seq) {
+    AgentInput in;
+    in.stream = stream;
+    in.seq = seq;
+    return in;
+  };
+  EXPECT_FALSE(streams_problem({at(0, 1), at(1, 1)}, 2));
+  EXPECT_FALSE(streams_problem({}, 1));
+  EXPECT_EQ(streams_problem({at(0, 1), at(2, 7)}, 2),
+            "observation 7 names stream 2, but the agent has 2");
+  EXPECT_EQ(streams_problem({at(-1, 3)}, 2), "observation 3 names stream -1, but the agent has 2");
+  EXPECT_EQ(streams_problem({at(1, 1), at(0, 1), at(1, 2)}, 2), "stream 1 given twice");
+}
+
 TEST(RankCandidates, RanksByCqAndMarksTheChosen) {
   std::vector<std::vector<Point3>> pts = {
       {{0, 0, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 0, 1}}, {{0, 0, 2}, {1, 0, 2}}};

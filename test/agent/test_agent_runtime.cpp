@@ -536,10 +536,13 @@ TEST(AgentRuntime, EvalCsvHasEachEvaluationAndFollowsALoad) {
   ASSERT_TRUE(saved.success) << saved.message;
   ASSERT_EQ(run_until_rows(2), 2u);
   EXPECT_GT(std::stoll(eval_rows(dir)[1][0]), std::stoll(row[0]));
-  // Back to the checkpoint: the second evaluation is no longer this run's past.
+  EXPECT_NEAR(agent.last_evaluation_return(), std::stod(eval_rows(dir)[1][1]), 1e-3);
+  // Back to the checkpoint: the second evaluation is no longer this run's past, and the last
+  // evaluation the progress line shows is the first one's again.
   ASSERT_TRUE(agent.load_checkpoint(saved.path).success);
   ASSERT_EQ(eval_rows(dir).size(), 1u);
   EXPECT_EQ(eval_rows(dir)[0], row);
+  EXPECT_NEAR(agent.last_evaluation_return(), std::stod(row[1]), 1e-3);
 }
 
 // prospec_train's evaluation rule (EvaluationSchedule): a fresh run evaluates at 0 env steps
@@ -574,6 +577,8 @@ TEST(AgentRuntime, EvaluatesAtTheStartOwesTheEvaluationItsAutosaveCameBeforeAndK
   }
   sim::Environment env(state_env());
   AgentRuntime resumed(config, describe(env), options_in(dir), dir + "/autosave");
+  // The progress line's "last eval" goes on from eval.csv's last row, not NaN.
+  EXPECT_NEAR(resumed.last_evaluation_return(), std::stod(eval_rows(dir)[0][1]), 1e-3);
   LockStepDriver driver(env, 20);
   driver.run(resumed, 21);  // the resumed run's first episode is the evaluation owed
   ASSERT_EQ(eval_rows(dir).size(), 2u);

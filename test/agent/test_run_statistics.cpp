@@ -50,6 +50,25 @@ TEST(RunStatistics, TheLastEvaluationReturnIsTheFinishedEvaluationsMeanNotItsLas
   EXPECT_DOUBLE_EQ(s.last_evaluation_return(), 20);
 }
 
+// A resume or a load: the last evaluation is eval.csv's last row kept, or none (NaN).
+TEST(RunStatistics, TheLastEvaluationCanBeSetFromARowKeptOrCleared) {
+  RunStatistics s(fresh_csv("set_last_eval.csv"), /*protocol_plans=*/false);
+  core::EvaluationRow row;
+  row.protocol = core::ReturnSummary::of({40, 60});
+  row.policy = row.protocol;
+  row.planner = core::ReturnSummary::of({70});
+  s.set_last_evaluation(row);
+  EXPECT_DOUBLE_EQ(s.last_evaluation_return(), 50);
+  ImaginationErrors none;
+  none.probe = NAN;
+  const auto r = s.report(0, none, false);
+  EXPECT_FLOAT_EQ(r.eval_return_policy, 50);
+  EXPECT_FLOAT_EQ(r.eval_return_planner, 70);
+  s.set_last_evaluation(std::nullopt);
+  EXPECT_TRUE(std::isnan(s.last_evaluation_return()));
+  EXPECT_TRUE(std::isnan(s.report(0, none, false).eval_return_planner));
+}
+
 TEST(RunStatistics, TheLastEpisodeReturnsTheEvaluationsRow) {
   RunStatistics s(fresh_csv("row_eval.csv"), /*protocol_plans=*/false);
   EXPECT_FALSE(s.evaluation_episode(false, 10, false));

@@ -94,6 +94,35 @@ TEST(EvaluationLog, RewindDropsWhatCameAfterTheCheckpoint) {
   EXPECT_EQ(lines(dir / "eval.csv").size(), 1u);  // the header stays
 }
 
+// A resumed run's last evaluation is the last row kept, read back from eval.csv (a fresh log
+// of the same directory, as after a restart), each mode's mean and the protocol's figures.
+TEST(EvaluationLog, TheLastRowKeptIsReadBackOnARewind) {
+  const auto dir = fresh_dir("last_row");
+  {
+    EvaluationLog log(dir, no_plot());
+    EXPECT_FALSE(log.last_row());
+    for (int64_t steps : {0, 5000, 10000}) log.append(row_at(steps, steps / 100.0));
+    ASSERT_TRUE(log.last_row());
+    EXPECT_EQ(log.last_row()->env_steps, 10000);
+  }
+  EvaluationLog resumed(dir, no_plot());
+  EXPECT_FALSE(resumed.last_row()) << "nothing is known before the rewind says where the run is";
+  resumed.rewind(9999);
+  const auto last = resumed.last_row();
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->env_steps, 5000);
+  EXPECT_EQ(last->episodes, 2);
+  EXPECT_DOUBLE_EQ(last->protocol.mean, 50);
+  EXPECT_DOUBLE_EQ(last->protocol.lo, 49);
+  EXPECT_DOUBLE_EQ(last->protocol.hi, 51);
+  EXPECT_DOUBLE_EQ(last->policy.mean, 50);
+  EXPECT_DOUBLE_EQ(last->planner.mean, 60);
+  EXPECT_EQ(resumed.last_env_steps(), 5000);
+  resumed.rewind(-1);
+  EXPECT_FALSE(resumed.last_row());
+  EXPECT_FALSE(resumed.last_env_steps());
+}
+
 TEST(EvaluationLog, AnUnwritableDirectoryIsAClearError) {
   const auto dir = fresh_dir("unwritable") / "missing" / "deeper";
   try {

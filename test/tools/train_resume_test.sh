@@ -5,7 +5,8 @@
 # (by default, train.checkpoint_replay, the replay, networks, optimisers and every random stream
 # are in the checkpoint). A checkpoint saved without its replay resumes with a warning that says
 # so. The weights kept at each multiple of train.keep_checkpoint_every_env_steps are the run's at
-# that step (resuming the one kept at 2000 gives the interrupted run's next episode). Tiny test
+# that step (resuming the one kept at 2000 gives the interrupted run's next episode); a resumed
+# run's progress line shows its last evaluation kept. Tiny test
 # config, walker_walk from state, one libtorch thread.
 #   train_resume_test.sh <prospec_train> <source dir>
 set -euo pipefail
@@ -59,4 +60,16 @@ grep -q "holds no replay" "$out/kept.log" || fail "the kept one's missing replay
   >"$out/kept_ref.log" 2>&1 || fail "resuming the run to 2000 failed"
 [ "$(returns "$out/kept" | tail -1)" = "$(returns "$out/kept_ref" | tail -1)" ] ||
   fail "the kept weights train differently: $(returns "$out/kept" | tail -1) vs $(returns "$out/kept_ref" | tail -1)"
-echo "PASS: the same 4 episodes with and without the resume at 2000 env steps; weights kept"
+# A resumed run's progress line goes on from its last evaluation kept (eval.csv's row at 2000),
+# not from nan: stopped at 3000, its next evaluation is at 4000, after the first line.
+"$train" "${common[@]}" --out "$out/evals" --set train.total_env_steps=3000 \
+  --set train.eval_every_env_steps=2000 --set train.eval_episodes=1 >"$out/evals.log" 2>&1 ||
+  fail "the run with evaluations failed"
+"$train" --resume "$out/evals/checkpoint" --set train.total_env_steps=4000 \
+  >"$out/evals_resume.log" 2>&1 || fail "resuming the run with evaluations failed"
+at2000="$(awk -F, '$1 == 2000 { printf "%.1f", $2 }' "$out/evals/eval.csv")"
+[ -n "$at2000" ] || fail "no evaluation at 2000: $(cat "$out/evals/eval.csv")"
+first="$(grep -m1 'last eval' "$out/evals_resume.log")"
+echo "$first" | grep -q "last eval $at2000 |" ||
+  fail "the resumed run's first progress line does not show the evaluation at 2000 ($at2000): $first"
+echo "PASS: the same 4 episodes with and without the resume at 2000 env steps; weights kept; the last eval goes on"

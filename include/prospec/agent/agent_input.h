@@ -36,5 +36,8 @@ struct AgentInput {
 std::optional<std::string> check_input(const AgentInput& input, const core::TaskDescription& task,
                                        bool need_image);
 std::optional<std::string> reward_problem(const AgentInput& input);
+// Why `inputs` cannot be taken together by an agent of `streams` streams (one names a stream
+// outside 0 .. streams - 1, or two name the same), or nullopt when they can.
+std::optional<std::string> streams_problem(const std::vector<AgentInput>& inputs, int streams);
 
 }  // namespace prospec::agent

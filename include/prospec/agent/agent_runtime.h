@@ -8,6 +8,8 @@
 //   EvaluationSchedule    when evaluations and autosaves run, in which mode
 //   ProbeVisualiser       the probe head that decodes imagined latents into tracks
 //   ImaginationCheck      imagined tracks and latents against what followed
+//   (ImaginationProbe holds the two; probe_binding.h connects it to the agent)
+//   CheckpointWriter      the saves: autosave, kept weights, services, shutdown
 //   RunStatistics         returns, losses, rates: TrainingStats and its CSV
 // No ROS and no torch in this header (pimpl).
 //

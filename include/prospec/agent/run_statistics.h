@@ -40,6 +40,9 @@ class RunStatistics {
   // The evaluation in progress will not finish (a checkpoint was loaded): its returns so far
   // are dropped, not mixed into the next one's.
   void abandon_evaluation();
+  // The latest evaluation is `last` (eval.csv's last row kept by a resume or a load; none: NaN
+  // until the next one finishes).
+  void set_last_evaluation(const std::optional<core::EvaluationRow>& last);
   // The acting copy planned (`cq` of its candidates, may be empty) and took `act_ms`.
   void acted(const std::vector<double>& cq, double act_ms);
 

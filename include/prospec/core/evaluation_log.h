@@ -44,15 +44,19 @@ class EvaluationLog {
   int64_t rewind(int64_t env_steps);
   // One evaluation: its row, flushed, then the curve.
   void append(const EvaluationRow& row);
-  // The env steps of the last row this log kept (rewind) or appended; none before either.
-  std::optional<int64_t> last_env_steps() const { return last_env_steps_; }
+  // The last row this log kept (rewind, read back from eval.csv) or appended; none before
+  // either. A resumed run's progress line starts from its means, not from NaN.
+  const std::optional<EvaluationRow>& last_row() const { return last_row_; }
+  std::optional<int64_t> last_env_steps() const {
+    return last_row_ ? std::optional<int64_t>(last_row_->env_steps) : std::nullopt;
+  }
 
  private:
   void open();
   std::filesystem::path path_;
   std::ofstream out_;
   std::unique_ptr<CurvePlot> plot_;  // null: no picture
-  std::optional<int64_t> last_env_steps_;
+  std::optional<EvaluationRow> last_row_;
 };
 
 }  // namespace prospec::core
