@@ -13,20 +13,14 @@ src="$(realpath "$1")"
 out="$(realpath -m "$2")"
 wait_s="${3:-40}"
 shift $(($# < 3 ? $# : 3))
-. "$here/env.sh" >/dev/null
-prospec_source_install
 python_path=""
 for d in python_qt_binding qt_gui_core/qt_gui qt_gui_core/qt_gui_py_common qt_gui_core/qt_dotgraph \
   rqt/rqt_gui rqt/rqt_gui_py rqt/rqt_py_common rqt_console rqt_reconfigure rqt_robot_monitor; do
   [ -d "$src/$d/src" ] || { echo "screenshot_rqt: no $src/$d/src (see this script's header)" >&2; exit 2; }
   python_path="$python_path:$src/$d/src"
 done
+. "$here/virtual_screen.sh" 1500x900  # before the paths below: ROS's setup resets them
 export PYTHONPATH="${python_path#:}:${PYTHONPATH:-}" ROS_PACKAGE_PATH="$src:${ROS_PACKAGE_PATH:-}"
-display=":$((70 + RANDOM % 9))"
-port=$((11500 + RANDOM % 400))
-export DISPLAY="$display" ROS_MASTER_URI="http://localhost:$port"
-Xvfb "$display" -screen 0 1500x900x24 >/dev/null 2>&1 &
-xvfb=$!
 run_dir="$(mktemp -d /tmp/prospec_rqt_XXXX)"
 pids=()
 cleanup() {

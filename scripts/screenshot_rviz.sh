@@ -5,22 +5,19 @@
 #   scripts/screenshot_rviz.sh CHECKPOINT_DIR OUT.png [WAIT_S] [launch args...]
 # e.g. scripts/screenshot_rviz.sh runs/imagination_walker/autosave docs/screenshot_rviz.png 90 \
 #        obs:=state profile:=$PWD/config/profiles/cpu_state.yaml
+# A checkpoint at its run's end (train.total_env_steps reached) ends the launch at once (the final
+# evaluation, then exit): the picture is black. Give such a run more steps, e.g.
+#   'overrides:=[train.total_env_steps=200000]'.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 checkpoint="$(realpath "$1")"
 out="$(realpath -m "$2")"
 wait_s="${3:-90}"
 shift $(($# < 3 ? $# : 3))
-. "$here/env.sh" >/dev/null
-prospec_source_install
-display=":$((90 + RANDOM % 9))"
-port=$((11500 + RANDOM % 400))
-Xvfb "$display" -screen 0 1600x1000x24 >/dev/null 2>&1 &
-xvfb=$!
+. "$here/virtual_screen.sh" 1600x1000
 run_dir="$(mktemp -d /tmp/prospec_screenshot_XXXX)"
 cleanup() { kill -INT "${launch:-0}" 2>/dev/null || true; sleep 5; kill "$xvfb" 2>/dev/null || true; }
 trap cleanup EXIT
-export DISPLAY="$display" ROS_MASTER_URI="http://localhost:$port"
 roslaunch -p "$port" "$here/../launch/train.launch" rviz:=true resume:="$checkpoint" run_dir:="$run_dir" \
   task:=walker_walk "$@" >"$run_dir/launch.log" 2>&1 &
 launch=$!
