@@ -35,8 +35,9 @@ struct Fixture {
     o.probe_batch = 16;
     probe = make_imagination_probe(o, config, task, 1, *agent);
     LearnerScheduleOptions lo;
-    learner = std::make_unique<LearnerSchedule>(
-        lo, [this] { return ++updates; }, [] {}, 0);
+    auto count = [this] { return ++updates; };
+    auto no_sync = [] {};
+    learner = std::make_unique<LearnerSchedule>(lo, count, no_sync, 0);
   }
   ~Fixture() { learner->stop(); }
   static sim::EnvironmentOptions env_options() {
