@@ -34,7 +34,9 @@ std::string script_text(const std::filesystem::path& csv, const std::filesystem:
     << "set datafile separator ','\n"
     << "set title " << quoted(title) << "\n"
     << "set xlabel 'env steps'\nset ylabel 'evaluation return'\n"
-    << "set xrange [0:" << std::max<int64_t>(env_steps_max, 1) << "]\n"
+    // The run's length, or further when the last evaluation falls past it (a run ends at the
+    // episode boundary after train.total_env_steps, and its final evaluation comes then).
+    << "set xrange [0:" << std::max<int64_t>(env_steps_max, 1) << "<*]\nset autoscale xfixmax\n"
     << "set yrange [0:1000]\nset grid\nset key left top\n"
     << "plot " << quoted(csv.string())
     << " using 1:7 skip 1 with linespoints lw 2 pt 7 title 'policy mean (the paper''s protocol)'";
