@@ -53,9 +53,11 @@ set_target_properties(prospec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Headless tools: core + sim, no ROS. The trainer, and the planner check (what the planner's
 # choices are worth in the simulator), over what they share.
 add_library(prospec_tools STATIC src/tools/environment_setup.cpp src/tools/planner_diagnostics.cpp
-            src/tools/planner_check.cpp src/tools/planner_check_summary.cpp)
+            src/tools/planner_check.cpp src/tools/planner_check_summary.cpp
+            src/tools/position_check.cpp)
 target_include_directories(prospec_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/tools)
-target_link_libraries(prospec_tools PUBLIC prospec_core prospec_sim)
+# prospec_agent_runtime: the node's probe head, which the planner check's position check fits.
+target_link_libraries(prospec_tools PUBLIC prospec_core prospec_sim prospec_agent_runtime)
 target_link_libraries(prospec_tools PRIVATE prospec_warnings)
 add_executable(prospec_train src/tools/train_main.cpp)
 # prospec_agent_runtime (cmake/ros_agent.cmake, ROS-free): the schedules and the progress line
@@ -112,6 +114,8 @@ prospec_add_tool_test(prospec_train_pixels_test train_pixels_test.sh prospec_tra
 prospec_add_tool_test(prospec_planner_check_test planner_check_test.sh prospec_train
   prospec_planner_check)
 prospec_add_gtest(planner_check_summary_test SOURCES test/tools/planner_check_summary_test.cpp
+  LIBS prospec_tools)
+prospec_add_gtest(position_check_test SOURCES test/tools/position_check_test.cpp
   LIBS prospec_tools)
 
 

@@ -47,6 +47,11 @@ Rgba rank_colour(int rank, int count) {
   return c;
 }
 
+Point3 probe_target(const Point3& now, const Point3* before, double control_timestep) {
+  const double vx = before ? (now[0] - (*before)[0]) / std::max(control_timestep, 1e-9) : 0.0;
+  return {vx, now[1], now[2]};
+}
+
 std::vector<std::vector<Point3>> integrate_probe_tracks(
     const std::vector<std::vector<Point3>>& decoded, const Point3& torso_now,
     double control_timestep) {

@@ -43,8 +43,13 @@ double ProbeHead::train_step(core::Learner& learner, int64_t batch) {
   auto targets = raw.extras.to(torch::kFloat32);
   const auto recorded = torch::isfinite(targets).all(1).nonzero().squeeze(1);
   if (recorded.numel() == 0) return std::numeric_limits<double>::quiet_NaN();
-  auto z = encode_batch(learner, raw.obs.index_select(0, recorded)).cpu();
-  auto loss = torch::mse_loss(net_->forward(z), targets.index_select(0, recorded).cpu());
+  return fit_step(encode_batch(learner, raw.obs.index_select(0, recorded)),
+                  targets.index_select(0, recorded));
+}
+
+double ProbeHead::fit_step(const torch::Tensor& latents, const torch::Tensor& targets) {
+  auto loss = torch::mse_loss(net_->forward(latents.to(torch::kCPU, torch::kFloat32)),
+                              targets.to(torch::kCPU, torch::kFloat32));
   optimizer_->zero_grad();
   loss.backward();
   optimizer_->step();

@@ -32,10 +32,10 @@ std::vector<float> ProbeVisualiser::targets(const AgentInput& input, bool segmen
   const auto stream = static_cast<size_t>(std::max(0, input.stream));
   if (stream >= previous_x_.size()) previous_x_.resize(stream + 1, 0.0);
   double& previous_x = previous_x_[stream];
-  const double vx =
-      segment_start ? 0.0 : (p[0] - previous_x) / std::max(options_.control_timestep, 1e-9);
+  const Point3 before{previous_x, 0.0, 0.0};  // only x enters the velocity
+  const Point3 t = probe_target(p, segment_start ? nullptr : &before, options_.control_timestep);
   previous_x = p[0];
-  return {static_cast<float>(vx), static_cast<float>(p[1]), static_cast<float>(p[2])};
+  return {static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2])};
 }
 
 double ProbeVisualiser::train(core::Learner& learner) {

@@ -1,6 +1,7 @@
 // One planned step's candidates as prospec_planner_check scores them (planner_check.h says how).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +24,12 @@ struct CandidateScores {
   // return: the rewards the simulator gives for a_0..a_{t-1}, discounted, plus gamma^t
   // minQ(z_t, a_t) on the real latent (TD-MPC's score, a perfect reward and dynamics model).
   std::vector<double> critic_q, real_return;
+  // With a fitted probe (position_check.h), per horizon step h = 1..t, means over the
+  // candidates that got that far: the imagined track's distance from the body's real position
+  // (m), the real latents' decoded track's (the probe's own share), and the decoding's MSE on
+  // the real latents (one number). Empty / NaN without a probe.
+  std::vector<double> position_error, probe_position_error;
+  double probe_mse = NAN;
 };
 
 }  // namespace prospec::tools

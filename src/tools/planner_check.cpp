@@ -15,6 +15,15 @@ std::vector<double> to_vector(const torch::Tensor& t) {
 
 }  // namespace
 
+Point3 body_position(const sim::Environment& env) {
+  const auto& names = env.spec().body_names;
+  if (names.empty()) return {};
+  for (const auto& pose : env.body_poses()) {
+    if (pose.name == names[0]) return pose.position;
+  }
+  throw std::logic_error("the simulator's first body '" + names[0] + "' has no pose");
+}
+
 PlannerCheck::PlannerCheck(core::Agent& agent, sim::Environment& probe, const Options& options)
     : agent_(agent), probe_(probe), options_(options) {
   if (options.value_steps < 1 || options.value_rollouts < 1) {
@@ -34,7 +43,8 @@ PlannerCheck::PlannerCheck(core::Agent& agent, sim::Environment& probe, const Op
 
 CandidateScores PlannerCheck::score(const core::PlanResult& plan,
                                     const std::vector<double>& physics_state,
-                                    const std::vector<float>& observation) {
+                                    const std::vector<float>& observation,
+                                    PositionCheck* positions) {
   torch::NoGradGuard no_grad;
   const int64_t k = plan.cq.size(0), steps = plan.latents.size(1);
   CandidateScores s;
@@ -47,6 +57,13 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
   s.latent_mse.assign(steps - 1, 0.0);
   s.still_mse.assign(steps - 1, 0.0);
   std::vector<int> counts(steps - 1, 0);
+  const bool measure_positions = positions != nullptr && positions->fitted();
+  if (measure_positions) {
+    s.position_error.assign(steps - 1, 0.0);
+    s.probe_position_error.assign(steps - 1, 0.0);
+  }
+  double probe_mse = 0;
+  int probe_mse_count = 0;
   for (int64_t i = 0; i < k; ++i) {
     // The imagined CQ again, with the learner's critic (the planner may have used the packed
     // copy of the same weights): the real CQ below uses the same critic, so the two differ only
@@ -72,6 +89,15 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
       s.still_mse[j - 1] +=
           (plan.latents[i][0].to(torch::kFloat64) - z).pow(2).mean().item<double>();
       ++counts[j - 1];
+    }
+    if (measure_positions && real.size() > 1) {
+      const auto e = positions->measure(plan.latents[i], real, rollout.positions);
+      for (size_t h = 0; h < e.imagined.size(); ++h) {
+        s.position_error[h] += e.imagined[h];
+        s.probe_position_error[h] += e.real[h];
+      }
+      probe_mse += e.probe_mse;
+      ++probe_mse_count;
     }
     double real_return = 0;
     for (size_t j = 0; j < rollout.rewards.size(); ++j) {
@@ -100,7 +126,12 @@ CandidateScores PlannerCheck::score(const core::PlanResult& plan,
   for (size_t h = 0; h < counts.size(); ++h) {
     s.latent_mse[h] = counts[h] ? s.latent_mse[h] / counts[h] : NAN;
     s.still_mse[h] = counts[h] ? s.still_mse[h] / counts[h] : NAN;
+    if (measure_positions) {  // the same candidates as the latent MSE's at each step
+      s.position_error[h] = counts[h] ? s.position_error[h] / counts[h] : NAN;
+      s.probe_position_error[h] = counts[h] ? s.probe_position_error[h] / counts[h] : NAN;
+    }
   }
+  if (probe_mse_count > 0) s.probe_mse = probe_mse / probe_mse_count;
   return s;
 }
 
@@ -126,9 +157,11 @@ double PlannerCheck::min_q(const torch::Tensor& z, const torch::Tensor& action) 
 PlannerCheck::RealRollout PlannerCheck::real_rollout(const torch::Tensor& actions) {
   RealRollout rollout;
   for (int64_t j = 0; j < actions.size(0); ++j) {
+    if (j == 0) rollout.positions.push_back(body_position(probe_));
     if (j > 0) {
       const auto ts = probe_.step(to_vector(actions[j - 1]));
       rollout.rewards.push_back(ts.reward);
+      rollout.positions.push_back(ts.body_positions.empty() ? Point3{} : ts.body_positions[0]);
       agent_.observe_evaluation({{}, ts.state, {}}, options_.probe_stream);
       if (ts.last) break;  // the task ended (or went unstable): nothing to score after it
     }

@@ -22,7 +22,9 @@
 //   mean distance  how far the candidate's first action is from the policy mean (L2): whether
 //                the pick explores as much as the policy sample ProSpec-NP would execute.
 //   latent MSE   per horizon step, the imagined latent against the real one, beside the MSE of
-//                predicting that nothing changes (z_0 against the real one).
+//                predicting that nothing changes (z_0 against the real one);
+//   position     per horizon step, with a fitted probe (position_check.h): the distance of the
+//                body's imagined position from the real one, and of the real latents' decoding.
 // The restored simulator is a second Environment (the probe) and the agent sees it as its own
 // stream (evaluation calls only: nothing is recorded, nothing trains).
 #pragma once
@@ -33,10 +35,15 @@
 #include <vector>
 
 #include "candidate_scores.h"
+#include "position_check.h"
 #include "prospec/core/agent.h"
 #include "prospec/sim/environment.h"
 
 namespace prospec::tools {
+
+// The world position now of the simulator's first body (the task's main one, whose positions
+// TimeStep::body_positions[0] reports); zeros when the task names no bodies.
+Point3 body_position(const sim::Environment& env);
 
 class PlannerCheck {
  public:
@@ -52,9 +59,10 @@ class PlannerCheck {
   PlannerCheck(core::Agent& agent, sim::Environment& probe, const Options& options);
 
   // plan: the planner's result for the observation `observation`, whose simulator state is
-  // `physics_state` (Environment::physics_state()).
+  // `physics_state` (Environment::physics_state()). With a fitted `positions`, the scores carry
+  // the imagined position error too.
   CandidateScores score(const core::PlanResult& plan, const std::vector<double>& physics_state,
-                        const std::vector<float>& observation);
+                        const std::vector<float>& observation, PositionCheck* positions = nullptr);
 
  private:
   // Restores the probe to `physics_state` and starts the probe stream there; returns the largest
@@ -63,9 +71,10 @@ class PlannerCheck {
   double min_q(const torch::Tensor& z, const torch::Tensor& action);  // z [D], action [A]
   // What a_0..a_{t-1} (of actions [t+1, A]) really lead to from the restored state: the latents
   // of the observations, z_0 first, and the rewards on the way; fewer than t+1 latents where
-  // the task ended or went unstable (complete: false).
+  // the task ended or went unstable (complete: false); the probe body's position at each.
   struct RealRollout {
     std::vector<torch::Tensor> latents;
+    std::vector<Point3> positions;
     std::vector<double> rewards;
     bool complete = false;
   };

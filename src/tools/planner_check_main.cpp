@@ -7,13 +7,18 @@
 //                         [--episodes 2] [--every 4] [--value-steps 100] [--value-rollouts 4]
 //                         [--value-policy sample|mean] [--k 3 --horizon 6]
 //                         [--deterministic] [--set prospec.planner_enabled=true] [--out DIR]
+//                         [--probe-episodes 2] [--probe-steps 5000]
 // Writes DIR/planner_check.csv (one row per candidate) and DIR/planner_check_summary.csv.
+// Before the scored episodes it plays --probe-episodes more (unscored, other seeds) and fits the
+// node's probe head on their real latents, so that the imagined position error is measured on
+// held-out steps (position_check.h); --probe-episodes 0 leaves it out.
 #include <torch/torch.h>
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 
 #include "environment_setup.h"
@@ -41,7 +46,34 @@ struct Options {
   std::optional<int> k, horizon;
   bool deterministic = false;
   uint64_t seed = 1;
+  int probe_episodes = 2;
+  prospec::tools::PositionCheck::Options probe;
 };
+
+// Episodes for the probe: seeds apart from the scored episodes' (those count up from 0).
+constexpr uint64_t kProbeEpisodeSeedOffset = 500000;
+
+// Plays o.probe_episodes episodes acting with the planner as the scored ones do and fits
+// `positions` on every step's real latent and the probe body's position there.
+void fit_position_probe(prospec::core::Agent& agent, prospec::sim::Environment& env,
+                        prospec::tools::PositionCheck& positions, const Options& o) {
+  for (int e = 0; e < o.probe_episodes; ++e) {
+    auto ts = env.reset(o.seed * kCheckSeedOffset + kProbeEpisodeSeedOffset + uint64_t(e));
+    agent.begin_evaluation_episode(agent_observation(ts, false));
+    std::optional<prospec::tools::Point3> before;
+    while (true) {
+      const auto now = ts.body_positions.at(0);
+      positions.add(agent.latent_now(), now, before ? &*before : nullptr);
+      before = now;
+      if (ts.last) break;
+      ts = env.step(agent.act(o.deterministic, true).action);
+      agent.observe_evaluation(agent_observation(ts, false));
+    }
+  }
+  const double mse = positions.fit();
+  std::printf("probe: fitted on %lld real latents of %d episode(s), training MSE %.4g\n",
+              static_cast<long long>(positions.pairs()), o.probe_episodes, mse);
+}
 
 int run(const Options& o) {
   auto config = prospec::core::read_checkpoint_config(o.checkpoint);
@@ -52,6 +84,9 @@ int run(const Options& o) {
         "frame stack would need the frames before it too");
   }
   if (o.episodes < 1 || o.every < 1) throw std::invalid_argument("--episodes and --every >= 1");
+  if (o.probe_episodes < 0 || o.probe.steps < 1) {
+    throw std::invalid_argument("--probe-episodes >= 0 and --probe-steps >= 1");
+  }
   const auto env_options = prospec::tools::environment_options(config);
   prospec::sim::Environment env(env_options), probe(env_options);
   prospec::core::Agent agent(config, prospec::tools::agent_spec(env.spec(), config));
@@ -67,6 +102,15 @@ int run(const Options& o) {
   check_options.probe_stream = kProbeStream;
   prospec::tools::PlannerCheck check(agent, probe, check_options);
   prospec::tools::PlannerCheckSummary summary;
+  std::unique_ptr<prospec::tools::PositionCheck> positions;
+  if (o.probe_episodes > 0) {
+    if (env.spec().body_names.empty()) {
+      throw std::invalid_argument("the task names no body for the probe: --probe-episodes 0");
+    }
+    positions = std::make_unique<prospec::tools::PositionCheck>(
+        config.network.latent_dim, env.spec().control_timestep, o.probe);
+    fit_position_probe(agent, env, *positions, o);
+  }
 
   std::ofstream rows;
   if (!o.out_dir.empty()) {
@@ -90,7 +134,7 @@ int run(const Options& o) {
     for (int step = 0; !ts.last; ++step) {
       const auto result = agent.act(o.deterministic, true);
       if (result.plan && step % o.every == 0) {
-        const auto s = check.score(*result.plan, env.physics_state(), ts.state);
+        const auto s = check.score(*result.plan, env.physics_state(), ts.state, positions.get());
         summary.add(s);
         for (size_t i = 0; i < s.value.size(); ++i) {
           rows << e << ',' << step << ',' << i << ',' << (int64_t(i) == s.chosen) << ','
@@ -145,6 +189,11 @@ int main(int argc, char** argv) {
                "plan as in evaluation (candidate 0 the policy mean) instead of as in training");
   app.add_option("--seed", o.seed, "episode seeds (default 1)");
   app.add_option("--set", o.overrides, "config override section.key=value (repeatable)");
+  app.add_option("--probe-episodes", o.probe_episodes,
+                 "unscored episodes to fit the position probe on first (default 2; 0: no "
+                 "position error)");
+  app.add_option("--probe-steps", o.probe.steps,
+                 "Adam steps of batch 64 fitting the probe (default 5000)");
   app.add_option("--out", o.out_dir, "write planner_check.csv and planner_check_summary.csv here");
   CLI11_PARSE(app, argc, argv);
   // The mean policy's rollouts are all the same: one unless asked otherwise (which is refused).

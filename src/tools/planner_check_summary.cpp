@@ -110,6 +110,11 @@ void PlannerCheckSummary::add(const CandidateScores& s) {
     mean("latent_mse_h" + std::to_string(h + 1)).add(s.latent_mse[h]);
     mean("still_mse_h" + std::to_string(h + 1)).add(s.still_mse[h]);
   }
+  for (size_t h = 0; h < s.position_error.size(); ++h) {
+    mean("position_error_h" + std::to_string(h + 1)).add(s.position_error[h]);
+    mean("probe_position_error_h" + std::to_string(h + 1)).add(s.probe_position_error[h]);
+  }
+  if (!s.position_error.empty()) mean("probe_mse").add(s.probe_mse);
   planner_cq_error_ = std::max(planner_cq_error_, s.planner_cq_error);
   restore_error_ = std::max(restore_error_, s.restore_error);
 }

@@ -27,6 +27,9 @@
 //   pick_distance    the pick's first action's distance from the policy mean over the k
 //                    candidates' mean distance: 1 when the pick explores as a policy sample
 //                    does, below 1 when the planner prefers actions near the mean;
+//   position_error_hN, probe_position_error_hN, probe_mse   with a fitted probe: the imagined
+//                    and the real latents' decoded body positions' distances from the real ones
+//                    at horizon step N (m), and the probe's decoding MSE (position_check.h);
 //   planner_cq_error, restore_error   the largest self-check differences seen.
 #pragma once
 

@@ -128,6 +128,19 @@ TEST(IntegrateProbeTracks, StartsAtTheTorsoAndIntegratesVelocity) {
   EXPECT_DOUBLE_EQ(tracks[0][2][2], 1.0);
 }
 
+TEST(ProbeTarget, BackwardDifferenceAlongXAndTheHeightAsItIs) {
+  const Point3 before{1.0, 0.2, 1.1}, now{1.5, 0.3, 1.0};
+  const auto t = probe_target(now, &before, 0.25);  // 0.5 m in 0.25 s
+  EXPECT_DOUBLE_EQ(t[0], 2.0);
+  EXPECT_DOUBLE_EQ(t[1], 0.3);
+  EXPECT_DOUBLE_EQ(t[2], 1.0);
+  EXPECT_DOUBLE_EQ(probe_target(now, nullptr, 0.25)[0], 0.0);  // a segment's start
+  // Integrating the targets back gives the positions (the rviz track of a perfect probe).
+  const auto track =
+      integrate_probe_tracks({{probe_target(before, nullptr, 0.25), t}}, before, 0.25)[0];
+  EXPECT_DOUBLE_EQ(track[1][0], now[0]);
+}
+
 TEST(BackgroundLearner, RunsExactlyToTheLimit) {
   std::atomic<int> calls{0};
   BackgroundLearner learner([&] { ++calls; }, 1, 0);

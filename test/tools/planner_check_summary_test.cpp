@@ -3,11 +3,30 @@
 
 #include <cmath>
 #include <map>
+#include <utility>
+#include <vector>
 
 #include "planner_check_summary.h"
 
 namespace prospec::tools {
 namespace {
+
+// Scores with the fields every test sets, in CandidateScores' order; the rest stay empty.
+CandidateScores scores(std::vector<double> imagined_cq, std::vector<double> real_cq,
+                       std::vector<double> value, double value_noise, int64_t chosen,
+                       double planner_cq_error, double restore_error,
+                       std::vector<double> mean_distance) {
+  CandidateScores s;
+  s.imagined_cq = std::move(imagined_cq);
+  s.real_cq = std::move(real_cq);
+  s.value = std::move(value);
+  s.value_noise = value_noise;
+  s.chosen = chosen;
+  s.planner_cq_error = planner_cq_error;
+  s.restore_error = restore_error;
+  s.mean_distance = std::move(mean_distance);
+  return s;
+}
 
 std::map<std::string, double> as_map(const PlannerCheckSummary& s) {
   std::map<std::string, double> m;
@@ -28,9 +47,9 @@ TEST(Spearman, OrderTiesAndConstants) {
 TEST(PlannerCheckSummary, MeansOverSteps) {
   PlannerCheckSummary s;
   // Step 1: the planner picks candidate 2, which real CQ and value also rank best.
-  s.add({{1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0, {1, 2, 0.5}, {}, {}, {}, {}});
+  s.add(scores({1, 2, 3}, {0.1, 0.2, 0.3}, {10, 20, 30}, 0.5, 2, 1e-6, 0, {1, 2, 0.5}));
   // Step 2: it picks candidate 0; real CQ ranks candidate 1 best; candidate 2 has the best value.
-  s.add({{3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9, {2, 1, 0}, {}, {}, {}, {}});
+  s.add(scores({3, 2, 1}, {1, 3, 2}, {5, 6, 10}, 1.5, 0, 0, 2e-9, {2, 1, 0}));
   const auto m = as_map(s);
   EXPECT_EQ(s.steps(), 2);
   EXPECT_DOUBLE_EQ(m.at("agree_real"), 0.5);
@@ -56,7 +75,7 @@ TEST(PlannerCheckSummary, MeansOverSteps) {
 
 TEST(PlannerCheckSummary, ImaginationErrorPerHorizonStepAgainstNothingChanges) {
   PlannerCheckSummary s;
-  CandidateScores a{{1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1}, {}, {}, {}, {}};
+  CandidateScores a = scores({1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1});
   a.latent_mse = {0.1, 0.4};
   a.still_mse = {0.2, 0.3};
   CandidateScores b = a;
@@ -70,12 +89,35 @@ TEST(PlannerCheckSummary, ImaginationErrorPerHorizonStepAgainstNothingChanges) {
   EXPECT_DOUBLE_EQ(m.at("latent_mse_h2"), 0.4);
   EXPECT_DOUBLE_EQ(m.at("still_mse_h2"), 0.3);
   EXPECT_FALSE(m.count("latent_mse_h3"));
+  EXPECT_FALSE(m.count("position_error_h1"));  // no probe: no position fields
+  EXPECT_FALSE(m.count("probe_mse"));
+}
+
+TEST(PlannerCheckSummary, PositionErrorsPerHorizonStepWithTheProbesOwn) {
+  PlannerCheckSummary s;
+  CandidateScores a = scores({1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1});
+  a.position_error = {0.2, 0.5};
+  a.probe_position_error = {0.05, 0.1};
+  a.probe_mse = 0.01;
+  CandidateScores b = a;
+  b.position_error = {0.4, NAN};  // the episode ended after one step: left out at h = 2
+  b.probe_position_error = {0.07, NAN};
+  b.probe_mse = 0.03;
+  s.add(a);
+  s.add(b);
+  const auto m = as_map(s);
+  EXPECT_DOUBLE_EQ(m.at("position_error_h1"), 0.3);
+  EXPECT_DOUBLE_EQ(m.at("position_error_h2"), 0.5);
+  EXPECT_DOUBLE_EQ(m.at("probe_position_error_h1"), 0.06);
+  EXPECT_DOUBLE_EQ(m.at("probe_position_error_h2"), 0.1);
+  EXPECT_DOUBLE_EQ(m.at("probe_mse"), 0.02);
+  EXPECT_FALSE(m.count("position_error_h3"));
 }
 
 TEST(PlannerCheckSummary, ConstantScoresLeaveCorrelationsOut) {
   PlannerCheckSummary s;
-  s.add({{1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0, {}, {}, {}, {}, {}});  // k = 2, imagined CQ tied,
-                                                                      // one rollout
+  // k = 2, imagined CQ tied, one rollout.
+  s.add(scores({1, 1}, {1, 1}, {2, 4}, NAN, 0, 0, 0, {}));
   const auto m = as_map(s);
   EXPECT_TRUE(std::isnan(m.at("rank_real")));
   EXPECT_TRUE(std::isnan(m.at("value_noise")));
@@ -86,7 +128,7 @@ TEST(PlannerCheckSummary, ConstantScoresLeaveCorrelationsOut) {
 
 TEST(PlannerCheckSummary, TheCriticAloneAndTheRealReturnPickOnTheSameCandidates) {
   PlannerCheckSummary s;
-  CandidateScores a{{1, 2, 3}, {1, 2, 3}, {10, 20, 60}, 0, 2, 0, 0, {1, 1, 1}, {}, {}, {}, {}};
+  CandidateScores a = scores({1, 2, 3}, {1, 2, 3}, {10, 20, 60}, 0, 2, 0, 0, {1, 1, 1});
   a.critic_q = {5, 4, 3};     // the critic alone picks candidate 0: 10 - 30 = -20
   a.real_return = {0, 9, 1};  // the real return picks candidate 1: 20 - 30 = -10
   CandidateScores b = a;
@@ -106,7 +148,7 @@ TEST(PlannerCheckSummary, TheCriticAloneAndTheRealReturnPickOnTheSameCandidates)
   EXPECT_DOUBLE_EQ(m.at("real_return_rank_value"), 0.75);
   // Scores without them (older callers) leave the fields out.
   PlannerCheckSummary none;
-  none.add({{1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1}, {}, {}, {}, {}});
+  none.add(scores({1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1}));
   EXPECT_FALSE(as_map(none).count("gain_critic"));
   EXPECT_FALSE(as_map(none).count("gain_real_return"));
 }

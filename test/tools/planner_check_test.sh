@@ -9,6 +9,8 @@
 #    candidates do; as in evaluation, candidate 0 is the policy mean (distance 0);
 #  - the value rollouts sample the policy (4 of them do not agree to the last digit);
 #  - the imagined latents' error per horizon step, and that of "nothing changes", for t = 2;
+#  - the position probe: fitted on its own episode's every step, then the imagined and the real
+#    latents' decoded positions' errors per horizon step (absent with --probe-episodes 0);
 #  - bad input (no such checkpoint, a run without planner, pixels asked for, several rollouts of
 #    the policy mean): one line, exit 1.
 #   planner_check_test.sh <prospec_train> <prospec_planner_check> <source dir>
@@ -30,8 +32,12 @@ ckpt="$out/run/checkpoint"
 field() {  # field <summary.csv> <name>
   python3 -c 'import csv,sys; r=next(csv.DictReader(open(sys.argv[1]))); print(r[sys.argv[2]])' "$1" "$2"
 }
-"$check" --checkpoint "$ckpt" --episodes 1 --every 5 --value-steps 20 --out "$out/default" \
-  >"$out/default.log" 2>&1 || fail "default check exited $?"
+"$check" --checkpoint "$ckpt" --episodes 1 --every 5 --value-steps 20 --probe-episodes 1 \
+  --probe-steps 500 --out "$out/default" >"$out/default.log" 2>&1 || fail "default check exited $?"
+# The position probe: fitted on every step of its one episode (125 agent steps and the first
+# observation), before the scored episode.
+grep -q "probe: fitted on 126 real latents of 1 episode" "$out/default.log" ||
+  fail "the probe's episode: $(grep probe: "$out/default.log")"
 python3 - "$out/default" <<'PY' || fail "default check's files"
 import csv, math, os, sys
 d = sys.argv[1]
@@ -63,11 +69,17 @@ for h in range(1, 3):
     for k in (f"latent_mse_h{h}", f"still_mse_h{h}"):
         assert math.isfinite(float(s[k])) and float(s[k]) > 0, f"{k} {s.get(k)}"
 assert "latent_mse_h3" not in s, "a horizon step past t"
+# The imagined and the real latents' decoded positions against the real ones, per horizon step.
+for h in range(1, 3):
+    for k in (f"position_error_h{h}", f"probe_position_error_h{h}"):
+        assert math.isfinite(float(s[k])) and float(s[k]) >= 0, f"{k} {s.get(k)}"
+assert math.isfinite(float(s["probe_mse"])), s.get("probe_mse")
+assert "position_error_h3" not in s, "a position past t"
 print(f"{steps} steps: agree_real {float(s['agree_real']):.2f}, gain {float(s['gain']):.3f}")
 PY
 
 "$check" --checkpoint "$ckpt" --episodes 1 --every 5 --value-steps 5 --horizon 0 \
-  --out "$out/t0" >"$out/t0.log" 2>&1 || fail "t = 0 check exited $?"
+  --probe-episodes 0 --out "$out/t0" >"$out/t0.log" 2>&1 || fail "t = 0 check exited $?"
 python3 - "$out/t0" <<'PY' || fail "t = 0: imagined and real CQ differ"
 import csv, os, sys
 d = sys.argv[1]
@@ -81,16 +93,19 @@ PY
 [ "$(field "$out/t0/planner_check_summary.csv" agree_real)" = 1 ] || fail "t = 0: agree_real not 1"
 head -1 "$out/t0/planner_check_summary.csv" | grep -qv latent_mse_h || fail "t = 0: a horizon step"
 
-"$check" --checkpoint "$ckpt" --episodes 1 --every 25 --value-steps 5 --k 1 \
+"$check" --checkpoint "$ckpt" --episodes 1 --every 25 --value-steps 5 --k 1 --probe-episodes 0 \
   --out "$out/k1" >"$out/k1.log" 2>&1 || fail "k = 1 check exited $?"
 [ "$(field "$out/k1/planner_check_summary.csv" gain)" = 0 ] || fail "k = 1: gain not 0"
 [ "$(field "$out/k1/planner_check_summary.csv" agree_value)" = 1 ] || fail "k = 1: not the best"
 [ "$(field "$out/k1/planner_check_summary.csv" pick_distance)" = 1 ] || fail "k = 1: pick_distance"
+if head -1 "$out/k1/planner_check_summary.csv" | grep -q position_error; then
+  fail "--probe-episodes 0: position fields"
+fi
 
 # As in evaluation, candidate 0 is the policy mean: its distance from the mean is 0, the
 # sampled ones' is not.
 "$check" --checkpoint "$ckpt" --episodes 1 --every 25 --value-steps 5 --deterministic \
-  --out "$out/eval" >"$out/eval.log" 2>&1 || fail "evaluation check exited $?"
+  --probe-episodes 0 --out "$out/eval" >"$out/eval.log" 2>&1 || fail "evaluation check exited $?"
 python3 - "$out/eval" <<'PY' || fail "evaluation: candidate 0's distance from the mean"
 import csv, os, sys
 for r in csv.DictReader(open(os.path.join(sys.argv[1], "planner_check.csv"))):
@@ -108,6 +123,7 @@ one_line_error() {  # one_line_error <what> <pattern> <args...>
 one_line_error "missing checkpoint" "prospec_planner_check:" --checkpoint "$out/none"
 one_line_error "no planner" "no planner" --checkpoint "$ckpt" --set prospec.planner_enabled=false
 one_line_error "pixels" "state runs only" --checkpoint "$ckpt" --set env.observation=pixels
+one_line_error "probe episodes" "probe-episodes" --checkpoint "$ckpt" --probe-episodes -1
 one_line_error "mean rollouts" "all the same" --checkpoint "$ckpt" --value-policy mean \
   --value-rollouts 2
 echo "PASS"

@@ -30,6 +30,13 @@ struct Rgba {
 // Colour of a rank among `count`: green (best) through yellow to red (worst).
 Rgba rank_colour(int rank, int count);
 
+// What the probe decodes at a step where the probe body is at `now` and was at `before` one agent
+// step earlier (nullptr: none, a segment's start): {vx, y, z}, vx the backward difference
+// (now - before) / control_timestep along world x (0 without `before`), y and z as they are.
+// Absolute x is not decodable from a camera that follows the body; integrate_probe_tracks
+// turns decoded vx back into x.
+Point3 probe_target(const Point3& now, const Point3* before, double control_timestep);
+
 // Integrates the probe's per-step decoding into world positions: x advances by the decoded
 // horizontal velocity times the control timestep from the true current torso position;
 // y and z are the decoded torso offsets. decoded[i][j] = {vx, y, z} of candidate i, step j.

@@ -24,6 +24,9 @@ class ProbeHead {
   // no-grad. Call on the learner's thread between updates. Returns the MSE, or NaN when the
   // replay holds nothing yet.
   double train_step(core::Learner& learner, int64_t batch);
+  // One Adam step on given pairs: latents [N, D], targets [N, 3] ({vx, y, z}). Returns the MSE.
+  // train_step's step; prospec_planner_check fits its probe with it on latents it collected.
+  double fit_step(const torch::Tensor& latents, const torch::Tensor& targets);
   // latents [..., D] -> [..., 3], no grad.
   torch::Tensor decode(const torch::Tensor& latents);
   // Copies the weights of `other` (the training probe) into this (acting) probe.
