@@ -11,7 +11,12 @@ step beside that of "nothing changes" (z_0 against the real one), and their rati
 real return (the simulator's rewards + a bootstrap at z_t: a perfect reward and dynamics model),
 beside the most any pick could gain (gain_oracle).
 
-usage: scripts/planner_check_table.py DIR NAME [NAME ...]
+With --positions, one table only, of checks run with the position probe (position_check.h):
+per checkpoint the imagined latent's MSE ratio to "nothing changes", the body's imagined
+position error and the probe's own (the real latents' decoded track) per horizon step, and the
+probe's decoding MSE on held-out latents. NAME is then the check's whole name (DIR/NAME/...).
+
+usage: scripts/planner_check_table.py [--positions] DIR NAME [NAME ...]
   NAME: the prefix planner_check_variants.sh wrote: DIR/NAME_<setting>/planner_check_summary.csv
   (runs/planner_check), or the committed copies DIR/NAME_<setting>_summary.csv
   (docs/results/planner_check_issue26)
@@ -26,9 +31,9 @@ SETTINGS = [("t6", "k=3 t=6 (as run)"), ("t0", "critic alone (t=0)"), ("T2", "te
 
 
 def summary(runs, name, setting):
-    """The summary file of one check in either layout, or None."""
-    for path in (runs / f"{name}_{setting}" / "planner_check_summary.csv",
-                 runs / f"{name}_{setting}_summary.csv"):
+    """The summary file of one check in either layout, or None (setting None: NAME whole)."""
+    check = name if setting is None else f"{name}_{setting}"
+    for path in (runs / check / "planner_check_summary.csv", runs / f"{check}_summary.csv"):
         if path.exists():
             return path
     return None
@@ -40,10 +45,16 @@ def read(path):
 
 
 def main():
-    if len(sys.argv) < 3:
+    args = sys.argv[1:]
+    positions = bool(args) and args[0] == "--positions"
+    if positions:
+        args = args[1:]
+    if len(args) < 2:
         print(__doc__, file=sys.stderr)
         return 2
-    runs, names = Path(sys.argv[1]), sys.argv[2:]
+    runs, names = Path(args[0]), args[1:]
+    if positions:
+        return position_table(runs, names)
     print("| checkpoint | " + " | ".join(label for _, label in SETTINGS) +
           " | rank_real (t=6) | gain_real (t=6) |")
     print("|---" * (len(SETTINGS) + 3) + "|")
@@ -165,6 +176,36 @@ def horizon_table(runs, names):
             model, still = float(row[f"latent_mse_h{h}"]), float(row[f"still_mse_h{h}"])
             cells.append(f"{model:.4f} / {still:.4f} ({model / still:.2f})")
         print(f"| {name} | " + " | ".join(cells) + " |")
+
+
+POSITION_STEPS = (1, 3, 6)
+
+
+def position_table(runs, names):
+    """The imagination in latent space and in the world, per checkpoint (--positions)."""
+    def cell(row, key):
+        return f"{float(row[key]):.3f} +- {float(row[key + '_se']):.3f}" if key in row else "-"
+
+    print("| checkpoint | steps | latent MSE / no change, h=" + ", ".join(map(str, POSITION_STEPS))
+          + " | position error (m), h=1 | h=3 | h=6 | the probe's own (m), h=1 | h=3 | h=6 "
+          "| probe MSE (held out) |")
+    print("|---" * 10 + "|")
+    missing = 0
+    for name in names:
+        path = summary(runs, name, None)
+        if path is None or "position_error_h1" not in read(path):
+            print(f"{name}: no check with the position probe", file=sys.stderr)
+            missing += 1
+            continue
+        row = read(path)
+        ratios = ", ".join(
+            f"{float(row[f'latent_mse_h{h}']) / float(row[f'still_mse_h{h}']):.2f}"
+            if f"latent_mse_h{h}" in row else "-" for h in POSITION_STEPS)
+        cells = [cell(row, f"position_error_h{h}") for h in POSITION_STEPS]
+        cells += [cell(row, f"probe_position_error_h{h}") for h in POSITION_STEPS]
+        print(f"| {name} | {int(float(row['steps']))} | {ratios} | " + " | ".join(cells) +
+              f" | {cell(row, 'probe_mse')} |")
+    return 1 if missing else 0
 
 
 if __name__ == "__main__":

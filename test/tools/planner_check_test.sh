@@ -78,6 +78,12 @@ assert "position_error_h3" not in s, "a position past t"
 print(f"{steps} steps: agree_real {float(s['agree_real']):.2f}, gain {float(s['gain']):.3f}")
 PY
 
+# scripts/planner_check_table.py --positions reads them back: one row for the check, none for a
+# check without the probe (exit 1, named on stderr).
+table="$(python3 "$src/scripts/planner_check_table.py" --positions "$out" default)" ||
+  fail "the position table: exit $?"
+echo "$table" | grep -q "^| default | 25 | " || fail "the position table: $table"
+
 "$check" --checkpoint "$ckpt" --episodes 1 --every 5 --value-steps 5 --horizon 0 \
   --probe-episodes 0 --out "$out/t0" >"$out/t0.log" 2>&1 || fail "t = 0 check exited $?"
 python3 - "$out/t0" <<'PY' || fail "t = 0: imagined and real CQ differ"
@@ -100,6 +106,9 @@ head -1 "$out/t0/planner_check_summary.csv" | grep -qv latent_mse_h || fail "t =
 [ "$(field "$out/k1/planner_check_summary.csv" pick_distance)" = 1 ] || fail "k = 1: pick_distance"
 if head -1 "$out/k1/planner_check_summary.csv" | grep -q position_error; then
   fail "--probe-episodes 0: position fields"
+fi
+if python3 "$src/scripts/planner_check_table.py" --positions "$out" k1 >/dev/null 2>&1; then
+  fail "the position table of a check without the probe: exit 0"
 fi
 
 # As in evaluation, candidate 0 is the policy mean: its distance from the mean is 0, the
