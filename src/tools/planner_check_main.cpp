@@ -11,7 +11,9 @@
 // Writes DIR/planner_check.csv (one row per candidate) and DIR/planner_check_summary.csv.
 // Before the scored episodes it plays --probe-episodes more (unscored, other seeds) and fits the
 // node's probe head on their real latents, so that the imagined position error is measured on
-// held-out steps (position_check.h); --probe-episodes 0 leaves it out.
+// held-out steps (position_check.h); --probe-episodes 0 leaves it out. Those episodes draw from
+// the agent's acting stream first, so only --probe-episodes 0 scores the very episodes that the
+// checks before this option scored (docs/results/planner_check_issue26).
 #include <torch/torch.h>
 #include <CLI/CLI.hpp>
 
