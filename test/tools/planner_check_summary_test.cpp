@@ -73,14 +73,21 @@ TEST(PlannerCheckSummary, MeansOverSteps) {
   EXPECT_DOUBLE_EQ(m.at("restore_error"), 2e-9);
 }
 
-TEST(PlannerCheckSummary, ImaginationErrorPerHorizonStepAgainstNothingChanges) {
+TEST(PlannerCheckSummary, ImaginationErrorsPerHorizonStep) {
   PlannerCheckSummary s;
   CandidateScores a = scores({1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1});
   a.latent_mse = {0.1, 0.4};
   a.still_mse = {0.2, 0.3};
+  a.position_error = {0.2, 0.5};
+  a.probe_position_error = {0.05, 0.1};
+  a.probe_mse = 0.01;
+  // No candidate got two steps far in the simulator: left out at h = 2.
   CandidateScores b = a;
-  b.latent_mse = {0.3, NAN};  // no candidate got two steps far in the simulator: left out
+  b.latent_mse = {0.3, NAN};
   b.still_mse = {0.4, NAN};
+  b.position_error = {0.4, NAN};
+  b.probe_position_error = {0.07, NAN};
+  b.probe_mse = 0.03;
   s.add(a);
   s.add(b);
   const auto m = as_map(s);
@@ -88,29 +95,12 @@ TEST(PlannerCheckSummary, ImaginationErrorPerHorizonStepAgainstNothingChanges) {
   EXPECT_DOUBLE_EQ(m.at("still_mse_h1"), 0.3);
   EXPECT_DOUBLE_EQ(m.at("latent_mse_h2"), 0.4);
   EXPECT_DOUBLE_EQ(m.at("still_mse_h2"), 0.3);
-  EXPECT_FALSE(m.count("latent_mse_h3"));
-  EXPECT_FALSE(m.count("position_error_h1"));  // no probe: no position fields
-  EXPECT_FALSE(m.count("probe_mse"));
-}
-
-TEST(PlannerCheckSummary, PositionErrorsPerHorizonStepWithTheProbesOwn) {
-  PlannerCheckSummary s;
-  CandidateScores a = scores({1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1});
-  a.position_error = {0.2, 0.5};
-  a.probe_position_error = {0.05, 0.1};
-  a.probe_mse = 0.01;
-  CandidateScores b = a;
-  b.position_error = {0.4, NAN};  // the episode ended after one step: left out at h = 2
-  b.probe_position_error = {0.07, NAN};
-  b.probe_mse = 0.03;
-  s.add(a);
-  s.add(b);
-  const auto m = as_map(s);
   EXPECT_DOUBLE_EQ(m.at("position_error_h1"), 0.3);
   EXPECT_DOUBLE_EQ(m.at("position_error_h2"), 0.5);
   EXPECT_DOUBLE_EQ(m.at("probe_position_error_h1"), 0.06);
   EXPECT_DOUBLE_EQ(m.at("probe_position_error_h2"), 0.1);
   EXPECT_DOUBLE_EQ(m.at("probe_mse"), 0.02);
+  EXPECT_FALSE(m.count("latent_mse_h3"));
   EXPECT_FALSE(m.count("position_error_h3"));
 }
 
@@ -151,6 +141,8 @@ TEST(PlannerCheckSummary, TheCriticAloneAndTheRealReturnPickOnTheSameCandidates)
   none.add(scores({1, 2}, {1, 2}, {1, 2}, 0, 1, 0, 0, {1, 1}));
   EXPECT_FALSE(as_map(none).count("gain_critic"));
   EXPECT_FALSE(as_map(none).count("gain_real_return"));
+  EXPECT_FALSE(as_map(none).count("position_error_h1"));  // no probe: no position fields
+  EXPECT_FALSE(as_map(none).count("probe_mse"));
 }
 
 }  // namespace
