@@ -1,6 +1,7 @@
 #include "prospec/agent/candidate_trajectories.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -45,6 +46,11 @@ Rgba rank_colour(int rank, int count) {
   c.b = 0.1f;
   c.a = 0.9f;
   return c;
+}
+
+double distance(const Point3& a, const Point3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 Point3 probe_target(const Point3& now, const Point3* before, double control_timestep) {

@@ -6,11 +6,6 @@
 namespace prospec::agent {
 namespace {
 
-double distance(const Point3& a, const Point3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                   (a[2] - b[2]) * (a[2] - b[2]));
-}
-
 double mse(const Latent& a, const Latent& b) {
   if (a.size() != b.size() || a.empty())
     throw std::invalid_argument("ImaginationCheck: latents of different sizes");

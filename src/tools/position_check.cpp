@@ -18,11 +18,6 @@ torch::Tensor to_tensor(const std::vector<Point3>& points) {
   return t;
 }
 
-double distance(const Point3& a, const Point3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                   (a[2] - b[2]) * (a[2] - b[2]));
-}
-
 }  // namespace
 
 std::vector<double> track_errors(const std::vector<Point3>& decoded,
@@ -33,7 +28,8 @@ std::vector<double> track_errors(const std::vector<Point3>& decoded,
   const std::vector<Point3> steps(decoded.begin(), decoded.begin() + positions.size());
   const auto track = agent::integrate_probe_tracks({steps}, positions[0], control_timestep)[0];
   std::vector<double> errors;
-  for (size_t j = 1; j < positions.size(); ++j) errors.push_back(distance(track[j], positions[j]));
+  for (size_t j = 1; j < positions.size(); ++j)
+    errors.push_back(agent::distance(track[j], positions[j]));
   return errors;
 }
 

@@ -30,6 +30,9 @@ struct Rgba {
 // Colour of a rank among `count`: green (best) through yellow to red (worst).
 Rgba rank_colour(int rank, int count);
 
+// The Euclidean distance between two world positions (m).
+double distance(const Point3& a, const Point3& b);
+
 // What the probe decodes at a step where the probe body is at `now` and was at `before` one agent
 // step earlier (nullptr: none, a segment's start): {vx, y, z}, vx the backward difference
 // (now - before) / control_timestep along world x (0 without `before`), y and z as they are.
