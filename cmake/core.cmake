@@ -146,9 +146,15 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_prospec_grid.py
                    --trainer $<TARGET_FILE:prospec_train>)
   set_tests_properties(prospec_grid_resume PROPERTIES TIMEOUT 900)
+  # Every committed grid still sets up as its runs would start: a key renamed or removed since a
+  # grid ran would otherwise stop the rerun its figures' commands promise.
+  add_test(NAME committed_grids_check
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/prospec_grid.py check
+                   ${CMAKE_CURRENT_SOURCE_DIR}/grids --trainer $<TARGET_FILE:prospec_train>)
+  set_tests_properties(committed_grids_check PROPERTIES TIMEOUT 600)
   # scripts/test.sh's list of skipped gtests, on both gtest versions' XML.
   add_test(NAME list_skipped
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_list_skipped.py)
 else()
-  message(STATUS "prospec: no python3, the tests of prospec_grid_resume and list_skipped are not registered")
+  message(STATUS "prospec: no python3, the tests of prospec_grid_resume, committed_grids_check and list_skipped are not registered")
 endif()

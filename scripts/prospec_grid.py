@@ -7,6 +7,7 @@
   scripts/prospec_grid.py status DIR
   scripts/prospec_grid.py archive DIR DEST
   scripts/prospec_grid.py restore GRID.yaml SOURCE [--out DIR]
+  scripts/prospec_grid.py check GRID.yaml|DIR [...] [--trainer PATH]
 
 A grid file (see grids/*.yaml) names the runs:
 
@@ -43,6 +44,12 @@ existed) a committed summary.csv, whose evaluation rows become eval.csv of each 
 the grid's env steps; those runs have no train.csv, so their wall time, speed and planner
 columns are unknown and the summary says how many such runs it covers. A run not finished in
 SOURCE is not restored (without its checkpoint it starts again), nor one DIR already has.
+
+`check` sets each task and variant of the grids up as its first run would start (`prospec_train
+--check`: config, profile, overrides, simulator and agent, nothing trained or written), one line
+per refused run with prospec_train's reason, exit 1 if any is refused: a misspelt or renamed key
+costs seconds, not the hours of a run that stops at its start. One seed per task and variant (the
+seed changes no setting). A directory stands for every grid file (*.yaml) in it.
 """
 
 import argparse
@@ -55,6 +62,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 import yaml
@@ -236,6 +244,34 @@ def command(grid, run, trainer):
     for override in run["overrides"]:
         cmd += ["--set", override]
     return cmd
+
+
+def check_grids(args):
+    trainer = find_trainer(args.trainer)
+    env = dict(run_environment(), OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    refused = checked = 0
+    paths = []
+    for given in args.grids:
+        paths += (sorted(os.path.join(given, f) for f in os.listdir(given) if f.endswith(".yaml"))
+                  if os.path.isdir(given) else [given])
+    grids = [(path, load_grid(path)) for path in paths]  # an unreadable one stops all, first
+    for path, grid in grids:
+        # An empty directory: each command is a fresh run's, never a resume of one in runs/.
+        scratch = tempfile.mkdtemp(prefix="prospec_grid_check_")
+        runs = [r for r in runs_of(grid, scratch) if r["seed"] == int(grid["seeds"][0])]
+        for r in runs:
+            proc = subprocess.run(command(grid, r, trainer) + ["--check"], capture_output=True,
+                                  text=True, env=env, cwd=ROOT)
+            checked += 1
+            if proc.returncode != 0:
+                refused += 1
+                lines = [l for l in proc.stderr.splitlines() if l.startswith("prospec_train:")]
+                reason = lines[-1] if lines else (proc.stderr.strip().splitlines() or ["?"])[-1]
+                print(f"{path}: {r['task']}/{r['variant']}: {reason}")
+        shutil.rmtree(scratch)
+    print(f"check: {checked - refused} of {checked} runs set up"
+          + (f", {refused} refused" if refused else ""))
+    return 1 if refused else 0
 
 
 def last_env_steps(run_dir):
@@ -655,6 +691,9 @@ def main():
     p.add_argument("grid")
     p.add_argument("source")
     p.add_argument("--out", help="grid directory (default runs/grid_<name>)")
+    p = sub.add_parser("check", help="set each task and variant up as its run would start")
+    p.add_argument("grids", nargs="+", help="grid files, or directories of them")
+    p.add_argument("--trainer", help="prospec_train binary (default: the build's)")
     args = parser.parse_args()
     try:
         if args.verb == "run":
@@ -669,6 +708,8 @@ def main():
             return archive(args)
         if args.verb == "restore":
             return restore(args)
+        if args.verb == "check":
+            return check_grids(args)
         return status(args)
     except GridError as e:
         print(f"prospec_grid: {e}", file=sys.stderr)

@@ -79,6 +79,7 @@ struct Options {
   std::string config_path, out_dir, resume, obs;
   std::vector<std::string> profiles, overrides;
   int64_t seed = -1;
+  bool check = false;
 };
 
 Config build_config(const Options& o) {
@@ -409,6 +410,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out_dir, "output directory (default runs/<task>_s<seed>)");
   app.add_option("--resume", o.resume, "checkpoint directory to resume from");
   app.add_option("--obs", o.obs, "observation override")->check(CLI::IsMember({"pixels", "state"}));
+  app.add_flag("--check", o.check,
+               "set the run up as it would start (config, simulator, agent; a checkpoint with "
+               "--resume), print the config as YAML and exit: nothing is trained or written");
   CLI11_PARSE(app, argc, argv);
   try {
     if (!o.resume.empty()) {
@@ -432,6 +436,12 @@ int main(int argc, char** argv) {
     Trainer trainer(config, o.out_dir);
     g_abandon.store(&trainer.abandon_flag());
     if (!o.resume.empty()) trainer.resume(o.resume);
+    if (o.check) {
+      // Everything a run refuses at its start has been refused by now (scripts/prospec_grid.py
+      // check runs this for each of a grid's runs before hours are spent on them).
+      std::printf("%s", prospec::core::to_yaml(config).c_str());
+      return 0;
+    }
     trainer.run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "prospec_train: %s\n", prospec::core::error_text(e).c_str());

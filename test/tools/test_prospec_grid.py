@@ -79,6 +79,33 @@ def grid_tool(*argv):
     return subprocess.run([sys.executable, GRID] + list(argv), capture_output=True, text=True)
 
 
+def checked_before_running(args, check, tmp):
+    # A misspelt key and a renamed one are refused by `check`, each in one line naming its
+    # variant and key; the good variant passes; nothing is written anywhere.
+    grid = os.path.join(tmp, "typos.yaml")
+    write_grid(grid, "typos", {"good": "[]", "misspelt": "[sac.batchsize=64]",
+                               "renamed": "[sac.actor_update_freq=2]"})
+    before = sorted(os.listdir(tmp))
+    r = subprocess.run([sys.executable, GRID, "check", grid, "--trainer", args.trainer],
+                       capture_output=True, text=True)
+    lines = r.stdout.strip().splitlines()
+    check(r.returncode == 1 and len(lines) == 3, f"check: exit {r.returncode}, {lines}")
+    check(any("misspelt" in l and "sac.batchsize" in l for l in lines) and
+          any("renamed" in l and "sac.actor_update_every_updates" in l for l in lines) and
+          not any("/good:" in l for l in lines), "each refused variant named with its key")
+    check(lines[-1:] == ["check: 1 of 3 runs set up, 2 refused"], f"summary line {lines[-1:]}")
+    check(sorted(os.listdir(tmp)) == before and not os.path.exists(os.path.join(ROOT, "runs",
+                                                                              "grid_typos")),
+          "check wrote nothing")
+    good = os.path.join(tmp, "good")
+    os.makedirs(good)
+    write_grid(os.path.join(good, "one.yaml"), "one", {"prospec": "[]"})
+    r = subprocess.run([sys.executable, GRID, "check", good, "--trainer", args.trainer],
+                       capture_output=True, text=True)
+    check(r.returncode == 0 and r.stdout.strip() == "check: 1 of 1 runs set up",
+          f"a directory of grids: {r.stdout.strip()!r}")
+
+
 def restored_and_skipped(args, check, tmp, grid, out, results):
     archive = os.path.join(tmp, "archive")
     check(grid_tool("archive", out, archive).returncode == 0, "archive")
@@ -206,6 +233,8 @@ def main():
 
     # 5. Archived, then restored into an empty directory: nothing runs again, same figures.
     restored_and_skipped(args, check, tmp, grid, out, results)
+    # 6. Checked before running.
+    checked_before_running(args, check, tmp)
     if failures:
         print(f"{len(failures)} check(s) failed; files kept in {tmp}")
         return 1
