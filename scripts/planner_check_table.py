@@ -97,12 +97,21 @@ PICKER_SETTINGS = [("t6", "k=3 t=6"), ("k8", "k=8"), ("mean", "k=3 t=6, mean con
 
 
 def candidate_rows(runs, name, setting):
-    """The per-candidate rows of one check in either layout, or None."""
+    """The per-candidate rows of one check in either layout, or None. A check still being
+    written ends in a partial step (a cut row, or fewer candidates than k): it is left out."""
     for path in (runs / f"{name}_{setting}" / "planner_check.csv",
                  runs / f"{name}_{setting}.csv"):
         if path.exists():
             with open(path) as f:
-                return list(csv.DictReader(f))
+                rows = [r for r in csv.DictReader(f) if None not in r.values()]
+            if rows:
+                def step_of(r):
+                    return r["episode"], r["step"]
+                k = sum(step_of(r) == step_of(rows[0]) for r in rows)
+                tail = sum(step_of(r) == step_of(rows[-1]) for r in rows)
+                if tail < k:
+                    rows = rows[:-tail]
+            return rows
     return None
 
 

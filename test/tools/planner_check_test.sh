@@ -84,6 +84,15 @@ table="$(python3 "$src/scripts/planner_check_table.py" --positions "$out" defaul
   fail "the position table: exit $?"
 echo "$table" | grep -q "^| default | 25 | " || fail "the position table: $table"
 
+# The pickers' table of a check still being written (its per-candidate rows cut inside a row,
+# no summary yet) leaves the partial step out instead of failing.
+mkdir "$out/cut_k8"
+{ sed '$d' "$out/default/planner_check.csv"; tail -n 1 "$out/default/planner_check.csv" |
+  cut -d, -f1-3 | tr -d '\n'; } >"$out/cut_k8/planner_check.csv"
+table="$(python3 "$src/scripts/planner_check_table.py" "$out" cut)" ||
+  fail "the table of a check being written: exit $?"
+echo "$table" | grep -q "^| cut, k=8 | " || fail "the table of a check being written: $table"
+
 "$check" --checkpoint "$ckpt" --episodes 1 --every 5 --value-steps 5 --horizon 0 \
   --probe-episodes 0 --out "$out/t0" >"$out/t0.log" 2>&1 || fail "t = 0 check exited $?"
 python3 - "$out/t0" <<'PY' || fail "t = 0: imagined and real CQ differ"
