@@ -18,3 +18,9 @@ variants:
   lc_dynamics_decay: [prospec.latent_consistency_weight=1,
                       prospec.latent_consistency_gradient=dynamics,
                       prospec.latent_consistency_decay=0.5, prospec.latent_consistency_steps=3]
+  # The walkers' best imagination (grids/imagination_walker.yaml): the decayed term with the
+  # couplings' scale clamp at 0.5; weights kept every 10k env steps for prospec_planner_check
+  lc_bound05: [prospec.latent_consistency_weight=1,
+               prospec.latent_consistency_gradient=dynamics,
+               prospec.latent_consistency_decay=0.5, prospec.latent_consistency_steps=3,
+               prospec.flow_scale_bound=0.5, train.keep_checkpoint_every_env_steps=10000]
