@@ -152,9 +152,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/prospec_grid.py check
                    ${CMAKE_CURRENT_SOURCE_DIR}/grids --trainer $<TARGET_FILE:prospec_train>)
   set_tests_properties(committed_grids_check PROPERTIES TIMEOUT 600)
+  # Issue 26's per-task tables from committed rows (scripts/imagination_table.py).
+  add_test(NAME imagination_table
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_imagination_table.py)
   # scripts/test.sh's list of skipped gtests, on both gtest versions' XML.
   add_test(NAME list_skipped
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_list_skipped.py)
 else()
-  message(STATUS "prospec: no python3, the tests of prospec_grid_resume, committed_grids_check and list_skipped are not registered")
+  message(STATUS "prospec: no python3, the tests of prospec_grid_resume, committed_grids_check, imagination_table and list_skipped are not registered")
 endif()

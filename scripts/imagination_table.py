@@ -1,0 +1,140 @@
+#!/usr/bin/env python3
+"""imagination_table: issue 26's table per task, variant by variant, from committed rows only.
+
+  scripts/imagination_table.py SPEC.yaml      (docs/results/imagination_tables.yaml)
+
+The spec names, per task and variant, where each figure comes from:
+
+  checks: docs/results/planner_check_issue26   # prospec_planner_check outputs
+  tasks:
+    walker_walk:
+      ProSpec:
+        returns: {summary: docs/results/learning_state_summary.csv, variant: prospec}
+        imagination: [position_walker_walk_prospec_s1_100000, ...]   # checks at one checkpoint
+        pick: [walker_prospec_s1_100k_t6, ...]                        # k = 3, t = 6 as run
+        critic: [...]                                                 # the same, t = 0
+
+and the table gives, per variant: the returns at 25k / 50k / 100k env steps and the AUC (mean +-
+sample standard deviation over the seeds that reached the grid's end; prospec_grid.py's own
+definitions), the imagined latent MSE over that of "nothing changes" at horizon steps 1, 3 and 6
+(mean of the checks' ratios), the imagined position error at steps 1 and 6 (metres, mean over the
+checks), the pick's gain against a random candidate (value units; mean over the checks, standard
+error combined from theirs), pick_distance, and the same gain scored by the critic alone (t = 0).
+Each cell says over how many seeds or checks it is (n); "-" where nothing was measured.
+"""
+import csv
+import importlib.util
+import math
+import os
+import sys
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+_spec = importlib.util.spec_from_file_location("prospec_grid",
+                                               os.path.join(ROOT, "scripts", "prospec_grid.py"))
+grid = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(grid)
+
+MILESTONES = (25000, 50000)
+
+
+class TableError(Exception):
+    pass
+
+
+def seed_curves(summary, task, variant):
+    """{seed: [evaluations]} of one task and variant from a grid's summary.csv."""
+    curves = {}
+    with open(os.path.join(ROOT, summary)) as f:
+        for r in csv.DictReader(f):
+            if r["task"] == task and r["variant"] == variant:
+                curves.setdefault(int(r["seed"]), []).append(
+                    {"env_steps": int(r["env_steps"]), "eval_return": float(r["eval_return"])})
+    return curves
+
+
+def check_summary(checks, name):
+    """The one summary row of a check, in either layout; TableError naming it if absent."""
+    for path in (os.path.join(checks, name, "planner_check_summary.csv"),
+                 os.path.join(checks, name + "_summary.csv")):
+        full = os.path.join(ROOT, path)
+        if os.path.exists(full):
+            with open(full) as f:
+                return next(csv.DictReader(f))
+    raise TableError(f"no check summary {name} under {checks}")
+
+
+def cell(values, digits, sd=True):
+    values = [v for v in values if math.isfinite(v)]
+    if not values:
+        return "-"
+    mean, std = grid.mean_std(values)
+    spread = f" +- {std:.{digits}f}" if sd and len(values) > 1 else ""
+    return f"{mean:.{digits}f}{spread} ({len(values)})"
+
+
+def gain_cell(rows):
+    """Mean of the checks' gains, its standard error combined from theirs."""
+    if not rows:
+        return "-"
+    gains = [float(r["gain"]) for r in rows]
+    se = math.sqrt(sum(float(r["gain_se"]) ** 2 for r in rows)) / len(rows)
+    return f"{sum(gains) / len(gains):+.3f} +- {se:.3f} ({len(rows)})"
+
+
+def returns_cells(spec, task, end_env_steps):
+    if not spec:
+        return ["-"] * 4
+    curves = seed_curves(spec["summary"], task, spec["variant"])
+    # A seed counts once it reached the end (the grids' last evaluation is at or just past it).
+    done = [c for c in curves.values() if c and c[-1]["env_steps"] >= end_env_steps]
+    cells = [cell([grid.at_step(c, m) for c in done], 1) for m in MILESTONES]
+    cells.append(cell([c[-1]["eval_return"] for c in done], 1))
+    cells.append(cell([grid.area_under_curve(c) for c in done], 1))
+    return cells
+
+
+def variant_row(checks, task, variant, spec, end_env_steps):
+    cells = returns_cells(spec.get("returns"), task, end_env_steps)
+    imagination = [check_summary(checks, n) for n in spec.get("imagination", [])]
+    ratios = []
+    for h in (1, 3, 6):
+        ratios.append(cell([float(r[f"latent_mse_h{h}"]) / float(r[f"still_mse_h{h}"])
+                            for r in imagination if f"latent_mse_h{h}" in r], 2, sd=False))
+    cells.append(", ".join(ratios))
+    for h in (1, 6):
+        cells.append(cell([float(r[f"position_error_h{h}"]) for r in imagination
+                           if f"position_error_h{h}" in r], 3))
+    pick = [check_summary(checks, n) for n in spec.get("pick", [])]
+    cells.append(gain_cell(pick))
+    cells.append(cell([float(r["pick_distance"]) for r in pick], 2))
+    cells.append(gain_cell([check_summary(checks, n) for n in spec.get("critic", [])]))
+    return f"| {variant} | " + " | ".join(cells) + " |"
+
+
+HEADER = ("| variant | return 25k | 50k | 100k | AUC | latent MSE / no change, h=1, 3, 6 | "
+          "position error h=1 (m) | h=6 (m) | pick gain +- SE | pick_distance | "
+          "critic alone (t=0) gain +- SE |")
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__.split("\n\n")[1], file=sys.stderr)
+        return 2
+    try:
+        with open(sys.argv[1]) as f:
+            spec = yaml.safe_load(f)
+        end = int(spec.get("end_env_steps", 100000))
+        for task, variants in spec["tasks"].items():
+            print(f"\n**{task}**\n\n{HEADER}\n" + "|---" * (HEADER.count("|") - 1) + "|")
+            for variant, v in variants.items():
+                print(variant_row(spec["checks"], task, variant, v, end))
+    except (TableError, OSError, KeyError, ValueError, yaml.YAMLError) as e:
+        print(f"imagination_table: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
