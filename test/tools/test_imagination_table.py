@@ -2,7 +2,8 @@
 """scripts/imagination_table.py on a made-up spec: returns over the seeds that reached the end
 only (a seed cut short is left out), at 25k / 50k as prospec_grid.py takes them, the latent ratio
 and position error from the imagination checks, the pick's gain with its standard error combined
-from the checks' (sqrt(sum se^2) / n); a check the spec names but that is missing is one line on
+from the checks' (sqrt(sum se^2) / n), the best candidate's gain against noise alone (k counted
+from the per-candidate rows in --per-check); a check the spec names but that is missing is one line on
 stderr, exit 1. Then the committed spec: every row it names is committed, so the tables in
 docs/BENCHMARKS.md recompute."""
 import csv
@@ -43,12 +44,12 @@ def main():
         checks = os.path.join(tmp, "checks")
         os.makedirs(os.path.join(checks, "b"))
         write_csv(os.path.join(checks, "a_summary.csv"),
-                  [{"gain": 0.3, "gain_se": 0.3, "pick_distance": 1.0, "latent_mse_h1": 0.5,
+                  [{"gain": 0.3, "gain_se": 0.3, "gain_oracle": 1.0, "value_noise": 1.0, "pick_distance": 1.0, "latent_mse_h1": 0.5,
                     "still_mse_h1": 1.0, "latent_mse_h3": 1.0, "still_mse_h3": 1.0,
                     "latent_mse_h6": 3.0, "still_mse_h6": 1.0, "position_error_h1": 0.1,
                     "position_error_h6": 0.3}])
         write_csv(os.path.join(checks, "b", "planner_check_summary.csv"),
-                  [{"gain": 0.1, "gain_se": 0.4, "pick_distance": 0.8, "latent_mse_h1": 1.5,
+                  [{"gain": 0.1, "gain_se": 0.4, "gain_oracle": 2.0, "value_noise": 1.0, "pick_distance": 0.8, "latent_mse_h1": 1.5,
                     "still_mse_h1": 1.0, "latent_mse_h3": 2.0, "still_mse_h3": 1.0,
                     "latent_mse_h6": 1.0, "still_mse_h6": 1.0, "position_error_h1": 0.3,
                     "position_error_h6": 0.5}])
@@ -67,7 +68,25 @@ def main():
         check(cells[5] == "1.00 (2), 1.50 (2), 2.00 (2)", f"latent ratios: {cells[5]}")
         check(cells[6:8] == ["0.200 +- 0.141 (2)", "0.400 +- 0.141 (2)"], f"positions {cells[6:8]}")
         check(cells[8] == "+0.200 +- 0.250 (2)", f"gain, SE sqrt(0.09 + 0.16) / 2: {cells[8]}")
-        check(cells[9] == "0.90 +- 0.14 (2)" and cells[10] == "-", f"pick_distance {cells[9:]}")
+        check(cells[9] == "1.500 +- 0.707 (2)", f"the best pick's gain {cells[9]}")
+        # Noise alone, k = 3 equal candidates, 4 rollouts each: E[max of 3 normals] = 3 / (2
+        # sqrt(pi)) = 0.8463 standard errors, a sample SE of 4 rollouts being c4 = 0.9213 of the
+        # true one on average: the best's gain 1.0 is 1.0887 of it, 2.0 is 2.1773.
+        check(cells[10] == "1.63 +- 0.77 (2)", f"the best's gain over noise alone {cells[10]}")
+        check(cells[11] == "0.90 +- 0.14 (2)" and cells[12] == "-", f"pick_distance {cells[11:]}")
+
+        # --per-check: k counted from the per-candidate rows (a: 3 per step, b: 2), so b's best
+        # is measured against E[max of 2 normals] = 1 / sqrt(pi): 2.0 / (0.5642 / 0.9213) = 3.27.
+        write_csv(os.path.join(checks, "a.csv"), [{"episode": 0, "step": s_, "candidate": c}
+                                                  for s_ in (0, 4) for c in range(3)])
+        write_csv(os.path.join(checks, "b", "planner_check.csv"),
+                  [{"episode": 0, "step": 0, "candidate": c} for c in range(2)])
+        r = subprocess.run([sys.executable, TABLE, "--per-check", checks], capture_output=True,
+                           text=True)
+        got = [l for l in r.stdout.splitlines() if l.startswith("| a |") or l.startswith("| b |")]
+        check(r.returncode == 0 and got == ["| a | 3 | +0.300 +- 0.300 | 1.000 | 1.09 |",
+                                            "| b | 2 | +0.100 +- 0.400 | 2.000 | 3.27 |"],
+              f"--per-check: {got} {r.stderr}")
 
         with open(spec, "a") as f:
             f.write("      critic: [nonesuch]\n")
