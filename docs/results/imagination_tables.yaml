@@ -46,10 +46,11 @@ tasks:
       returns: {summary: docs/results/learning_state_np_summary.csv, variant: prospec_np}
     ProSpec:
       returns: {summary: docs/results/imagination_walker_summary.csv, variant: prospec}
-      imagination: [position_walker_stand_prospec_s1_100000]
+      imagination: [position_walker_stand_prospec_s1_100000, position_walker_stand_prospec_s2_100000]
       pick: [walker_stand_prospec_s1_100k_t6]
     lc_bound05:
       returns: {summary: docs/results/imagination_walker_summary.csv, variant: lc_bound05}
-      imagination: [position_walker_stand_lc_bound05_s1_100000, position_walker_stand_lc_bound05_s2_100000]
+      imagination: [position_walker_stand_lc_bound05_s1_100000, position_walker_stand_lc_bound05_s2_100000,
+                    position_walker_stand_lc_bound05_s3_100000]
       pick: [walker_stand_lc_bound05_s1_kept100k_t6]
       critic: [walker_stand_lc_bound05_s1_kept100k_t0]
