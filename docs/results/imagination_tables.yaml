@@ -39,18 +39,21 @@ tasks:
       returns: {summary: docs/results/imagination_walker_summary.csv, variant: lc_bound05}
       imagination: [walker100000_lc_bound05_t6, position_walker_walk_lc_bound05_s2_100000,
                     position_walker_walk_lc_bound05_s3_100000]
-      pick: [walker100000_lc_bound05_t6, walker_walk_lc_bound05_s2_kept100k_t6]
+      pick: [walker100000_lc_bound05_t6, walker_walk_lc_bound05_s2_kept100k_t6,
+             walker_walk_lc_bound05_s3_kept100k_t6]
       critic: [walker_walk_lc_bound05_s2_kept100k_t0]
   walker_stand:
     ProSpec-NP (projected distance):
       returns: {summary: docs/results/learning_state_np_summary.csv, variant: prospec_np}
     ProSpec:
       returns: {summary: docs/results/imagination_walker_summary.csv, variant: prospec}
-      imagination: [position_walker_stand_prospec_s1_100000, position_walker_stand_prospec_s2_100000]
+      imagination: [position_walker_stand_prospec_s1_100000, position_walker_stand_prospec_s2_100000,
+                    position_walker_stand_prospec_s3_100000]
       pick: [walker_stand_prospec_s1_100k_t6]
     lc_bound05:
       returns: {summary: docs/results/imagination_walker_summary.csv, variant: lc_bound05}
       imagination: [position_walker_stand_lc_bound05_s1_100000, position_walker_stand_lc_bound05_s2_100000,
                     position_walker_stand_lc_bound05_s3_100000]
-      pick: [walker_stand_lc_bound05_s1_kept100k_t6]
+      pick: [walker_stand_lc_bound05_s1_kept100k_t6, walker_stand_lc_bound05_s2_kept100k_t6,
+             walker_stand_lc_bound05_s3_kept100k_t6]
       critic: [walker_stand_lc_bound05_s1_kept100k_t0]
