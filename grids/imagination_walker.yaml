@@ -27,3 +27,7 @@ variants:
                prospec.flow_scale_bound=0.5]
   # The clamp at 0.5 alone (no term): whether the term or the tighter clamp costs the return
   bound05: [prospec.flow_scale_bound=0.5]
+  # ProSpec-NP at the same settings (walker_walk's is grids/learning_state.yaml's, also latent_mse;
+  # walker_stand's earlier rows, grids/learning_state_np.yaml, used the projected distance):
+  #   scripts/prospec_grid.py run grids/imagination_walker.yaml --tasks walker_stand --variants prospec_np
+  prospec_np: [prospec.planner_enabled=false]
