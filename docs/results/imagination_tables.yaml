@@ -23,6 +23,14 @@ tasks:
              cartpole_lc_dynamics_decay_s3_100k_t6]
       critic: [cartpole_lc_dynamics_decay_s1_100k_t0, cartpole_lc_dynamics_decay_s2_100k_t0,
                cartpole_lc_dynamics_decay_s3_100k_t0]
+    lc_bound05:
+      returns: {summary: docs/results/imagination_cartpole_summary.csv, variant: lc_bound05}
+      imagination: [cartpole_lc_bound05_s1_100k_t6, cartpole_lc_bound05_s2_100k_t6,
+                    cartpole_lc_bound05_s3_100k_t6]
+      pick: [cartpole_lc_bound05_s1_100k_t6, cartpole_lc_bound05_s2_100k_t6,
+             cartpole_lc_bound05_s3_100k_t6]
+      critic: [cartpole_lc_bound05_s1_100k_t0, cartpole_lc_bound05_s2_100k_t0,
+               cartpole_lc_bound05_s3_100k_t0]
   walker_walk:
     ProSpec-NP:
       returns: {summary: docs/results/learning_state_summary.csv, variant: prospec_np}
@@ -41,7 +49,7 @@ tasks:
                     position_walker_walk_lc_bound05_s3_100000]
       pick: [walker100000_lc_bound05_t6, walker_walk_lc_bound05_s2_kept100k_t6,
              walker_walk_lc_bound05_s3_kept100k_t6]
-      critic: [walker_walk_lc_bound05_s2_kept100k_t0]
+      critic: [walker_walk_lc_bound05_s2_kept100k_t0, walker_walk_lc_bound05_s3_kept100k_t0]
   walker_stand:
     ProSpec-NP (projected distance):
       returns: {summary: docs/results/learning_state_np_summary.csv, variant: prospec_np}
@@ -49,11 +57,13 @@ tasks:
       returns: {summary: docs/results/imagination_walker_summary.csv, variant: prospec}
       imagination: [position_walker_stand_prospec_s1_100000, position_walker_stand_prospec_s2_100000,
                     position_walker_stand_prospec_s3_100000]
-      pick: [walker_stand_prospec_s1_100k_t6]
+      pick: [walker_stand_prospec_s1_100k_t6, walker_stand_prospec_s2_kept100k_t6,
+             walker_stand_prospec_s3_kept100k_t6]
     lc_bound05:
       returns: {summary: docs/results/imagination_walker_summary.csv, variant: lc_bound05}
       imagination: [position_walker_stand_lc_bound05_s1_100000, position_walker_stand_lc_bound05_s2_100000,
                     position_walker_stand_lc_bound05_s3_100000]
       pick: [walker_stand_lc_bound05_s1_kept100k_t6, walker_stand_lc_bound05_s2_kept100k_t6,
              walker_stand_lc_bound05_s3_kept100k_t6]
-      critic: [walker_stand_lc_bound05_s1_kept100k_t0]
+      critic: [walker_stand_lc_bound05_s1_kept100k_t0, walker_stand_lc_bound05_s2_kept100k_t0,
+               walker_stand_lc_bound05_s3_kept100k_t0]
