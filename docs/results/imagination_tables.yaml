@@ -51,8 +51,8 @@ tasks:
              walker_walk_lc_bound05_s3_kept100k_t6]
       critic: [walker_walk_lc_bound05_s2_kept100k_t0, walker_walk_lc_bound05_s3_kept100k_t0]
   walker_stand:
-    ProSpec-NP (projected distance):
-      returns: {summary: docs/results/learning_state_np_summary.csv, variant: prospec_np}
+    ProSpec-NP:
+      returns: {summary: docs/results/imagination_walker_summary.csv, variant: prospec_np}
     ProSpec:
       returns: {summary: docs/results/imagination_walker_summary.csv, variant: prospec}
       imagination: [position_walker_stand_prospec_s1_100000, position_walker_stand_prospec_s2_100000,
