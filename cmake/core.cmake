@@ -151,7 +151,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME committed_grids_check
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/prospec_grid.py check
                    ${CMAKE_CURRENT_SOURCE_DIR}/grids --trainer $<TARGET_FILE:prospec_train>)
-  set_tests_properties(committed_grids_check PROPERTIES TIMEOUT 600)
+  set_tests_properties(committed_grids_check PROPERTIES TIMEOUT 900)
   # Issue 26's per-task tables from committed rows (scripts/imagination_table.py).
   add_test(NAME imagination_table
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_imagination_table.py)

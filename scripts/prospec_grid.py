@@ -53,6 +53,7 @@ seed changes no setting). A directory stands for every grid file (*.yaml) in it.
 """
 
 import argparse
+import concurrent.futures
 import csv
 import json
 import math
@@ -255,20 +256,27 @@ def check_grids(args):
         paths += (sorted(os.path.join(given, f) for f in os.listdir(given) if f.endswith(".yaml"))
                   if os.path.isdir(given) else [given])
     grids = [(path, load_grid(path)) for path in paths]  # an unreadable one stops all, first
-    for path, grid in grids:
-        # An empty directory: each command is a fresh run's, never a resume of one in runs/.
-        scratch = tempfile.mkdtemp(prefix="prospec_grid_check_")
-        runs = [r for r in runs_of(grid, scratch) if r["seed"] == int(grid["seeds"][0])]
-        for r in runs:
-            proc = subprocess.run(command(grid, r, trainer) + ["--check"], capture_output=True,
-                                  text=True, env=env, cwd=ROOT)
+    # An empty directory: each command is a fresh run's, never a resume of one in runs/.
+    scratch = tempfile.mkdtemp(prefix="prospec_grid_check_")
+    jobs = []
+    for i, (path, grid) in enumerate(grids):
+        jobs += [(path, r, command(grid, r, trainer) + ["--check"])
+                 for r in runs_of(grid, os.path.join(scratch, str(i)))
+                 if r["seed"] == int(grid["seeds"][0])]
+
+    def set_up(job):
+        return subprocess.run(job[2], capture_output=True, text=True, env=env, cwd=ROOT)
+
+    # One process per core (each set-up is one thread); reported in the grids' order.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        for (path, r, _), proc in zip(jobs, pool.map(set_up, jobs)):
             checked += 1
             if proc.returncode != 0:
                 refused += 1
                 lines = [l for l in proc.stderr.splitlines() if l.startswith("prospec_train:")]
                 reason = lines[-1] if lines else (proc.stderr.strip().splitlines() or ["?"])[-1]
                 print(f"{path}: {r['task']}/{r['variant']}: {reason}")
-        shutil.rmtree(scratch)
+    shutil.rmtree(scratch)
     print(f"check: {checked - refused} of {checked} runs set up"
           + (f", {refused} refused" if refused else ""))
     return 1 if refused else 0
