@@ -34,11 +34,20 @@ import sys
 
 import yaml
 
+from pathlib import Path
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-_spec = importlib.util.spec_from_file_location("prospec_grid",
-                                               os.path.join(ROOT, "scripts", "prospec_grid.py"))
-grid = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(grid)
+
+
+def _script(name):
+    spec = importlib.util.spec_from_file_location(name, os.path.join(ROOT, "scripts", name + ".py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+grid = _script("prospec_grid")  # the returns' definitions (at_step, area_under_curve, mean_std)
+checks_table = _script("planner_check_table")  # where a check's files are, in either layout
 
 MILESTONES = (25000, 50000)
 
@@ -60,13 +69,10 @@ def seed_curves(summary, task, variant):
 
 def check_summary(checks, name):
     """The one summary row of a check, in either layout; TableError naming it if absent."""
-    for path in (os.path.join(checks, name, "planner_check_summary.csv"),
-                 os.path.join(checks, name + "_summary.csv")):
-        full = os.path.join(ROOT, path)
-        if os.path.exists(full):
-            with open(full) as f:
-                return next(csv.DictReader(f))
-    raise TableError(f"no check summary {name} under {checks}")
+    path = checks_table.summary(Path(ROOT, checks), name, None)
+    if path is None:
+        raise TableError(f"no check summary {name} under {checks}")
+    return checks_table.read(path)
 
 
 def cell(values, digits, sd=True):
@@ -144,15 +150,10 @@ def variant_row(checks, task, variant, spec, end_env_steps, spec_defaults):
 
 
 def candidates_per_step(checks, name):
-    for path in (os.path.join(checks, name, "planner_check.csv"),
-                 os.path.join(checks, name + ".csv")):
-        if os.path.exists(path):
-            with open(path) as f:
-                rows = csv.DictReader(f)
-                first = next(rows)
-                return 1 + sum(1 for r in rows if (r["episode"], r["step"]) ==
-                               (first["episode"], first["step"]))
-    raise TableError(f"no per-candidate rows of {name} under {checks}")
+    rows = checks_table.candidate_rows(Path(ROOT, checks), name, None)
+    if not rows:
+        raise TableError(f"no per-candidate rows of {name} under {checks}")
+    return sum((r["episode"], r["step"]) == (rows[0]["episode"], rows[0]["step"]) for r in rows)
 
 
 def per_check(checks, rollouts):

@@ -97,10 +97,11 @@ PICKER_SETTINGS = [("t6", "k=3 t=6"), ("k8", "k=8"), ("mean", "k=3 t=6, mean con
 
 
 def candidate_rows(runs, name, setting):
-    """The per-candidate rows of one check in either layout, or None. A check still being
-    written ends in a partial step (a cut row, or fewer candidates than k): it is left out."""
-    for path in (runs / f"{name}_{setting}" / "planner_check.csv",
-                 runs / f"{name}_{setting}.csv"):
+    """The per-candidate rows of one check in either layout, or None (setting None: NAME whole).
+    A check still being written ends in a partial step (a cut row, or fewer candidates than k):
+    it is left out."""
+    check = name if setting is None else f"{name}_{setting}"
+    for path in (runs / check / "planner_check.csv", runs / f"{check}.csv"):
         if path.exists():
             with open(path) as f:
                 rows = [r for r in csv.DictReader(f) if None not in r.values()]
