@@ -7,7 +7,9 @@
 # - the augmentation: CURL's random 100-to-84 crop (the profile's; CURL reaches 582 at 100k)
 #   against DrQ's 4-pixel shift (DrQ renders 84x84, pads 4 and crops 84 back; 759 at 100k);
 # - the batch: 128 (the profile's) against Table 14's and DrQ's 512 (4x the encoder's samples
-#   per update, ~3.5x its time).
+#   per update, ~3.5x its time). With the shift, which won the first comparison (2 seeds each at
+#   50k), the batch arm that decides the pixel profile's batch is sac_shift_b512:
+#   scripts/prospec_grid.py run grids/pixels_cartpole_augment_batch.yaml --variants sac_shift_b512
 name: pixels_cartpole_augment_batch
 obs: pixels
 profile: config/profiles/cpu_pixels.yaml
@@ -19,3 +21,4 @@ variants:
   sac_crop: []
   sac_shift: [augmentation.mode=shift, env.render_size=84]
   sac_crop_b512: [sac.batch_size=512]
+  sac_shift_b512: [augmentation.mode=shift, env.render_size=84, sac.batch_size=512]
