@@ -160,6 +160,12 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${CATKIN_ENV} bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/agent_signal_test.sh
             ${CMAKE_CURRENT_SOURCE_DIR} slow)
   set_tests_properties(agent_signal_slow_updates_test PROPERTIES TIMEOUT 400)
+  # train.launch's simulators render the frame side the agent's resolved config expects (the
+  # CPU pixel profile's 84 under profile auto, the task config's 100 otherwise).
+  add_test(NAME train_launch_render_size_test
+    COMMAND ${CATKIN_ENV} bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/train_launch_render_size_test.sh
+            ${CMAKE_CURRENT_SOURCE_DIR} $<TARGET_FILE:prospec_train>)
+  set_tests_properties(train_launch_render_size_test PROPERTIES TIMEOUT 180)
 else()
   message(STATUS "prospec: CATKIN_ENABLE_TESTING is off, the agent's rostests are not registered")
 endif()

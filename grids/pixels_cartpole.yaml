@@ -7,7 +7,10 @@ profile: config/profiles/cpu_pixels.yaml
 tasks: [cartpole_swingup]
 seeds: [1, 2, 3]
 # The encoder's and auxiliary heads' rate as these runs had it (the profile's until 2026-12-23)
-set: [sac.encoder_lr=1.0e-4, aux.lr=1.0e-4, train.total_env_steps=100000, train.checkpoint_every_env_steps=5000]
+# augmentation.mode=crop, env.render_size=100: CURL's crop, as these runs ran (the CPU pixel
+# profile's until 2026-12-24, when it took DrQ's shift)
+set: [augmentation.mode=crop, env.render_size=100,
+      sac.encoder_lr=1.0e-4, aux.lr=1.0e-4, train.total_env_steps=100000, train.checkpoint_every_env_steps=5000]
 variants:
   prospec: []
   prospec_np: [prospec.planner_enabled=false]

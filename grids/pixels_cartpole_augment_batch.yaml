@@ -15,7 +15,10 @@ obs: pixels
 profile: config/profiles/cpu_pixels.yaml
 tasks: [cartpole_swingup]
 seeds: [1, 2]
-set: [train.total_env_steps=50000, train.checkpoint_every_env_steps=5000,
+# augmentation.mode=crop, env.render_size=100: CURL's crop, as these runs ran (the CPU pixel
+# profile's until 2026-12-24, when it took DrQ's shift)
+set: [augmentation.mode=crop, env.render_size=100,
+      train.total_env_steps=50000, train.checkpoint_every_env_steps=5000,
       prospec.planner_enabled=false, prospec.prediction_loss=false, prospec.cycle_loss=false]
 variants:
   sac_crop: []

@@ -10,7 +10,10 @@ obs: pixels
 profile: config/profiles/cpu_pixels.yaml
 tasks: [cartpole_swingup]
 seeds: [1, 2, 3]
-set: [train.total_env_steps=100000, train.checkpoint_every_env_steps=5000]
+# augmentation.mode=crop, env.render_size=100: CURL's crop, as these runs ran (the CPU pixel
+# profile's until 2026-12-24, when it took DrQ's shift)
+set: [augmentation.mode=crop, env.render_size=100,
+      train.total_env_steps=100000, train.checkpoint_every_env_steps=5000]
 variants:
   prospec_enc1e3: [sac.encoder_lr=1.0e-3, aux.lr=1.0e-3]
   # The rate is the CPU pixel profile's since 2026-12-23: with the line above, issue 25's

@@ -37,8 +37,10 @@
   <arg name="overrides" default="[]"/>
   <arg name="mode" default="reproducible"/>
   <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)_$(arg obs)_seed$(arg seed)"/>
-  <!-- The simulator renders env.render_size (config/<task>.yaml: 100) for the agent. -->
-  <arg name="render_size" default="100"/>
+  <!-- The simulator renders env.render_size for the agent: config/<task>.yaml's 100 (CURL's
+       crop to 84), the CPU pixel profile's 84 (DrQ's shift) where profile auto takes it. -->
+  <arg name="render_size"
+       default="$(eval 84 if arg('profile') == 'auto' and arg('obs') == 'pixels' and arg('device') == 'cpu' else 100)"/>
   <!-- osmesa | egl | auto: the simulator's GL (README "On a GPU"); device:=cuda pairs with egl. -->
   <arg name="render_backend" default="osmesa"/>
   <!-- The task's URDF, empty where there is none yet (only the walker has one). -->

@@ -2,8 +2,19 @@
 # train.launch profile:=cpu_pixels). Table 14 stays the default of config/<task>.yaml; a Table 14
 # pixel update is 8-10 s on one core here (batch 512, fp32), days per run. This profile keeps
 # Table 14's networks, losses, schedules, k = 3, t = 6, U = 5 and the EMA rates and changes only
-# what the CPU needs, each value with its reason (docs/BENCHMARKS.md, "Pixel updates in bf16"
-# and "From pixels, cartpole_swingup: the CPU pixel profile").
+# what the CPU needs and the augmentation that learns better under it, each value with its
+# reason (docs/BENCHMARKS.md, "Pixel updates in bf16" and "From pixels, cartpole_swingup: the
+# CPU pixel profile").
+env:
+  render_size: 84             # DrQ's frame, shifted below (Table 14 says "random crop"; CURL
+                              # renders 100 and crops 84). The simulator must render 84 too:
+                              # train.launch's render_size follows profile auto
+augmentation:
+  mode: shift                 # DrQ's 4-pixel shift (pad 4, crop 84) in place of CURL's
+                              # 100-to-84 crop: SAC alone at 50k 332.9 +- 7.1 against 174.1 +- 80.1,
+                              # ProSpec at 100k 570.1 / 554.8 against the crop's 338.1 (and 417.8
+                              # at 90k), 2 seeds each (grids/pixels_cartpole_augment_batch.yaml,
+                              # pixels_cartpole_shift.yaml, pixels_cartpole_lr.yaml)
 system:
   encoder_precision: bf16     # fp32 weights, bf16 convolutions and fc: 2.2-2.4x faster SAC
                               # pixel updates where the CPU has native bf16 (falls back to fp32

@@ -144,6 +144,11 @@ std::vector<ActResult> Agent::act(const std::vector<ActRequest>& requests) {
   }
   std::vector<ActResult> results(requests.size());
   const bool exploring = progress_.agent_steps < config_.initial_random_agent_steps();
+  // Collecting data by the policy's own draw until prospec.planner_start_env_steps.
+  const bool planning_started = progress_.env_steps >= config_.prospec.planner_start_env_steps;
+  auto plans = [&](const ActRequest& r) {
+    return r.with_planner && (r.deterministic || planning_started);
+  };
   std::vector<bool> done(requests.size(), false);
   for (size_t i = 0; i < requests.size(); ++i) {
     if (requests[i].deterministic || !exploring) continue;
@@ -156,14 +161,14 @@ std::vector<ActResult> Agent::act(const std::vector<ActRequest>& requests) {
     std::vector<size_t> group;
     for (size_t j = i; j < requests.size(); ++j) {
       if (!done[j] && requests[j].deterministic == requests[i].deterministic &&
-          requests[j].with_planner == requests[i].with_planner) {
+          plans(requests[j]) == plans(requests[i])) {
         group.push_back(j);
       }
     }
     std::vector<torch::Tensor> batch;
     for (size_t j : group) batch.push_back(observations[j]);
-    auto acted = acting_->act_batch(torch::stack(batch), requests[i].deterministic,
-                                    requests[i].with_planner);
+    auto acted =
+        acting_->act_batch(torch::stack(batch), requests[i].deterministic, plans(requests[i]));
     for (size_t g = 0; g < group.size(); ++g) {
       results[group[g]] = std::move(acted[g]);
       done[group[g]] = true;

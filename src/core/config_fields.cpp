@@ -137,6 +137,7 @@ std::vector<ConfigField> make_fields() {
   p.add("planner_horizon", &ProSpecConfig::planner_horizon, within(0, kMaxPlannerHorizon));
   p.add("planner_candidate_temperature", &ProSpecConfig::planner_candidate_temperature,
         within(0, 100));
+  p.add("planner_start_env_steps", &ProSpecConfig::planner_start_env_steps, within(0, 1e12));
   p.add("planner_rollout_policy", &ProSpecConfig::planner_rollout_policy,
         one_of({"sample", "mean"}));
   p.add("dynamics", &ProSpecConfig::dynamics, one_of({"flow", "mlp"}), kMustMatch);

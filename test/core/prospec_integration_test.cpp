@@ -115,6 +115,38 @@ TEST(ProSpecIntegrationTest, EvaluationActsWithThePolicyOrThePlanner) {
   EXPECT_TRUE(same_latent(planned.plan->latents[0][0], z[0]));
 }
 
+// prospec.planner_start_env_steps: training actions are the policy's own draws until then (as
+// ProSpec-NP's), the planner's from then on; evaluation plans whenever it is asked to.
+TEST(ProSpecIntegrationTest, PlannerCollectsDataFromItsStartStep) {
+  Config c = prospec_config();
+  const int64_t start = 30 * c.env.action_repeat;  // after 30 agent steps
+  apply_overrides(c, {"prospec.planner_start_env_steps=" + std::to_string(start)});
+  Agent agent(c, toy_agent_spec(0));
+  ToyPixels env;
+  train(agent, env, 24);  // past the initial random steps, before the planner's start
+  ASSERT_GT(agent.progress().agent_steps, c.initial_random_agent_steps());
+  ASSERT_LT(agent.progress().env_steps, start);
+  const auto before = agent.act(false);
+  EXPECT_FALSE(before.plan.has_value());
+  EXPECT_TRUE(before.latent.defined());  // the policy acted, not the random exploration
+  train(agent, env, 6);
+  ASSERT_EQ(agent.progress().env_steps, start);
+  EXPECT_TRUE(agent.act(false).plan.has_value());
+  EXPECT_FALSE(agent.act(false, false).plan.has_value());  // the policy when asked for it
+}
+
+// Before the start, evaluation still plans when asked to (the protocol's planner-on mode).
+TEST(ProSpecIntegrationTest, EvaluationPlansBeforeThePlannersStartStep) {
+  Config c = prospec_config();
+  apply_overrides(c, {"prospec.planner_start_env_steps=1000000"});
+  Agent agent(c, toy_agent_spec(0));
+  ToyPixels env;
+  train(agent, env, 24);
+  agent.begin_evaluation_episode(env.observation());
+  EXPECT_TRUE(agent.act(true, true).plan.has_value());
+  EXPECT_FALSE(agent.act(true, false).plan.has_value());
+}
+
 // Several streams (simulators) acted on at once: each keeps its own frame stack, and the batched
 // pass gives each stream what acting on it alone gives (compared where nothing is drawn: the
 // policy mean, and the planner's candidate 0, the mean, from the stream's own latent).

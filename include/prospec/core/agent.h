@@ -56,7 +56,8 @@ class Agent {
   // Starts an episode: resets the frame stack and records the first observation in the replay.
   void begin_episode(const AgentObservation& obs, int stream = 0);
   // Training action: uniform random for the first config.initial_random_agent_steps() agent
-  // steps, then the stochastic policy (or the planner when prospec.planner_enabled).
+  // steps, then the stochastic policy (or the planner when prospec.planner_enabled, from
+  // prospec.planner_start_env_steps on).
   // Evaluation (deterministic): the policy mean, or the planner with candidate 0 the mean when
   // with_planner and the planner is enabled.
   ActResult act(bool deterministic, bool with_planner = true, int stream = 0);

@@ -24,6 +24,11 @@ struct ProSpecConfig {
   // the k candidates differ more than k policy samples do, T = 0 makes them all the mean.
   // Evaluation's candidate 0 stays the policy mean.
   double planner_candidate_temperature = 1.0;
+  // Env steps before the planner chooses the actions that collect data (issue 28; 0 = the
+  // paper's Algorithm 2, the planner from the first policy step): until then training acts by
+  // the policy's own draw, as ProSpec-NP does. Its critic and model are untrained at first;
+  // the authors' release never plans while collecting. Evaluation's modes are not affected.
+  int64_t planner_start_env_steps = 0;
 
   // --- Latent dynamics h (eqs. 2-3, 19-22) ---
   std::string dynamics = "flow";  // "flow" (FDM) | "mlp" (ProSpec-MLP ablation, C.1)
