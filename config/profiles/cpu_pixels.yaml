@@ -8,7 +8,8 @@
 env:
   render_size: 84             # DrQ's frame, shifted below (Table 14 says "random crop"; CURL
                               # renders 100 and crops 84). The simulator must render 84 too:
-                              # train.launch's render_size follows profile auto
+                              # train.launch's render_size follows profile auto (with this
+                              # file given as profile:=, add render_size:=84)
 augmentation:
   mode: shift                 # DrQ's 4-pixel shift (pad 4, crop 84) in place of CURL's
                               # 100-to-84 crop: SAC alone at 50k 332.9 +- 7.1 against 174.1 +- 80.1,
