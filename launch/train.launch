@@ -37,10 +37,11 @@
   <arg name="overrides" default="[]"/>
   <arg name="mode" default="reproducible"/>
   <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)_$(arg obs)_seed$(arg seed)"/>
-  <!-- The simulator renders env.render_size for the agent: config/<task>.yaml's 100 (CURL's
-       crop to 84), the CPU pixel profile's 84 (DrQ's shift) where profile auto takes it. -->
-  <arg name="render_size"
-       default="$(eval 84 if arg('profile') == 'auto' and arg('obs') == 'pixels' and arg('device') == 'cpu' else 100)"/>
+  <!-- The simulator renders env.render_size for the agent; auto: config/<task>.yaml's 100 (CURL's
+       crop to 84), or the CPU pixel profile's 84 (DrQ's shift) where profile auto takes it. -->
+  <arg name="render_size" default="auto"/>
+  <arg name="_render_size"
+       value="$(eval (84 if arg('profile') == 'auto' and arg('obs') == 'pixels' and arg('device') == 'cpu' else 100) if arg('render_size') == 'auto' else arg('render_size'))"/>
   <!-- osmesa | egl | auto: the simulator's GL (README "On a GPU"); device:=cuda pairs with egl. -->
   <arg name="render_backend" default="osmesa"/>
   <!-- The task's URDF, empty where there is none yet (only the walker has one). -->
@@ -50,8 +51,8 @@
     <arg name="task" value="$(arg task)"/>
     <arg name="render" value="$(eval arg('obs') == 'pixels' or arg('rviz'))"/>
     <arg name="render_backend" value="$(arg render_backend)"/>
-    <arg name="image_width" value="$(arg render_size)"/>
-    <arg name="image_height" value="$(arg render_size)"/>
+    <arg name="image_width" value="$(arg _render_size)"/>
+    <arg name="image_height" value="$(arg _render_size)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="lock_step" value="true"/>
     <arg name="publish_clock" value="true"/>
@@ -65,7 +66,7 @@
     <arg name="task" value="$(arg task)"/>
     <arg name="render" value="$(eval arg('obs') == 'pixels' or arg('rviz'))"/>
     <arg name="render_backend" value="$(arg render_backend)"/>
-    <arg name="render_size" value="$(arg render_size)"/>
+    <arg name="render_size" value="$(arg _render_size)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="respawn" value="$(arg sim_respawn)"/>
     <arg name="respawn_delay" value="$(arg sim_respawn_delay)"/>

@@ -18,8 +18,7 @@
   <arg name="overrides" default="[]"/>
   <arg name="mode" default="reproducible"/>
   <arg name="run_dir" default="$(env HOME)/.ros/prospec_runs/$(arg task)_$(arg obs)_seed$(arg seed)"/>
-  <arg name="render_size"
-       default="$(eval 84 if arg('profile') == 'auto' and arg('obs') == 'pixels' and arg('device') == 'cpu' else 100)"/>
+  <arg name="render_size" default="auto"/>
 
   <include file="$(find prospec)/launch/train.launch" pass_all_args="true"/>
 </launch>

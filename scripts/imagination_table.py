@@ -27,29 +27,18 @@ critic alone (t = 0). The spec's pick_k and value_rollouts (3 and 4) are those o
 Each cell says over how many seeds or checks it is (n); "-" where nothing was measured.
 """
 import csv
-import importlib.util
 import math
 import os
 import sys
+from pathlib import Path
 
 import yaml
 
-from pathlib import Path
+# Beside this script (its directory is on the path when it runs):
+import planner_check_table as checks_table  # where a check's files are, in either layout
+import prospec_grid as grid  # the returns' definitions (at_step, area_under_curve, mean_std)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def _script(name):
-    spec = importlib.util.spec_from_file_location(name, os.path.join(ROOT, "scripts", name + ".py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-grid = _script("prospec_grid")  # the returns' definitions (at_step, area_under_curve, mean_std)
-checks_table = _script("planner_check_table")  # where a check's files are, in either layout
-
-MILESTONES = (25000, 50000)
 
 
 class TableError(Exception):
@@ -99,7 +88,7 @@ def returns_cells(spec, task, end_env_steps):
     curves = seed_curves(spec["summary"], task, spec["variant"])
     # A seed counts once it reached the end (the grids' last evaluation is at or just past it).
     done = [c for c in curves.values() if c and c[-1]["env_steps"] >= end_env_steps]
-    cells = [cell([grid.at_step(c, m) for c in done], 1) for m in MILESTONES]
+    cells = [cell([grid.at_step(c, m) for c in done], 1) for m in grid.MILESTONES]
     cells.append(cell([c[-1]["eval_return"] for c in done], 1))
     cells.append(cell([grid.area_under_curve(c) for c in done], 1))
     return cells
