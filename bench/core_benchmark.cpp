@@ -215,6 +215,21 @@ void encoder_scaling(int batch, int micro, bool channels_last, double gemm) {
 
 // The input side of an update alone: replay sampling (uint8 gather of the frame stacks) and the
 // augmentation of obs and next_obs.
+// DrQ's shift (the CPU pixel profile's augmentation) of a batch's U = 5 sequences: read from the
+// uint8 frames (the CPU path) against pad-then-crop in float (the path before 2026-12-24, still
+// the one for float and CUDA frames), the same frames and draws.
+void shift_benchmark(int batch) {
+  AugmentationConfig shift = parse_config("").augmentation;
+  shift.mode = "shift";
+  Augmenter aug(shift, 84, 84);
+  auto bytes = torch::randint(0, 256, {batch, 5, 9, 84, 84}, torch::kUInt8);
+  auto gen = make_generator(2, GeneratorRole::kAugmentation);
+  const double from_bytes = time_it([&] { (void)aug.augment(bytes, gen); }, 3);
+  const double padded = time_it([&] { (void)aug.augment(bytes.to(torch::kFloat32), gen); }, 3);
+  std::printf("shift future_obs batch %3d x 5: from bytes %.3f s, pad then crop in float %.3f s\n",
+              batch, from_bytes, padded);
+}
+
 void sampling_benchmark(int batch) {
   Config c = bench_config(true, batch, 0);
   Learner learner(c, walker_spec());
@@ -297,6 +312,7 @@ int main(int argc, char** argv) {
     std::printf("\n== %d thread(s): GEMM 2048x2048 %.1f GFLOP/s\n", t, gemm);
     if (precision) {
       sampling_benchmark(512);
+      for (int b : {128, 512}) shift_benchmark(b);
       std::printf("   bf16 GEMM 2048x2048 %.1f GFLOP/s; native bf16: %s\n", bf16_gemm_gflops(2048),
                   cpu_has_native_bf16() ? "yes" : "no");
       for (bool prospec : {false, true}) {
@@ -312,6 +328,7 @@ int main(int argc, char** argv) {
     }
     sampling_benchmark(128);
     sampling_benchmark(512);
+    for (int b : {128, 512}) shift_benchmark(b);
     update_benchmark(true, 128, 0, quick ? 1 : 3, gemm);
     update_benchmark(true, 512, 64, quick ? 1 : 2, gemm);
     update_benchmark(true, 512, 128, quick ? 1 : 2, gemm);

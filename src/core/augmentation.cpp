@@ -1,5 +1,6 @@
 #include "prospec/core/augmentation.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -40,6 +41,39 @@ torch::Tensor Augmenter::crop(const torch::Tensor& images, const torch::Tensor& 
   return out;
 }
 
+// The padded frame's window read straight from the stored bytes, clamped to the edge as
+// replicate padding is: no padded float copy of the batch (libtorch 1.13's float replication pad
+// and the conversion before it took ~1/6 of a pixel ProSpec-NP run's time here, perf on the
+// trainer). Values are those of pad-then-crop exactly (uint8 -> float is exact).
+torch::Tensor Augmenter::shift_from_bytes(const torch::Tensor& images, const torch::Tensor& top,
+                                          const torch::Tensor& left) const {
+  auto source = images.contiguous();
+  const int64_t n = source.size(0), channels = source.size(1);
+  const int64_t h = source.size(2), w = source.size(3), side = image_size_, pad = config_.pad;
+  auto out = torch::empty({n, channels, side, side}, torch::kFloat32);
+  const uint8_t* in = source.data_ptr<uint8_t>();
+  float* o = out.data_ptr<float>();
+  const int64_t* tp = top.data_ptr<int64_t>();
+  const int64_t* lp = left.data_ptr<int64_t>();
+  for (int64_t i = 0; i < n; ++i) {
+    const int64_t dy = tp[i] - pad, dx = lp[i] - pad;  // window origin in frame coordinates
+    // Output columns [first, last) read column x + dx; those before read column 0, after w - 1.
+    const int64_t first = std::clamp<int64_t>(-dx, 0, side);
+    const int64_t last = std::clamp<int64_t>(w - dx, first, side);
+    for (int64_t c = 0; c < channels; ++c) {
+      const uint8_t* plane = in + (i * channels + c) * h * w;
+      for (int64_t y = 0; y < side; ++y) {
+        const uint8_t* row = plane + std::clamp<int64_t>(y + dy, 0, h - 1) * w;
+        float* dst = o + ((i * channels + c) * side + y) * side;
+        for (int64_t x = 0; x < first; ++x) dst[x] = row[0];
+        for (int64_t x = first; x < last; ++x) dst[x] = row[x + dx];
+        for (int64_t x = last; x < side; ++x) dst[x] = row[w - 1];
+      }
+    }
+  }
+  return out;
+}
+
 torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen) const {
   if (frames.dim() != 4 && frames.dim() != 5) {
     std::ostringstream msg;
@@ -56,17 +90,22 @@ torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen
   if (config_.mode == "none") {
     out = centre(images);
   } else {
-    auto source = images;  // crop uint8 frames before converting: 4x less memory traffic
-    if (config_.mode == "shift") {
-      source = torch::nn::functional::pad(source.to(torch::kFloat32),
-                                          torch::nn::functional::PadFuncOptions(
-                                              {config_.pad, config_.pad, config_.pad, config_.pad})
-                                              .mode(torch::kReplicate));
-    }
-    const int64_t max_offset = source.size(2) - image_size_;  // inclusive upper bound
+    const bool shift = config_.mode == "shift";
+    const int64_t padded = render_size_ + (shift ? 2 * config_.pad : 0);
+    const int64_t max_offset = padded - image_size_;  // inclusive upper bound
     auto top = torch::randint(0, max_offset + 1, {n}, gen, torch::kInt64);
     auto left = torch::randint(0, max_offset + 1, {n}, gen, torch::kInt64);
-    out = crop(source, top, left).to(torch::kFloat32);
+    if (shift && images.device().is_cpu() && images.scalar_type() == torch::kUInt8) {
+      out = shift_from_bytes(images, top, left);
+    } else if (shift) {
+      namespace F = torch::nn::functional;
+      const int64_t p = config_.pad;
+      out = crop(F::pad(images.to(torch::kFloat32),
+                        F::PadFuncOptions({p, p, p, p}).mode(torch::kReplicate)),
+                 top, left);
+    } else {  // crop uint8 frames before converting: 4x less memory traffic
+      out = crop(images, top, left).to(torch::kFloat32);
+    }
   }
   if (config_.intensity) {
     auto noise = torch::randn({n}, gen, torch::kFloat32).clamp(-2.0, 2.0);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "prospec/core/augmentation.h"
 #include "prospec/core/convolution_check.h"
@@ -275,6 +276,33 @@ TEST(AugmentationTest, IntensityKeepsShapeAndBoundedRange) {
   auto flat = out.view({128, -1});
   EXPECT_TRUE(torch::allclose(flat.amin(1), flat.amax(1)));
   EXPECT_GT(flat.amin(1).std().item<double>(), 1.0);  // but differ between images
+}
+
+// Shift on CPU bytes reads the window without a padded copy; it must give pad-then-crop's floats
+// exactly, for the same draws (a seed's run unchanged), at every offset, edges included.
+TEST(AugmentationTest, ShiftFromBytesIsPadThenCropExactly) {
+  AugmentationConfig shift = crop_only();
+  shift.mode = "shift";
+  Augmenter aug(shift, 84, 84);
+  auto frames = torch::randint(0, 256, {40, 2, 9, 84, 84}, torch::kUInt8);  // [N, U, C, H, W]
+  auto gen = make_generator(11, GeneratorRole::kAugmentation);
+  auto out = aug.augment(frames, gen).view({80, 9, 84, 84});
+  auto again = make_generator(11, GeneratorRole::kAugmentation);
+  const int64_t pad = shift.pad;
+  auto top = torch::randint(0, 2 * pad + 1, {80}, again, torch::kInt64);
+  auto left = torch::randint(0, 2 * pad + 1, {80}, again, torch::kInt64);
+  namespace F = torch::nn::functional;
+  auto padded = F::pad(frames.view({80, 9, 84, 84}).to(torch::kFloat32),
+                       F::PadFuncOptions({pad, pad, pad, pad}).mode(torch::kReplicate));
+  std::set<int64_t> offsets;
+  for (int64_t n = 0; n < 80; ++n) {
+    const int64_t t = top[n].item<int64_t>(), l = left[n].item<int64_t>();
+    offsets.insert(t);
+    offsets.insert(l);
+    EXPECT_TRUE(torch::equal(out[n], padded[n].narrow(1, t, 84).narrow(2, l, 84)))
+        << "image " << n << " at " << t << ", " << l;
+  }
+  EXPECT_TRUE(offsets.count(0) && offsets.count(2 * pad)) << "the draws missed an edge offset";
 }
 
 TEST(AugmentationTest, ShiftModeAndCentreView) {

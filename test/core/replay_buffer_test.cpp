@@ -3,8 +3,10 @@
 // saved before streams existed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "prospec/core/generators.h"
 #include "prospec/core/replay_buffer.h"
@@ -83,6 +85,47 @@ TEST(ReplayBufferTest, StacksNeverCrossEpisodesAndRepeatTheFirstFrame) {
   }
   EXPECT_EQ(batch.obs.scalar_type(), torch::kUInt8);
   EXPECT_EQ(batch.obs.sizes(), (std::vector<int64_t>{512, 9, kSide, kSide}));
+}
+
+// A frame whose bytes all differ (HWC, as a camera gives it): the sampled stack must hold it
+// pixel for pixel in the replay's CHW layout, wherever the batch's frames come from.
+std::vector<uint8_t> textured_image(int64_t global) {
+  std::vector<uint8_t> image(3 * kSide * kSide);
+  for (size_t b = 0; b < image.size(); ++b)
+    image[b] = static_cast<uint8_t>((global * 7 + b * 3) % 256);
+  return image;
+}
+
+TEST(ReplayBufferTest, SampledStacksHoldEachStoredFramePixelForPixel) {
+  ReplayBuffer replay(pixel_layout());
+  std::vector<std::vector<uint8_t>> images;
+  auto observation = [&](int64_t g) {
+    images.push_back(textured_image(g));
+    ReplayObservation o;
+    o.image = images.back();
+    return o;
+  };
+  int64_t g = 0;
+  replay.add_first(observation(g++));
+  for (; g < 40; ++g) replay.add({0.f, 0.f}, 0, 1.0, observation(g), false);
+  auto chw = [&](int64_t global) {
+    return torch::from_blob(images[global].data(), {kSide, kSide, 3}, torch::kUInt8)
+        .permute({2, 0, 1});
+  };
+  auto gen = make_generator(3, GeneratorRole::kReplay);
+  auto batch = replay.sample(64, 2, gen);
+  for (int64_t i = 0; i < 64; ++i) {
+    const int64_t start = batch.indices[i].item<int64_t>();
+    for (int64_t j = 0; j < 3; ++j) {  // oldest first; the episode began at 0
+      const int64_t shown = std::max<int64_t>(0, start - (2 - j));
+      EXPECT_TRUE(torch::equal(batch.obs[i].narrow(0, 3 * j, 3), chw(shown))) << start << " " << j;
+      EXPECT_TRUE(torch::equal(batch.next_obs[i].narrow(0, 3 * j, 3),
+                               chw(std::max<int64_t>(0, start + 1 - (2 - j)))));
+    }
+    // o_2's newest frame; past the last stored step the last one repeats
+    EXPECT_TRUE(torch::equal(batch.future_obs[i][1].narrow(0, 6, 3),
+                             chw(std::min<int64_t>(start + 2, 39))));
+  }
 }
 
 TEST(ReplayBufferTest, SequencesAreMaskedAtEpisodeEnds) {

@@ -30,6 +30,9 @@ class Augmenter {
  private:
   torch::Tensor crop(const torch::Tensor& images, const torch::Tensor& top,
                      const torch::Tensor& left) const;
+  // Mode shift on CPU uint8 frames: the replicate-padded window at (top, left), as float.
+  torch::Tensor shift_from_bytes(const torch::Tensor& images, const torch::Tensor& top,
+                                 const torch::Tensor& left) const;
   AugmentationConfig config_;
   int64_t render_size_, image_size_;
 };

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Two prospec_train builds on the same short pixel run, back to back (docs/BENCHMARKS.md, "The
+# trainer's own profile"): wall time and agent steps/s of each, and whether every learning
+# column of train.csv and eval.csv came out identical (a speed change must not change a seed's run).
+#   usage: scripts/bench_trainer_pair.sh BEFORE_DIR AFTER_DIR [ENV_STEPS] [-- --set key=value ...]
+#          each DIR holds prospec_train (and the libprospec_sim.so it was built with)
+#   default: cartpole_swingup from pixels, the CPU pixel profile, ProSpec-NP, seed 5, 3000 env
+#   steps (1000 of them random, so ~250 updates)
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+# shellcheck disable=SC1091
+. scripts/env.sh
+[ $# -ge 2 ] || { sed -n 2,9p "$0"; exit 2; }
+before="$1" after="$2"
+shift 2
+steps=3000
+if [ $# -gt 0 ] && [ "$1" != "--" ]; then steps="$1"; shift; fi
+[ $# -gt 0 ] && [ "$1" = "--" ] && shift
+for dir in "$before" "$after"; do
+  [ -x "$dir/prospec_train" ] || { echo "bench_trainer_pair: no $dir/prospec_train" >&2; exit 1; }
+done
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+echo "== $(date -u +%FT%TZ) $(nproc) cores, load: $(cut -d' ' -f1-3 /proc/loadavg)"
+for side in before after; do
+  dir="$before"
+  [ "$side" = after ] && dir="$after"
+  start=$(date +%s.%N)
+  LD_LIBRARY_PATH="$dir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" nice -n 5 "$dir/prospec_train" \
+    --config config/cartpole_swingup.yaml --obs pixels --seed 5 \
+    --profile config/profiles/cpu_pixels.yaml --out "$out/$side" \
+    --set system.learner_threads=1 --set system.acting_threads=1 \
+    --set prospec.planner_enabled=false --set train.eval_every_env_steps=100000 \
+    --set train.total_env_steps="$steps" "$@" >"$out/$side.log" 2>&1 ||
+    { echo "bench_trainer_pair: $side failed:" >&2; tail -3 "$out/$side.log" >&2; exit 1; }
+  wall=$(echo "$(date +%s.%N) - $start" | bc)
+  # agent_steps_per_s of the episodes after the random ones (column 4)
+  rate=$(awk -F, 'NR > 2 { printf "%s ", $4 }' "$out/$side/train.csv")
+  echo "$side ($dir): wall $wall s, agent steps/s per episode after the first: $rate"
+  # every column but the timing ones (agent_steps_per_s, wall_s)
+  cut -d, -f1-3,5-10,12- "$out/$side/train.csv" >"$out/$side.rows"
+done
+if cmp -s "$out/before.rows" "$out/after.rows" && cmp -s "$out/before/eval.csv" "$out/after/eval.csv"
+then
+  echo "learning: identical (train.csv's learning columns and eval.csv)"
+else
+  echo "learning: DIFFERENT"
+  diff "$out/before.rows" "$out/after.rows" | head -5
+fi
+echo "== load after: $(cut -d' ' -f1-3 /proc/loadavg)"
