@@ -4,13 +4,14 @@
 # column of train.csv and eval.csv came out identical (a speed change must not change a seed's run).
 #   usage: scripts/bench_trainer_pair.sh BEFORE_DIR AFTER_DIR [ENV_STEPS] [-- --set key=value ...]
 #          each DIR holds prospec_train (and the libprospec_sim.so it was built with)
+#   env:   PAIR_OUT=DIR keeps both runs' train.csv / eval.csv there (default: a temporary folder)
 #   default: cartpole_swingup from pixels, the CPU pixel profile, ProSpec-NP, seed 5, 3000 env
 #   steps (1000 of them random, so ~250 updates)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # shellcheck disable=SC1091
 . scripts/env.sh
-[ $# -ge 2 ] || { sed -n 2,9p "$0"; exit 2; }
+[ $# -ge 2 ] || { sed -n 2,10p "$0"; exit 2; }
 before="$1" after="$2"
 shift 2
 steps=3000
@@ -19,8 +20,13 @@ if [ $# -gt 0 ] && [ "$1" != "--" ]; then steps="$1"; shift; fi
 for dir in "$before" "$after"; do
   [ -x "$dir/prospec_train" ] || { echo "bench_trainer_pair: no $dir/prospec_train" >&2; exit 1; }
 done
-out="$(mktemp -d)"
-trap 'rm -rf "$out"' EXIT
+if [ -n "${PAIR_OUT:-}" ]; then
+  out="$PAIR_OUT"
+  mkdir -p "$out"
+else
+  out="$(mktemp -d)"
+  trap 'rm -rf "$out"' EXIT
+fi
 echo "== $(date -u +%FT%TZ) $(nproc) cores, load: $(cut -d' ' -f1-3 /proc/loadavg)"
 for side in before after; do
   dir="$before"
