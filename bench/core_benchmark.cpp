@@ -215,21 +215,6 @@ void encoder_scaling(int batch, int micro, bool channels_last, double gemm) {
 
 // The input side of an update alone: replay sampling (uint8 gather of the frame stacks) and the
 // augmentation of obs and next_obs.
-// DrQ's shift (the CPU pixel profile's augmentation) of a batch's U = 5 sequences: read from the
-// uint8 frames (the CPU path) against pad-then-crop in float (the path before 2026-12-24, still
-// the one for float and CUDA frames), the same frames and draws.
-void shift_benchmark(int batch) {
-  AugmentationConfig shift = parse_config("").augmentation;
-  shift.mode = "shift";
-  Augmenter aug(shift, 84, 84);
-  auto bytes = torch::randint(0, 256, {batch, 5, 9, 84, 84}, torch::kUInt8);
-  auto gen = make_generator(2, GeneratorRole::kAugmentation);
-  const double from_bytes = time_it([&] { (void)aug.augment(bytes, gen); }, 3);
-  const double padded = time_it([&] { (void)aug.augment(bytes.to(torch::kFloat32), gen); }, 3);
-  std::printf("shift future_obs batch %3d x 5: from bytes %.3f s, pad then crop in float %.3f s\n",
-              batch, from_bytes, padded);
-}
-
 void sampling_benchmark(int batch) {
   Config c = bench_config(true, batch, 0);
   Learner learner(c, walker_spec());
@@ -251,6 +236,21 @@ void sampling_benchmark(int batch) {
   const double augment_u = time_it([&] { (void)aug.augment(raw.future_obs, gen); }, 3);
   std::printf("input batch %3d, U = 5: replay sample %.3f s, augment future_obs %.3f s\n", batch,
               sample_u, augment_u);
+}
+
+// DrQ's shift (the CPU pixel profile's augmentation) of a batch's U = 5 sequences: read from the
+// uint8 frames (the CPU path) against pad-then-crop in float (the path before 2026-12-24, still
+// the one for float and CUDA frames), on the same frames.
+void shift_benchmark(int batch) {
+  AugmentationConfig shift = parse_config("").augmentation;
+  shift.mode = "shift";
+  Augmenter aug(shift, 84, 84);
+  auto bytes = torch::randint(0, 256, {batch, 5, 9, 84, 84}, torch::kUInt8);
+  auto gen = make_generator(2, GeneratorRole::kAugmentation);
+  const double from_bytes = time_it([&] { (void)aug.augment(bytes, gen); }, 3);
+  const double padded = time_it([&] { (void)aug.augment(bytes.to(torch::kFloat32), gen); }, 3);
+  std::printf("shift future_obs batch %3d x 5: from bytes %.3f s, pad then crop in float %.3f s\n",
+              batch, from_bytes, padded);
 }
 
 int64_t rss_bytes() {

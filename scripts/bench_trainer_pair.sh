@@ -39,12 +39,15 @@ for side in before after; do
     --set prospec.planner_enabled=false --set train.eval_every_env_steps=100000 \
     --set train.total_env_steps="$steps" "$@" >"$out/$side.log" 2>&1 ||
     { echo "bench_trainer_pair: $side failed:" >&2; tail -3 "$out/$side.log" >&2; exit 1; }
-  wall=$(echo "$(date +%s.%N) - $start" | bc)
-  # agent_steps_per_s of the episodes after the random ones (column 4)
-  rate=$(awk -F, 'NR > 2 { printf "%s ", $4 }' "$out/$side/train.csv")
-  echo "$side ($dir): wall $wall s, agent steps/s per episode after the first: $rate"
-  # every column but the timing ones (agent_steps_per_s, wall_s)
-  cut -d, -f1-3,5-10,12- "$out/$side/train.csv" >"$out/$side.rows"
+  wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+  # agent_steps_per_s of the episodes after the random ones; the rows without the timing columns
+  awk -F, -v rows="$out/$side.rows" '
+    NR == 1 { for (i = 1; i <= NF; ++i) { timing[i] = $i == "agent_steps_per_s" || $i == "wall_s"
+                                          if ($i == "agent_steps_per_s") rate = i } }
+    NR > 2 { printf "%s ", $rate }
+    { line = ""; for (i = 1; i <= NF; ++i) if (!timing[i]) line = line $i ","; print line > rows }
+  ' "$out/$side/train.csv" >"$out/$side.rate"
+  echo "$side ($dir): wall $wall s, agent steps/s per episode after the first: $(cat "$out/$side.rate")"
 done
 if cmp -s "$out/before.rows" "$out/after.rows" && cmp -s "$out/before/eval.csv" "$out/after/eval.csv"
 then
