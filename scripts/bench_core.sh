@@ -31,6 +31,7 @@ case "$mode" in
     train="$(find_bin prospec_train)"
     for seed in "${seeds[@]}"; do
       out="$ROOT/runs/walker_walk_state_s$seed"
+      rm -rf "$out"  # each call is a new run (prospec_train refuses a fresh one over a checkpoint)
       nice -n 10 "$train" --config "$ROOT/config/walker_walk.yaml" --obs state --seed "$seed" \
         --out "$out" --set train.total_env_steps="$steps" --set train.eval_every_env_steps=2000 \
         --set prospec.planner_enabled=false --set prospec.prediction_loss=false \

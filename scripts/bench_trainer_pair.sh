@@ -31,6 +31,7 @@ echo "== $(date -u +%FT%TZ) $(nproc) cores, load: $(cut -d' ' -f1-3 /proc/loadav
 for side in before after; do
   dir="$before"
   [ "$side" = after ] && dir="$after"
+  rm -rf "${out:?}/$side"  # each pair is two fresh runs (prospec_train refuses one over a checkpoint)
   start=$(date +%s.%N)
   LD_LIBRARY_PATH="$dir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" nice -n 5 "$dir/prospec_train" \
     --config config/cartpole_swingup.yaml --obs pixels --seed 5 \

@@ -26,7 +26,8 @@ Each run is one prospec_train process with one libtorch thread, in DIR/<task>/<v
 checkpoint every train.checkpoint_every_env_steps (10000 unless the grid sets it) with their
 replay buffer, so a grid stopped by anything, even SIGKILL, loses at most that interval of each
 running run: `run` again and finished runs are skipped, interrupted ones resume from their
-checkpoint (prospec_train drops CSV rows written after it). `--tasks`, `--variants` and
+checkpoint (prospec_train drops CSV rows written after it), ones stopped before their first
+checkpoint start again from 0 (without their rows). `--tasks`, `--variants` and
 `--seeds` run only the runs they name (the comparison that matters first, the rest later into
 the same DIR); the progress line and ETA count those, the summary the whole grid.
 

@@ -117,6 +117,18 @@ uint64_t eval_seed(const Config& c, int64_t round, int k) {
          k;
 }
 
+// A fresh run in a directory that holds a run's checkpoint would replace it at its first save
+// and drop its rows: refused, so that the only way on from a checkpoint is --resume.
+void refuse_fresh_run_over_checkpoint(const fs::path& out) {
+  const auto checkpoint = (out / "checkpoint").string();
+  for (const auto& dir : {checkpoint, prospec::core::previous_generation(checkpoint)}) {
+    if (fs::exists(fs::path(dir) / prospec::core::kCheckpointStateFile))
+      throw std::invalid_argument("--out " + out.string() + " holds a run's checkpoint (" + dir +
+                                  "): --resume " + dir +
+                                  " goes on with it, a fresh run needs another --out");
+  }
+}
+
 class Trainer {
  public:
   Trainer(const Config& config, const std::string& out_dir)
@@ -177,20 +189,27 @@ class Trainer {
   }
 
  private:
-  // Opens the CSVs for appending; on a resume first drops the rows written after the
-  // checkpoint. Returns the number of evaluations kept.
+  // Opens the CSVs for appending, first dropping the rows written after the step the run starts
+  // from: a resume's checkpoint, or 0 for a fresh run, whose directory can hold the rows of an
+  // attempt stopped before its first checkpoint (main() refuses one that holds a checkpoint).
+  // Returns the number of evaluations kept.
   int64_t open_csv(int64_t resumed_at) {
-    int64_t evaluations = 0;
     eval_log_ = std::make_unique<prospec::core::EvaluationLog>(out_, config_);
-    if (resumed_at > 0) {
-      prospec::core::keep_csv_rows(out_ / "train.csv", 1,
-                                   [&](int64_t steps) { return steps <= resumed_at; });
-      // The evaluation due at the checkpoint's step came after it (evaluations run before the
-      // next episode): it runs again.
-      evaluations = eval_log_->rewind(resumed_at - 1);
-      // The progress line's "last eval" goes on from the last evaluation kept, not from NaN.
-      if (const auto& last = eval_log_->last_row()) last_eval_ = last->protocol.mean;
-    }
+    int64_t dropped = 0;
+    prospec::core::keep_csv_rows(out_ / "train.csv", 1, [&](int64_t steps) {
+      dropped += steps > resumed_at ? 1 : 0;
+      return steps <= resumed_at;
+    });
+    if (resumed_at == 0 && dropped > 0)
+      std::fprintf(stderr,
+                   "prospec_train: %s held %lld training episodes of an earlier attempt that left "
+                   "no checkpoint: dropped with its evaluations, the run starts from 0\n",
+                   out_.c_str(), static_cast<long long>(dropped));
+    // The evaluation due at the checkpoint's step came after it (evaluations run before the
+    // next episode): it runs again.
+    const int64_t evaluations = eval_log_->rewind(resumed_at - 1);
+    // The progress line's "last eval" goes on from the last evaluation kept, not from NaN.
+    if (const auto& last = eval_log_->last_row()) last_eval_ = last->protocol.mean;
     const auto path = out_ / "train.csv";
     const bool train_exists = fs::exists(path);
     if (train_exists) widen_header(path);
@@ -427,6 +446,7 @@ int main(int argc, char** argv) {
                       ? fs::path(o.resume).parent_path().string()
                       : "runs/" + config.env.task + "_s" + std::to_string(config.system.seed);
     }
+    if (o.resume.empty()) refuse_fresh_run_over_checkpoint(o.out_dir);
     torch::set_num_threads(config.system.learner_threads);
     std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, also into a file
     const auto precision = prospec::core::encoder_precision_note(config.system);

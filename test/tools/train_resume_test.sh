@@ -6,8 +6,9 @@
 # are in the checkpoint). A checkpoint saved without its replay resumes with a warning that says
 # so. The weights kept at each multiple of train.keep_checkpoint_every_env_steps are the run's at
 # that step (resuming the one kept at 2000 gives the interrupted run's next episode); a resumed
-# run's progress line shows its last evaluation kept. Tiny test
-# config, walker_walk from state, one libtorch thread.
+# run's progress line shows its last evaluation kept. A fresh run is refused over a checkpoint
+# and drops the rows of an attempt that left none. Tiny test config, walker_walk from state, one
+# libtorch thread.
 #   train_resume_test.sh <prospec_train> <source dir>
 set -euo pipefail
 train="$1"
@@ -72,4 +73,27 @@ at2000="$(awk -F, '$1 == 2000 { printf "%.1f", $2 }' "$out/evals/eval.csv")"
 first="$(grep -m1 'last eval' "$out/evals_resume.log")"
 echo "$first" | grep -q "last eval $at2000 |" ||
   fail "the resumed run's first progress line does not show the evaluation at 2000 ($at2000): $first"
-echo "PASS: the same 4 episodes with and without the resume at 2000 env steps; weights kept; the last eval goes on"
+# A fresh run into a directory that holds a checkpoint is refused in one line and changes
+# nothing there; one whose earlier attempt left rows but no checkpoint (killed before its first
+# save) starts from 0 without them: its CSVs hold the same rows as a run in an empty directory.
+files=("$out/evals/train.csv" "$out/evals/eval.csv" "$out/evals/checkpoint/state.pt")
+before="$(md5sum "${files[@]}")"
+if "$train" "${common[@]}" --out "$out/evals" --set train.total_env_steps=2000 >"$out/over.log" 2>&1; then
+  fail "a fresh run over a checkpoint was not refused"
+fi
+[ "$(wc -l <"$out/over.log")" -eq 1 ] && grep -q "holds a run's checkpoint" "$out/over.log" ||
+  fail "the refusal is not one line: $(cat "$out/over.log")"
+[ "$before" = "$(md5sum "${files[@]}")" ] || fail "the refused run changed the run it was refused over"
+mkdir "$out/abandoned"
+cp "$out/evals/train.csv" "$out/evals/eval.csv" "$out/abandoned/"
+"$train" "${common[@]}" --out "$out/abandoned" --set train.total_env_steps=2000 \
+  --set train.eval_every_env_steps=2000 --set train.eval_episodes=1 >"$out/abandoned.log" 2>&1 ||
+  fail "the fresh run over an abandoned attempt failed"
+grep -q "earlier attempt that left no checkpoint" "$out/abandoned.log" ||
+  fail "the dropped rows were not said"
+[ "$(returns "$out/abandoned")" = "$(returns "$out/evals" | head -2)" ] ||
+  fail "train.csv after a fresh start over old rows: $(returns "$out/abandoned" | tr '\n' '|')"
+evals_to() { awk -F, -v last="$2" 'NR == 1 || $1 <= last' "$1/eval.csv"; }
+[ "$(cat "$out/abandoned/eval.csv")" = "$(evals_to "$out/evals" 2000)" ] ||
+  fail "eval.csv after a fresh start over old rows: $(cat "$out/abandoned/eval.csv")"
+echo "PASS: the same 4 episodes with and without the resume at 2000 env steps; weights kept; the last eval goes on; a fresh run is refused over a checkpoint and drops an abandoned attempt's rows"
