@@ -29,6 +29,7 @@ add_library(prospec_agent_runtime STATIC
   src/agent/training_stats.cpp
   src/agent/run_statistics.cpp
   src/agent/progress_report.cpp
+  src/agent/earlier_run.cpp
   src/agent/agent_runtime.cpp)
 target_include_directories(prospec_agent_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -49,7 +50,7 @@ prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
   test/agent/test_evaluation_schedule.cpp test/agent/test_episode_book.cpp
   test/agent/test_planner_requests.cpp test/agent/test_imagination_check.cpp
   test/agent/test_imagination_probe.cpp
-  test/agent/test_run_statistics.cpp
+  test/agent/test_run_statistics.cpp test/agent/test_earlier_run.cpp
   LIBS prospec_agent_runtime)
 prospec_add_gtest(test_agent_runtime SOURCES test/agent/test_agent_runtime.cpp
   test/agent/test_probe_head.cpp test/agent/test_checkpoint_writer.cpp

@@ -1,6 +1,7 @@
 #include "prospec/ros/agent_node.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
@@ -8,6 +9,7 @@
 
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
+#include "prospec/agent/earlier_run.h"
 #include "prospec/core/checkpoint.h"
 #include "prospec/core/error_text.h"
 #include "prospec/core/task_description.h"
@@ -125,6 +127,18 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
                  : " and ~allowed_observation_publishers");
   }
   const auto resume = resolve_resume(options_.resume, options_.runtime.run_dir);
+  if (resume.empty()) {
+    const auto earlier =
+        agent::set_aside_earlier_run(options_.runtime.run_dir, std::chrono::system_clock::now());
+    if (!earlier.empty()) {
+      const auto autosave = earlier / "autosave";
+      const std::string how_on = std::filesystem::exists(autosave)
+                                     ? " (resume:=" + autosave.string() + " goes on with it)"
+                                     : "";
+      ROS_INFO("prospec_agent: a fresh run: the earlier run in %s moved to %s whole%s",
+               options_.runtime.run_dir.c_str(), earlier.c_str(), how_on.c_str());
+    }
+  }
   runtime_ =
       std::make_unique<agent::AgentRuntime>(options_.config, task_, options_.runtime, resume);
   if (!resume.empty()) {

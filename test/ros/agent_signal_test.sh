@@ -6,7 +6,8 @@
 #  - Ctrl-C (SIGINT to roslaunch, passed on to the nodes; roslaunch escalates to SIGTERM after
 #    15 s and then to SIGKILL) and SIGTERM straight to the agent both end it mid-episode within
 #    $PROSPEC_STOP_LIMIT_S s (default 8), without escalation, with an autosave that
-#    resume:=latest loads at the step it stopped.
+#    resume:=latest loads at the step it stopped;
+#  - a fresh start in the same run dir moves the earlier run aside whole (agent/earlier_run.h).
 # Runs its own master on a free port (other ROS work on this machine is left alone).
 #   agent_signal_test.sh <source dir> [slow]   (in the package's environment: devel or install)
 # slow: updates of several seconds each (a 3 x 2048 state encoder at batch 4096, 5-10 s per
@@ -192,4 +193,27 @@ t0=$(date +%s.%N)
 kill -INT "$lpid"
 wait_gone "$apid" "$t0"
 check_stop "SIGINT to roslaunch, resumed run"
+
+# 4. A fresh start (no resume) in the same run dir: the earlier run moves aside whole, its
+#    autosave as the stop left it, and the new run starts in an empty run dir (it used to append
+#    to the earlier run's CSVs and replace its autosave when it stopped).
+earlier_sum=$(md5sum < "$out/run/autosave/state.pt")
+start
+moved=$(sed -n "s|.*prospec_agent: a fresh run: the earlier run in $out/run moved to \([^ ]*\) whole.*|\1|p" \
+  "$out/launch.out")
+[ -n "$moved" ] || fail "fresh start: no 'the earlier run ... moved to' line"
+[ "$(md5sum < "$moved/autosave/state.pt")" = "$earlier_sum" ] ||
+  fail "fresh start: $moved/autosave/state.pt is not the earlier run's autosave"
+! grep -q 'prospec_agent: resumed from' "$out/launch.out" || fail "fresh start: it resumed"
+[ ! -e "$out/run/autosave" ] || fail "fresh start: $out/run holds an autosave before its first"
+into_an_update 1
+printed=$(latest_progress)
+lines_at_signal=$(wc -l < "$out/launch.out")
+t0=$(date +%s.%N)
+kill -INT "$lpid"
+wait_gone "$apid" "$t0"
+check_stop "SIGINT to roslaunch, fresh run over the earlier one"
+[ "$(md5sum < "$moved/autosave/state.pt")" = "$earlier_sum" ] ||
+  fail "the fresh run's stop changed the earlier run's autosave"
+echo "fresh start: the earlier run moved to $(basename "$moved") whole, its autosave unchanged"
 echo "OK ($mode updates): each stop mid-episode, within $limit s, at the step its autosave resumes from"
