@@ -143,6 +143,18 @@ into_an_update() {
   sleep 1
 }
 
+# Signals the run (slow mode: $1 updates in, then 1 s into the next) with SIG$2 to pid $3 and
+# waits until the agent is gone; sets what check_stop reads (printed, lines_at_signal, took).
+stop_with() {
+  into_an_update "$1"
+  printed=$(latest_progress)
+  lines_at_signal=$(wc -l < "$out/launch.out")
+  local t0
+  t0=$(date +%s.%N)
+  kill -"$2" "$3"
+  wait_gone "$apid" "$t0"
+}
+
 # 1. A fresh run: progress lines as they happen.
 start
 first=$(progress_lines)
@@ -159,12 +171,7 @@ done
 echo "stdout to a file: $((prev - first)) progress lines arrived in 5 s, none more than 2 s apart"
 
 # 2. Ctrl-C: SIGINT to roslaunch.
-into_an_update 2
-printed=$(latest_progress)
-lines_at_signal=$(wc -l < "$out/launch.out")
-t0=$(date +%s.%N)
-kill -INT "$lpid"
-wait_gone "$apid" "$t0"
+stop_with 2 INT "$lpid"
 check_stop "SIGINT to roslaunch"
 resume_from_autosave
 
@@ -174,24 +181,14 @@ until [ "$(latest_progress)" -gt "$resumed_at" ]; do
   sleep 0.2
 done
 sleep 1
-into_an_update 1
-printed=$(latest_progress)
-lines_at_signal=$(wc -l < "$out/launch.out")
-t0=$(date +%s.%N)
-kill -TERM "$apid"
-wait_gone "$apid" "$t0"
+stop_with 1 TERM "$apid"
 grep -A1 'REQUIRED process \[prospec-[0-9]*\] has died' "$out/launch.out" |
   grep -q 'process has finished cleanly' || fail "SIGTERM: the agent's exit was not clean"
 check_stop "SIGTERM to the agent"
 before="$resumed_at"
 resume_from_autosave
 [ "$resumed_at" -gt "$before" ] || fail "the second autosave ($resumed_at) is not later than $before"
-into_an_update 1
-printed=$(latest_progress)
-lines_at_signal=$(wc -l < "$out/launch.out")
-t0=$(date +%s.%N)
-kill -INT "$lpid"
-wait_gone "$apid" "$t0"
+stop_with 1 INT "$lpid"
 check_stop "SIGINT to roslaunch, resumed run"
 
 # 4. A fresh start (no resume) in the same run dir: the earlier run moves aside whole, its
@@ -206,12 +203,7 @@ moved=$(sed -n "s|.*prospec_agent: a fresh run: the earlier run in $out/run move
   fail "fresh start: $moved/autosave/state.pt is not the earlier run's autosave"
 ! grep -q 'prospec_agent: resumed from' "$out/launch.out" || fail "fresh start: it resumed"
 [ ! -e "$out/run/autosave" ] || fail "fresh start: $out/run holds an autosave before its first"
-into_an_update 1
-printed=$(latest_progress)
-lines_at_signal=$(wc -l < "$out/launch.out")
-t0=$(date +%s.%N)
-kill -INT "$lpid"
-wait_gone "$apid" "$t0"
+stop_with 1 INT "$lpid"
 check_stop "SIGINT to roslaunch, fresh run over the earlier one"
 [ "$(md5sum < "$moved/autosave/state.pt")" = "$earlier_sum" ] ||
   fail "the fresh run's stop changed the earlier run's autosave"
