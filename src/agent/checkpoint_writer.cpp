@@ -27,11 +27,11 @@ void CheckpointWriter::save(const std::filesystem::path& dir, bool include_repla
 }
 
 void CheckpointWriter::final_autosave() const {
-  save(run_dir_ / "autosave", autosave_replay_, /*keep_previous=*/true);
+  save(autosave_dir(run_dir_), autosave_replay_, /*keep_previous=*/true);
 }
 
 void CheckpointWriter::autosave(int64_t env_steps) {
-  save_on_schedule(run_dir_ / "autosave", autosave_replay_, /*keep_previous=*/true,
+  save_on_schedule(autosave_dir(run_dir_), autosave_replay_, /*keep_previous=*/true,
                    "autosave at " + std::to_string(env_steps) +
                        " env steps failed, training goes on with the previous autosave kept");
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <system_error>
 
+#include "prospec/agent/checkpoint_writer.h"
 #include "prospec/core/checkpoint.h"
 
 namespace prospec::agent {
@@ -12,7 +13,7 @@ namespace fs = std::filesystem;
 
 bool holds_earlier_run(const fs::path& run_dir) {
   std::error_code ec;
-  const auto autosave = (run_dir / "autosave").string();
+  const auto autosave = autosave_dir(run_dir).string();
   return fs::exists(run_dir / "eval.csv", ec) || fs::exists(run_dir / "training_stats.csv", ec) ||
          fs::exists(fs::path(autosave) / core::kCheckpointStateFile, ec) ||
          fs::exists(fs::path(core::previous_generation(autosave)) / core::kCheckpointStateFile, ec);

@@ -9,6 +9,7 @@
 
 #include "prospec/Action.h"
 #include "prospec/DescribeTask.h"
+#include "prospec/agent/checkpoint_writer.h"
 #include "prospec/agent/earlier_run.h"
 #include "prospec/core/checkpoint.h"
 #include "prospec/core/error_text.h"
@@ -74,7 +75,7 @@ void check_same_task(const core::TaskDescription& first, const core::TaskDescrip
 // one is refused (CheckpointError), not silently replaced by a fresh start.
 std::string resolve_resume(const std::string& resume, const std::string& run_dir) {
   if (resume != "latest") return resume;
-  const auto autosave = (std::filesystem::path(run_dir) / "autosave").string();
+  const auto autosave = agent::autosave_dir(run_dir).string();
   const auto previous = core::previous_generation(autosave);
   if (!std::filesystem::exists(std::filesystem::path(autosave) / core::kCheckpointStateFile) &&
       !std::filesystem::exists(std::filesystem::path(previous) / core::kCheckpointStateFile)) {
@@ -131,7 +132,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
     const auto earlier =
         agent::set_aside_earlier_run(options_.runtime.run_dir, std::chrono::system_clock::now());
     if (!earlier.empty()) {
-      const auto autosave = earlier / "autosave";
+      const auto autosave = agent::autosave_dir(earlier);
       const std::string how_on = std::filesystem::exists(autosave)
                                      ? " (resume:=" + autosave.string() + " goes on with it)"
                                      : "";
@@ -254,9 +255,7 @@ void AgentNode::spin(const std::function<bool()>& stop_requested) {
   ROS_INFO("prospec_agent: shutting down%s", autosave ? " (autosaving)" : "");
   runtime_->shutdown();
   const std::string saved =
-      autosave
-          ? ", autosaved to " + (std::filesystem::path(runtime_->run_dir()) / "autosave").string()
-          : "";
+      autosave ? ", autosaved to " + agent::autosave_dir(runtime_->run_dir()).string() : "";
   ROS_INFO("prospec_agent: stopped at %lu agent steps%s",
            static_cast<unsigned long>(runtime_->agent_steps()), saved.c_str());
 }

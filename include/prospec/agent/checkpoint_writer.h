@@ -22,6 +22,11 @@ namespace prospec::agent {
 class ImaginationProbe;
 class LearnerSchedule;
 
+// Where a run dir's autosave goes (resume:=latest reads it, a fresh start checks it).
+inline std::filesystem::path autosave_dir(const std::filesystem::path& run_dir) {
+  return run_dir / "autosave";
+}
+
 class CheckpointWriter {
  public:
   // `probe` may be null (no probe); all three outlive the writer.
