@@ -107,6 +107,8 @@ add_test(NAME prospec_train_signal_slow_updates_test
 set_tests_properties(prospec_train_signal_slow_updates_test PROPERTIES TIMEOUT 700)
 # A run interrupted at an episode boundary and resumed gives the uninterrupted run's episodes.
 prospec_add_tool_test(prospec_train_resume_test train_resume_test.sh prospec_train)
+# A second run into a live run's --out is refused naming it; the first goes on, intact.
+prospec_add_tool_test(prospec_train_run_dir_lock_test train_run_dir_lock_test.sh prospec_train)
 # From pixels past the random steps: planning, its diagnostics, eval.csv and eval.png.
 prospec_add_tool_test(prospec_train_pixels_test train_pixels_test.sh prospec_train)
 # prospec_planner_check on a small trained checkpoint: its self-checks, and the cases whose

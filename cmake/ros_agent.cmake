@@ -30,6 +30,7 @@ add_library(prospec_agent_runtime STATIC
   src/agent/run_statistics.cpp
   src/agent/progress_report.cpp
   src/agent/earlier_run.cpp
+  src/agent/run_dir_lock.cpp
   src/agent/agent_runtime.cpp)
 target_include_directories(prospec_agent_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -51,6 +52,7 @@ prospec_add_gtest(test_agent_pieces SOURCES test/agent/test_agent_pieces.cpp
   test/agent/test_planner_requests.cpp test/agent/test_imagination_check.cpp
   test/agent/test_imagination_probe.cpp
   test/agent/test_run_statistics.cpp test/agent/test_earlier_run.cpp
+  test/agent/test_run_dir_lock.cpp
   LIBS prospec_agent_runtime)
 prospec_add_gtest(test_agent_runtime SOURCES test/agent/test_agent_runtime.cpp
   test/agent/test_probe_head.cpp test/agent/test_checkpoint_writer.cpp
@@ -167,6 +169,11 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${CATKIN_ENV} bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/train_launch_render_size_test.sh
             ${CMAKE_CURRENT_SOURCE_DIR} $<TARGET_FILE:prospec_train>)
   set_tests_properties(train_launch_render_size_test PROPERTIES TIMEOUT 180)
+  # Every task of the task table starts through train.launch from state and learns.
+  add_test(NAME train_launch_every_task_test
+    COMMAND ${CATKIN_ENV} bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/train_launch_every_task_test.sh
+            ${CMAKE_CURRENT_SOURCE_DIR} $<TARGET_FILE:prospec_train>)
+  set_tests_properties(train_launch_every_task_test PROPERTIES TIMEOUT 900)
 else()
   message(STATUS "prospec: CATKIN_ENABLE_TESTING is off, the agent's rostests are not registered")
 endif()

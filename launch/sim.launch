@@ -1,9 +1,7 @@
 <launch>
   <!-- The MuJoCo simulator node alone. Parameters (all private to mujoco_sim):
-       task            walker_stand | walker_walk | walker_run | cartpole_swingup |
-                       finger_spin | reacher_easy | cheetah_run | ball_in_cup_catch
-       action_repeat   0 = the task's benchmark default (walker, finger 2; cartpole 8;
-                       reacher, cheetah, ball_in_cup 4)
+       task            a task of include/prospec/task_table.h (walker_walk, cartpole_swingup, ...)
+       action_repeat   0 = the task table's (Table 14's, as config/<task>.yaml says)
        render          false: state only, empty images, no GL context
        render_backend  osmesa | egl (a GPU, else Mesa surfaceless: the same pixels) | auto
                        (EGL where it works, else OSMesa)

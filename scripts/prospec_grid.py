@@ -56,12 +56,14 @@ seed changes no setting). A directory stands for every grid file (*.yaml) in it.
 import argparse
 import concurrent.futures
 import csv
+import fcntl
 import json
 import math
 import os
 import shlex
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -177,6 +179,7 @@ def restore_rows(source):
 def restore(args):
     grid = load_grid(args.grid)
     out = os.path.abspath(args.out or os.path.join(ROOT, "runs", "grid_" + grid["name"]))
+    lock = lock_dir(out)  # noqa: F841 (not beside a live grid's runs)
     from_summary = os.path.isfile(args.source)
     rows = restore_rows(args.source) if from_summary else {}
     if not from_summary and not os.path.isdir(args.source):
@@ -329,10 +332,31 @@ def format_duration(seconds):
     return f"{seconds // 3600}h{seconds // 60 % 60:02d}m"
 
 
+def lock_dir(path):
+    """One live grid per directory: an OS lock (flock) on <path>.lock, as prospec_train and the
+    agent node take on their run dirs (include/prospec/agent/run_dir_lock.h), held until this
+    process ends in any way. Returns the lock's file descriptor (keep it open)."""
+    lock = path.rstrip(os.sep) + ".lock"
+    os.makedirs(os.path.dirname(lock), exist_ok=True)
+    fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = os.pread(fd, 512, 0).decode(errors="replace").strip() or "a process"
+        os.close(fd)
+        raise GridError(f"{path} is in use by a live grid ({holder}): give this one another "
+                        "--out, or stop that one")
+    stamp = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    os.ftruncate(fd, 0)
+    os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}, since {stamp}\n".encode(), 0)
+    return fd
+
+
 def run_grid(args):
     grid = load_grid(args.grid)
     out = os.path.abspath(args.out or os.path.join(ROOT, "runs", "grid_" + grid["name"]))
     trainer = find_trainer(args.trainer)
+    lock = lock_dir(out)  # noqa: F841 (held while the grid runs)
     # A subset (--variants prospec,prospec_np, say) runs first; the summary still covers the grid.
     runs = select(list(runs_of(grid, out)), grid, args)
     os.makedirs(out, exist_ok=True)

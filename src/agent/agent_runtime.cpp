@@ -148,7 +148,7 @@ struct AgentRuntime::Impl {
     o.sync_every_updates = options.sync_every_updates;
     o.overlap_updates = options.overlap_updates;
     o.async_max_update_ratio = options.async_max_update_ratio;
-    o.torch_threads = config.system.learner_threads;
+    o.torch_threads = config.system.learner_threads_for(options.mode == LearnerMode::kAsynchronous);
     learner = std::make_unique<LearnerSchedule>(
         o, [this] { return one_update(); }, [this] { sync_acting_copy(); },
         agent->learner().update_count());

@@ -8,6 +8,7 @@
 #include "prospec/core/generators.h"
 #include "prospec/core/latent_dynamics.h"
 #include "prospec/core/prospec_factory.h"
+#include "prospec/core/step_profile.h"
 
 namespace prospec::core {
 
@@ -143,7 +144,10 @@ ActResult ActingModel::act(const torch::Tensor& obs, bool deterministic, bool wi
 std::vector<ActResult> ActingModel::act_batch(const torch::Tensor& obs, bool deterministic,
                                               bool with_planner) {
   torch::NoGradGuard no_grad;
+  StepProfile::Phases part;
+  part.next("step/act/encode");
   auto z = encode_batch(obs);
+  part.next("step/act/plan_or_policy");
   const int64_t n = z.size(0);
   std::vector<ActResult> results(n);
   torch::Tensor actions;  // [N, A]
@@ -163,6 +167,7 @@ std::vector<ActResult> ActingModel::act_batch(const torch::Tensor& obs, bool det
     actions = deterministic ? actor_->mean_action(z) : actor_->sample(z, acting_generator_).action;
   }
   actions = actions.to(torch::kCPU, torch::kFloat64).contiguous();
+  part.finish();
   const int64_t a = actions.size(1);
   for (int64_t i = 0; i < n; ++i) {
     const double* row = actions.data_ptr<double>() + i * a;

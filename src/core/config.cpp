@@ -1,6 +1,10 @@
 #include "prospec/core/config.h"
 
+#include <sched.h>
 #include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <thread>
 
 #include <fstream>
 #include <set>
@@ -225,6 +229,17 @@ std::string to_yaml(const Config& c) {
   }
   out << YAML::EndMap << YAML::EndMap;
   return out.c_str();
+}
+
+int SystemConfig::learner_threads_for(bool acting_alongside) const {
+  if (learner_threads > 0) return learner_threads;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  int cores = sched_getaffinity(0, sizeof set, &set) == 0
+                  ? CPU_COUNT(&set)
+                  : static_cast<int>(std::thread::hardware_concurrency());
+  cores = std::max(cores, 1);
+  return acting_alongside ? std::max(1, cores - 1) : cores;
 }
 
 }  // namespace prospec::core

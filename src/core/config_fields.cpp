@@ -124,7 +124,7 @@ std::vector<ConfigField> make_fields() {
 
   SectionFields<SystemConfig> system(fields, "system", &Config::system);
   system.add("device", &SystemConfig::device, one_of({"cpu", "cuda"}));
-  system.add("learner_threads", &SystemConfig::learner_threads, within(1, 256));
+  system.add("learner_threads", &SystemConfig::learner_threads, within(0, 256));
   system.add("acting_threads", &SystemConfig::acting_threads, within(1, 256));
   system.add("fast_acting", &SystemConfig::fast_acting, any_value());
   system.add("encoder_precision", &SystemConfig::encoder_precision, one_of({"fp32", "bf16"}));

@@ -12,6 +12,7 @@
 #include "prospec/core/generators.h"
 #include "prospec/core/networks.h"
 #include "prospec/core/prospec_objective.h"
+#include "prospec/core/step_profile.h"
 
 namespace prospec::core {
 namespace {
@@ -133,6 +134,8 @@ torch::Tensor ProSpecObjective::prediction_from(const torch::Tensor& z_start,
                                                 std::map<std::string, double>& stats) {
   const int64_t b = imagined.size(0);
   const int64_t u = config_.prediction_steps;
+  StepProfile::Phases part;
+  part.next("update/critic/aux_loss/prediction_heads");
   const auto predicted =
       unit_rows(heads_->online(imagined.reshape({b * u, latent_dim_}))).reshape({b, u, -1});
   // Targets: EMA encoder + EMA projection of the real o_1..o_U, the encoder one step at a time
@@ -140,12 +143,14 @@ torch::Tensor ProSpecObjective::prediction_from(const torch::Tensor& z_start,
   torch::Tensor targets, target_latents;
   {
     torch::NoGradGuard no_grad;
+    part.next("update/critic/aux_loss/target_encoder_future");
     std::vector<torch::Tensor> latents;
     for (int64_t step = 0; step < u; ++step) {
       latents.push_back(
           target_latent(target_encoder, batch.future_obs.narrow(0, 0, b).select(1, step)));
     }
     target_latents = torch::stack(latents, 1);  // [B, U, D]
+    part.next("update/critic/aux_loss/prediction_heads");
     targets =
         unit_rows(heads_->target(target_latents.reshape({b * u, latent_dim_}))).reshape({b, u, -1});
   }
@@ -228,6 +233,7 @@ torch::Tensor ProSpecObjective::cycle_loss(const torch::Tensor& z_online,
 torch::Tensor ProSpecObjective::cycle_from(const CycleStart& start, const torch::Tensor& forward,
                                            const SequenceBatch& batch, EncoderImpl& target_encoder,
                                            std::map<std::string, double>& stats) {
+  StepProfile::Scope timed("update/critic/aux_loss/cycle");
   const int64_t m = config_.virtual_trajectories;
   const int64_t t = config_.cycle_horizon;
   auto [backward, recovered] = dynamics_->inverse_rollout(forward.select(1, t), t);
@@ -278,6 +284,8 @@ torch::Tensor ProSpecObjective::loss(const torch::Tensor& z_online, const Sequen
     const int64_t u = config_.prediction_steps;
     const int64_t t = config_.cycle_horizon;
     const int64_t h = std::max(u, t);
+    StepProfile::Phases part;
+    part.next("update/critic/aux_loss/flow_rollout");
     const auto start = cycle_start(z_online);
     auto padded = [h](const torch::Tensor& actions) {
       const int64_t missing = h - actions.size(1);
@@ -291,6 +299,7 @@ torch::Tensor ProSpecObjective::loss(const torch::Tensor& z_online, const Sequen
         torch::cat({padded(batch.actions.narrow(0, 0, b).narrow(1, 0, u)), padded(start.actions)}));
     const auto imagined = joint.narrow(0, 0, b).narrow(1, 1, u);
     const auto forward = joint.narrow(0, b, start.z0.size(0)).narrow(1, 0, t + 1);
+    part.finish();
     total = total + config_.lambda_pred * prediction_from(z_online.narrow(0, 0, b), imagined, batch,
                                                           target_encoder, stats);
     const double weight = cycle_weight(env_steps);

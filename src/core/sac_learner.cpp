@@ -13,6 +13,7 @@
 #include "prospec/core/latent_dynamics.h"
 #include "prospec/core/precision_support.h"
 #include "prospec/core/prospec_factory.h"
+#include "prospec/core/step_profile.h"
 #include "prospec/core/update_abandon.h"
 
 namespace prospec::core {
@@ -210,7 +211,12 @@ double Learner::alpha() const { return log_alpha_.detach().exp().item<double>();
 
 Learner::Batch Learner::sample_batch() {
   const int64_t u = auxiliary_ ? config_.sequence_length() : 0;
-  auto raw = replay_->sample(config_.sac.batch_size, u, sample_generator_);
+  ReplayBatch raw;
+  {
+    StepProfile::Scope timed("update/replay_sample");
+    raw = replay_->sample(config_.sac.batch_size, u, sample_generator_);
+  }
+  StepProfile::Scope timed("update/augment");
   Batch batch;
   // The replay stays on the host; on CUDA a batch goes over from page-locked memory without
   // blocking this thread (the copies and the augmentation after them are ordered on the
@@ -247,6 +253,7 @@ void Learner::update_critic(const Batch& batch, int64_t env_steps,
                             std::map<std::string, double>& stats) {
   torch::Tensor target_q;
   {
+    StepProfile::Scope timed("update/critic/target_q");
     torch::NoGradGuard no_grad;
     auto next_z = encode(encoder_, batch.next_obs);
     auto next = actor_->sample(next_z, policy_generator_);
@@ -255,18 +262,24 @@ void Learner::update_critic(const Batch& batch, int64_t env_steps,
         target_critic_->min_q(next_target_z, next.action) - log_alpha_.exp() * next.log_prob;
     target_q = batch.reward + batch.discount * config_.sac.discount * next_v;
   }
+  StepProfile::Phases part;
+  part.next("update/critic/encode_obs");
   auto z = encode(encoder_, batch.obs);
+  part.next("update/critic/q_loss");
   auto [q1, q2] = critic_->forward(z, batch.action);
   auto critic_loss = torch::mse_loss(q1, target_q) + torch::mse_loss(q2, target_q);
   auto loss = critic_loss;
   if (auxiliary_) {
+    part.next("update/critic/aux_loss");
     auto aux = auxiliary_->loss(z, batch.sequence, *target_encoder_, env_steps, stats);
     stats["aux_loss"] = aux.item<double>();
     loss = loss + aux;
     auxiliary_optimizer_->zero_grad();
   }
+  part.next("update/critic/backward");
   critic_optimizer_->zero_grad();
   loss.backward();
+  part.next("update/critic/clip_and_step");
   throw_if_abandoned();  // the last point before a weight changes
   // Each optimizer's parameters clipped on their own norm, as the release does per module. The
   // critic's and encoder's norm is reported either way (train.csv's grad_norm): without a clip
@@ -296,6 +309,7 @@ void Learner::update_critic(const Batch& batch, int64_t env_steps,
   critic_optimizer_->step();
   if (auxiliary_) auxiliary_optimizer_->step();
   stats["q_mean"] = q1.detach().mean().item<double>();
+  part.finish();
 }
 
 ActorLosses actor_and_alpha_losses(ActorImpl& actor, CriticImpl& critic, const torch::Tensor& z,
@@ -312,12 +326,15 @@ ActorLosses actor_and_alpha_losses(ActorImpl& actor, CriticImpl& critic, const t
 }
 
 void Learner::update_actor_and_alpha(const Batch& batch, std::map<std::string, double>& stats) {
+  StepProfile::Phases part;
+  part.next("update/actor/encode_obs");
   torch::Tensor z;
   {
     // The actor sees the encoder as just updated by the critic step, without gradient.
     torch::NoGradGuard no_grad;
     z = encode(encoder_, batch.obs);
   }
+  part.next("update/actor/loss_and_step");
   auto losses =
       actor_and_alpha_losses(*actor_, *critic_, z, log_alpha_, target_entropy_, policy_generator_);
   stats["actor_loss"] = losses.actor.item<double>();
@@ -334,6 +351,7 @@ void Learner::update_actor_and_alpha(const Batch& batch, std::map<std::string, d
 }
 
 void Learner::update_targets() {
+  StepProfile::Scope timed("update/target_ema");
   const auto& s = config_.sac;
   if (update_count_ % s.critic_target_update_every_updates == 0) {
     soft_update(*critic_, *target_critic_, s.critic_tau);
@@ -357,6 +375,7 @@ std::map<std::string, double> Learner::update(int64_t env_steps) {
   for (const auto& g : generators) states.push_back(generator_state(g));
   try {
     throw_if_abandoned();
+    StepProfile::Scope timed("update");
     Batch batch = sample_batch();  // outside the lock: acting may sync meanwhile
     std::lock_guard<std::mutex> lock(weights_mutex_);
     update_critic(batch, env_steps, stats);

@@ -127,6 +127,8 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle private_nh, AgentNodeOp
                  ? "; more: ~allowed_observation_publishers"
                  : " and ~allowed_observation_publishers");
   }
+  // One live run per run dir, taken before anything in it is read or moved.
+  run_dir_lock_.emplace(options_.runtime.run_dir);
   const auto resume = resolve_resume(options_.resume, options_.runtime.run_dir);
   if (resume.empty()) {
     const auto earlier =

@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "prospec/core/step_profile.h"
 #include "prospec/sim/dmc_physics.h"
 #include "prospec/sim/offscreen_renderer.h"
 #include "prospec/sim/task.h"
@@ -106,7 +107,10 @@ bool Environment::Impl::advance_one_env_step() {
 TimeStep Environment::Impl::make_time_step(double reward, bool unstable) {
   TimeStep ts;
   ts.state = task->observation(model, data);
-  if (renderer) renderer->render(data, ts.image);
+  if (renderer) {
+    core::StepProfile::Scope timed("step/env_step/render");
+    renderer->render(data, ts.image);
+  }
   ts.reward = reward;
   ts.discount = 1;  // no DMC task here has a true terminal state
   ts.first = step == 0;

@@ -8,13 +8,23 @@
 #include "prospec/sim/finger_spin_task.h"
 #include "prospec/sim/reacher_task.h"
 #include "prospec/sim/walker_task.h"
-#include "prospec/task_names.h"
+#include "prospec/task_table.h"
 
 namespace prospec::sim {
 
 const std::vector<std::string>& task_names() {
-  static const std::vector<std::string> names(kTaskNames.begin(), kTaskNames.end());
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& entry : kTasks) out.emplace_back(entry.name);
+    return out;
+  }();
   return names;
+}
+
+int Task::default_action_repeat() const {
+  const auto* entry = find_task(name());
+  if (!entry) throw std::logic_error("task '" + name() + "' is not in the task table");
+  return entry->action_repeat;
 }
 
 std::unique_ptr<Task> make_task(const std::string& name) {

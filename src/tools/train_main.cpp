@@ -27,6 +27,7 @@
 #include "planner_diagnostics.h"
 #include "prospec/agent/evaluation_schedule.h"
 #include "prospec/agent/progress_report.h"
+#include "prospec/agent/run_dir_lock.h"
 #include "prospec/core/agent.h"
 #include "prospec/core/checkpoint.h"
 #include "prospec/core/config.h"
@@ -35,8 +36,10 @@
 #include "prospec/core/evaluation_log.h"
 #include "prospec/core/malloc_tuning.h"
 #include "prospec/core/precision_support.h"
+#include "prospec/core/step_profile.h"
 #include "prospec/core/update_abandon.h"
 #include "prospec/sim/environment.h"
+#include "prospec/task_table.h"
 
 namespace {
 
@@ -79,7 +82,8 @@ struct Options {
   std::string config_path, out_dir, resume, obs;
   std::vector<std::string> profiles, overrides;
   int64_t seed = -1;
-  bool check = false;
+  int64_t profile_steps = 0;
+  bool check = false, tasks = false;
 };
 
 Config build_config(const Options& o) {
@@ -131,8 +135,9 @@ void refuse_fresh_run_over_checkpoint(const fs::path& out) {
 
 class Trainer {
  public:
-  Trainer(const Config& config, const std::string& out_dir)
-      : config_(config),
+  Trainer(const Config& config, const std::string& out_dir, int64_t profile_steps = 0)
+      : profile_steps_(profile_steps),
+        config_(config),
         out_(out_dir),
         env_(prospec::tools::environment_options(config)),
         agent_(config, prospec::tools::agent_spec(env_.spec(), config)) {}
@@ -247,7 +252,7 @@ class Trainer {
   prospec::core::ActResult act_result(bool deterministic, bool with_planner = true) {
     torch::set_num_threads(config_.system.acting_threads);
     auto result = agent_.act(deterministic, with_planner);
-    torch::set_num_threads(config_.system.learner_threads);
+    torch::set_num_threads(config_.system.learner_threads_for(false));
     return result;
   }
   std::vector<double> act(bool deterministic, bool with_planner = true) {
@@ -262,15 +267,22 @@ class Trainer {
     std::map<std::string, double> stats;
     const auto episode_start = std::chrono::steady_clock::now();
     int64_t steps = 0;
+    using prospec::core::StepProfile;
     while (!ts.last && !g_stop) {  // a signal ends the episode here; its steps are kept
+      StepProfile::Phases step, part;
+      step.next("step");
+      part.next("step/act");
       auto result = act_result(false);
       const auto& action = result.action;
       if (result.plan) planner_stats_.record_plan(*result.plan);
+      part.next("step/env_step");
       ts = env_.step(action);
       episode_return += ts.reward;
+      part.next("step/observe");
       agent_.observe(action, ts.reward, ts.discount, agent_observation(ts, extras), ts.last);
       // Before the update: the same weights the plan imagined with.
       if (result.plan) planner_stats_.record_outcome(agent_);
+      part.next("step/learn");
       std::map<std::string, double> s;
       try {
         s = agent_.update();
@@ -278,8 +290,12 @@ class Trainer {
         break;  // a stop: the update is owed to the resumed run
       }
       if (!s.empty()) stats = s;
+      part.next("step/sync");
       agent_.sync();  // reproducible mode: the acting copy follows every update
+      part.finish();
+      step.finish();
       ++steps;
+      if (profile_steps_ > 0) profile_step(!s.empty());
     }
     planner_stats_.end_episode();
     if (!ts.last) return;  // cut by a signal: no episode row
@@ -287,6 +303,34 @@ class Trainer {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - episode_start).count();
     log_episode(episode_return, steps / std::max(seconds, 1e-9), stats);
+  }
+
+  // --profile-steps: timing starts at the first agent step with an update and, after
+  // profile_steps_ of them, the table goes to stdout and <out>/step_profile.txt and the run
+  // stops as on a signal (checkpoint, exit).
+  void profile_step(bool updated) {
+    using prospec::core::StepProfile;
+    if (!StepProfile::enabled()) {
+      if (updated) {
+        StepProfile::take();
+        StepProfile::enable(true);
+      }
+      return;
+    }
+    if (++profiled_ < profile_steps_) return;
+    StepProfile::enable(false);
+    char head[256];
+    std::snprintf(head, sizeof head,
+                  "step profile: %s from %s, %lld agent steps from %lld env steps, learner threads "
+                  "%d, acting threads %d\n",
+                  config_.env.task.c_str(), config_.env.observation.c_str(),
+                  static_cast<long long>(profiled_),
+                  static_cast<long long>(agent_.progress().env_steps),
+                  config_.system.learner_threads_for(false), config_.system.acting_threads);
+    const auto text = head + StepProfile::table(StepProfile::take(), profiled_, "step");
+    std::printf("%s", text.c_str());
+    std::ofstream(out_ / "step_profile.txt") << text;
+    g_stop = 1;
   }
 
   void log_episode(double episode_return, double steps_per_s,
@@ -400,6 +444,7 @@ class Trainer {
                            /*include_replay=*/false, nullptr, /*keep_previous=*/false);
   }
 
+  int64_t profile_steps_ = 0, profiled_ = 0;
   Config config_;
   fs::path out_;
   prospec::sim::Environment env_;
@@ -432,7 +477,19 @@ int main(int argc, char** argv) {
   app.add_flag("--check", o.check,
                "set the run up as it would start (config, simulator, agent; a checkpoint with "
                "--resume), print the config as YAML and exit: nothing is trained or written");
+  app.add_option("--profile-steps", o.profile_steps,
+                 "time each part of N agent steps from the first update on, write the table to "
+                 "<out>/step_profile.txt and stop (checkpoint as on a signal)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--tasks", o.tasks,
+               "print the simulator's tasks (the task table: name, action repeat) and exit");
   CLI11_PARSE(app, argc, argv);
+  if (o.tasks) {
+    for (const auto& entry : prospec::kTasks)
+      std::printf("%.*s %d\n", static_cast<int>(entry.name.size()), entry.name.data(),
+                  entry.action_repeat);
+    return 0;
+  }
   try {
     if (!o.resume.empty()) {
       // A checkpoint whose files do not verify gives way to the generation before it.
@@ -446,14 +503,17 @@ int main(int argc, char** argv) {
                       ? fs::path(o.resume).parent_path().string()
                       : "runs/" + config.env.task + "_s" + std::to_string(config.system.seed);
     }
+    // One live run per --out (a second is refused naming the first); --check writes nothing.
+    std::optional<prospec::agent::RunDirLock> lock;
+    if (!o.check) lock.emplace(o.out_dir);
     if (o.resume.empty()) refuse_fresh_run_over_checkpoint(o.out_dir);
-    torch::set_num_threads(config.system.learner_threads);
+    torch::set_num_threads(config.system.learner_threads_for(false));
     std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, also into a file
     const auto precision = prospec::core::encoder_precision_note(config.system);
     if (!precision.empty()) std::fprintf(stderr, "prospec_train: %s\n", precision.c_str());
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    Trainer trainer(config, o.out_dir);
+    Trainer trainer(config, o.out_dir, o.profile_steps);
     g_abandon.store(&trainer.abandon_flag());
     if (!o.resume.empty()) trainer.resume(o.resume);
     if (o.check) {

@@ -8,7 +8,7 @@
 
 #include "prospec/core/config.h"
 #include "prospec/core/config_field.h"
-#include "prospec/task_names.h"
+#include "prospec/task_table.h"
 
 namespace prospec::core {
 namespace {
@@ -261,12 +261,16 @@ TEST(ConfigTest, ShippedConfigsParseWithTheirActionRepeats) {
   // it (TaskRegistry.MakesEveryListedTaskUnderItsName, test_environment.cpp).
 }
 
-// Every task of the one list (task_names.h) is a valid env.task and has its shipped config.
+// Every task of the one table (task_table.h) is a valid env.task and has its shipped config,
+// whose action repeat is the table's (the simulator's default: the agent refuses a simulator
+// that repeats otherwise).
 TEST(ConfigTest, EveryTaskHasItsConfigFile) {
   const std::string dir = std::string(PROSPEC_SOURCE_DIR) + "/config/";
-  for (const auto name : kTaskNames) {
-    const std::string task(name);
-    EXPECT_EQ(load_config_file(dir + task + ".yaml").env.task, task);
+  for (const auto& entry : kTasks) {
+    const std::string task(entry.name);
+    const auto config = load_config_file(dir + task + ".yaml");
+    EXPECT_EQ(config.env.task, task);
+    EXPECT_EQ(config.env.action_repeat, entry.action_repeat) << task;
     EXPECT_NO_THROW(parse_config("env: {task: " + task + "}")) << task;
   }
 }
@@ -279,8 +283,9 @@ TEST(ConfigTest, EveryShippedProfileAppliesToEveryTask) {
   for (const auto& entry : std::filesystem::directory_iterator(dir / "profiles")) {
     if (entry.path().extension() != ".yaml") continue;
     ++profiles;
-    for (const auto name : kTaskNames) {
-      Config config = load_config_file((dir / (std::string(name) + ".yaml")).string());
+    for (const auto& task : kTasks) {
+      const std::string name(task.name);
+      Config config = load_config_file((dir / (name + ".yaml")).string());
       EXPECT_NO_THROW(apply_profile_file(config, entry.path().string()))
           << entry.path() << " on " << name;
     }

@@ -11,18 +11,26 @@
 #include <stdexcept>
 
 #include "prospec/sim/task.h"
-#include "prospec/task_names.h"
+#include "prospec/task_table.h"
 
 namespace prospec::sim {
 namespace {
 
-// The registry makes every task of the one list (task_names.h), each under its own name.
+// The registry makes every task of the one table (task_table.h), each under its own name and
+// with the table's action repeat (the simulator node's default: walker_stand and walker_run
+// repeat 4, as their configs say, where the walker class once said 2 for all three).
 TEST(TaskRegistry, MakesEveryListedTaskUnderItsName) {
-  ASSERT_EQ(task_names().size(), kTaskNames.size());
-  for (const auto& name : task_names()) {
+  ASSERT_EQ(task_names().size(), kTasks.size());
+  for (const auto& entry : kTasks) {
+    const std::string name(entry.name);
     const auto task = make_task(name);
     ASSERT_NE(task, nullptr) << name;
     EXPECT_EQ(task->name(), name);
+    EXPECT_EQ(task->default_action_repeat(), entry.action_repeat) << name;
+    EnvironmentOptions options;
+    options.task = name;
+    options.render = false;
+    EXPECT_EQ(Environment(options).spec().action_repeat, entry.action_repeat) << name;
   }
   EXPECT_THROW(make_task("finger_turn_hard"), std::invalid_argument);
 }

@@ -126,9 +126,14 @@ struct TrainConfig {
 struct SystemConfig {
   std::string device = "cpu";  // cpu | cuda (cuda: a clear error when torch sees no GPU)
   // libtorch intra-op threads for learning and for acting. Acting is batch 1: one thread is
-  // fastest there (docs/BENCHMARKS.md, "Thread counts").
-  int learner_threads = 1;
+  // fastest there (docs/BENCHMARKS.md, "Thread counts"). learner_threads 0 = auto
+  // (learner_threads_for): one run gets the machine's cores; a grid of runs side by side sets 1.
+  int learner_threads = 0;
   int acting_threads = 1;
+  // The learner's thread count: learner_threads, or for 0 the cores this process may run on,
+  // less one (at least one) where acting runs alongside learning (the node's async mode)
+  // rather than taking turns with it (prospec_train, the node's reproducible mode).
+  int learner_threads_for(bool acting_alongside) const;
   // The acting copy's policy, critic and flow dynamics on packed weights without libtorch's
   // per-op dispatch (FastActing): the same actions and plans to float rounding, the same random
   // draws, about 3x less planner time per action (docs/BENCHMARKS.md, "ProSpec components").

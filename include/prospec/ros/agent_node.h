@@ -60,6 +60,7 @@
 #include "prospec/agent/agent_runtime.h"
 #include "prospec/agent/observation_rounds.h"
 #include "prospec/agent/progress_report.h"
+#include "prospec/agent/run_dir_lock.h"
 #include "prospec/core/config.h"
 #include "prospec/ros/agent_conversions.h"
 #include "prospec/ros/clocked_diagnostics.h"
@@ -165,6 +166,8 @@ class AgentNode {
   agent::TrainingStatsRecord last_stats_;    // under health_mutex_
   std::atomic<double> last_observation_{0};  // wall s of the last accepted one; 0: none yet
   core::TaskDescription task_;
+  // Declared before runtime_: held until the runtime's last write to the run dir is done.
+  std::optional<agent::RunDirLock> run_dir_lock_;
   std::unique_ptr<agent::AgentRuntime> runtime_;
   std::vector<std::unique_ptr<Stream>> streams_;
   // Taken, not yet acted on (the acting thread): a simulator may publish more than one before

@@ -12,7 +12,6 @@ class BallInCupTask : public Task {
 
   std::string name() const override { return "ball_in_cup_catch"; }
   std::string model_file() const override { return "ball_in_cup.xml"; }
-  int default_action_repeat() const override { return 4; }
   int physics_steps_per_env_step() const override { return 10; }  // 0.02 s / 0.002 s
   std::vector<std::string> probe_bodies() const override { return {"ball", "cup"}; }
   // ball_x ~ U(-.2, .2), ball_z ~ U(.2, .5), drawn again while the ball touches anything

@@ -10,7 +10,6 @@ class CartpoleTask : public Task {
   CartpoleTask() = default;
   std::string name() const override { return "cartpole_swingup"; }
   std::string model_file() const override { return "cartpole.xml"; }
-  int default_action_repeat() const override { return 8; }
   int physics_steps_per_env_step() const override { return 1; }
   std::vector<std::string> probe_bodies() const override { return {"cart", "pole_1"}; }
   void initialize_episode(mjModel* model, mjData* data, std::mt19937_64& rng) const override;

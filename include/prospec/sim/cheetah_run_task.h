@@ -13,7 +13,6 @@ class CheetahRunTask : public Task {
 
   std::string name() const override { return "cheetah_run"; }
   std::string model_file() const override { return "cheetah.xml"; }
-  int default_action_repeat() const override { return 4; }
   int physics_steps_per_env_step() const override { return 1; }  // DMC's default: one timestep
   std::vector<std::string> probe_bodies() const override {
     return {"torso", "bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"};

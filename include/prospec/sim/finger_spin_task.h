@@ -14,7 +14,6 @@ class FingerSpinTask : public Task {
 
   std::string name() const override { return "finger_spin"; }
   std::string model_file() const override { return "finger.xml"; }
-  int default_action_repeat() const override { return 2; }
   int physics_steps_per_env_step() const override { return 2; }  // 0.02 s / 0.01 s
   std::vector<std::string> probe_bodies() const override {
     return {"distal", "proximal", "spinner"};

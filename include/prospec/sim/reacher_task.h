@@ -15,7 +15,6 @@ class ReacherTask : public Task {
 
   std::string name() const override { return name_; }
   std::string model_file() const override { return "reacher.xml"; }
-  int default_action_repeat() const override { return 4; }
   int physics_steps_per_env_step() const override { return 1; }  // DMC's default: one timestep
   std::vector<std::string> probe_bodies() const override { return {"finger", "hand", "arm"}; }
   // Target radius, joint angles (shoulder ~ U(-pi, pi), wrist ~ U(its range)), then the

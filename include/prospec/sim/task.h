@@ -15,9 +15,9 @@ namespace prospec::sim {
 class Task {
  public:
   virtual ~Task() = default;
-  virtual std::string name() const = 0;           // e.g. walker_walk
-  virtual std::string model_file() const = 0;     // file name inside the model directory
-  virtual int default_action_repeat() const = 0;  // the pixel benchmarks' action repeat
+  virtual std::string name() const = 0;        // e.g. walker_walk
+  virtual std::string model_file() const = 0;  // file name inside the model directory
+  int default_action_repeat() const;           // the task table's (task_table.h), by name()
   virtual int physics_steps_per_env_step() const = 0;
   virtual int env_steps_per_episode() const { return 1000; }
   // Bodies whose world positions go into TimeStep::body_positions; the first is the task's

@@ -16,7 +16,6 @@ class WalkerTask : public Task {
 
   std::string name() const override { return name_; }
   std::string model_file() const override { return "walker.xml"; }
-  int default_action_repeat() const override { return 2; }
   int physics_steps_per_env_step() const override { return 10; }  // 0.025 s / 0.0025 s
   std::vector<std::string> probe_bodies() const override;
   void initialize_episode(mjModel* model, mjData* data, std::mt19937_64& rng) const override;
