@@ -291,13 +291,17 @@ struct AgentRuntime::Impl {
     std::vector<core::ActResult> results;
     double act_ms = 0;
     if (!requests.empty()) {
-      evaluation_under_way.store(evaluating);
-      if (evaluating) {
-        learner->pause();  // evaluation: no learning
-      } else {
-        learner->resume();
-        learner->before_acting(agent_steps());
+      // Evaluation: no learning. One pause for the evaluation, taken at its first step and
+      // given back at the first training step after it (pauses nest: a save in between takes
+      // and gives back its own).
+      if (evaluating != evaluation_under_way.exchange(evaluating)) {
+        if (evaluating) {
+          learner->pause();
+        } else {
+          learner->resume();
+        }
       }
+      if (!evaluating) learner->before_acting(agent_steps());
       apply_planner_params();
       const auto act_start = Clock::now();
       results = agent->act(requests);

@@ -18,7 +18,7 @@ BackgroundLearner::BackgroundLearner(std::function<void()> update, int torch_thr
 BackgroundLearner::~BackgroundLearner() { stop(); }
 
 bool BackgroundLearner::may_update() const {
-  return !stopping_ && !paused_ && !held_ && !abandoned_ && !error_ && count_ < limit_;
+  return !stopping_ && pauses_ == 0 && !held_ && !abandoned_ && !error_ && count_ < limit_;
 }
 
 void BackgroundLearner::run(int torch_threads) {
@@ -63,22 +63,22 @@ void BackgroundLearner::set_limit(int64_t limit) {
 bool BackgroundLearner::wait_for(int64_t target) {
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [&] {
-    return count_ >= target || stopping_ || abandoned_ || error_ || paused_ || held_;
+    return count_ >= target || stopping_ || abandoned_ || error_ || pauses_ > 0 || held_;
   });
   return count_ >= target;
 }
 
 void BackgroundLearner::pause() {
   std::unique_lock<std::mutex> lock(mutex_);
-  paused_ = true;
+  ++pauses_;
   done_.notify_all();  // a waiting acting thread must not wait on a paused learner
   done_.wait(lock, [this] { return !busy_; });
 }
 
 void BackgroundLearner::resume() {
   std::lock_guard<std::mutex> lock(mutex_);
-  paused_ = false;
-  wake_.notify_all();
+  if (pauses_ > 0) --pauses_;
+  if (pauses_ == 0) wake_.notify_all();
 }
 
 void BackgroundLearner::hold(bool held) {

@@ -15,8 +15,8 @@ PlannerParamsResult PlannerRequests::set(int k, int t) {
     result.message = "refused: the planner is disabled (prospec.planner_enabled is false)";
     return result;
   }
-  if (k < 1 || t < 1) {
-    result.message = "refused: k and t must be >= 1" + asked;
+  if (k < 1 || t < 0) {  // the core's range: t = 0 scores each candidate by the critic alone
+    result.message = "refused: k must be >= 1 and t >= 0" + asked;
     return result;
   }
   if (k > max_k_ || t > max_t_) {

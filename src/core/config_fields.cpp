@@ -140,6 +140,7 @@ std::vector<ConfigField> make_fields() {
   p.add("planner_start_env_steps", &ProSpecConfig::planner_start_env_steps, within(0, 1e12));
   p.add("planner_rollout_policy", &ProSpecConfig::planner_rollout_policy,
         one_of({"sample", "mean"}));
+  p.add("planner_pick", &ProSpecConfig::planner_pick, one_of({"best", "random"}));
   p.add("dynamics", &ProSpecConfig::dynamics, one_of({"flow", "mlp"}), kMustMatch);
   p.add("dynamics_hidden", &ProSpecConfig::dynamics_hidden, within(1, 65536), kMustMatch);
   p.add("flow_scale_bound", &ProSpecConfig::flow_scale_bound, within(1e-3, 20), kMustMatch);

@@ -35,8 +35,12 @@ std::string script_text(const std::filesystem::path& csv, const std::filesystem:
     << "set title " << quoted(title) << "\n"
     << "set xlabel 'env steps'\nset ylabel 'evaluation return'\n"
     // The run's length, or further when the last evaluation falls past it (a run ends at the
-    // episode boundary after train.total_env_steps, and its final evaluation comes then).
-    << "set xrange [0:" << std::max<int64_t>(env_steps_max, 1) << "<*]\nset autoscale xfixmax\n"
+    // episode boundary after train.total_env_steps, and its final evaluation comes then). Set
+    // from the data's own maximum (stats), not by autoscale: autoscale warns on the terminal
+    // ("empty x range") while there is one evaluation, at 0 env steps.
+    << "stats " << quoted(csv.string()) << " using 1 skip 1 nooutput\n"
+    << "set xrange [0:(STATS_max > " << std::max<int64_t>(env_steps_max, 1)
+    << " ? STATS_max : " << std::max<int64_t>(env_steps_max, 1) << ")]\n"
     << "set yrange [0:1000]\nset grid\nset key left top\n"
     << "plot " << quoted(csv.string())
     << " using 1:7 skip 1 with linespoints lw 2 pt 7 title 'policy mean (the paper''s protocol)'";

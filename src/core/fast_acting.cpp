@@ -172,12 +172,7 @@ std::vector<PlanResult> FastActing::plan_batch(const ProspectivePlanner& planner
       }
       cq[i] = sum;
     }
-    // torch's argmax: the first maximum, a NaN counting as the maximum.
-    int64_t best = 0;
-    for (int64_t i = 1; i < k; ++i) {
-      if (std::isnan(cq[best])) break;
-      if (std::isnan(cq[i]) || cq[i] > cq[best]) best = i;
-    }
+    const int64_t best = pick_candidate(cq, k, planner.pick(), gen);
     result.best = best;
     result.action = result.actions.select(0, best).select(0, 0).clone();
   }

@@ -35,7 +35,8 @@ ProspectivePlanner make_prospective_planner(const ProSpecConfig& config, double 
   validate(config);
   return ProspectivePlanner(config.planner_candidates, config.planner_horizon, discount,
                             parse_rollout_policy(config.planner_rollout_policy),
-                            config.planner_candidate_temperature);
+                            config.planner_candidate_temperature,
+                            parse_candidate_pick(config.planner_pick));
 }
 
 }  // namespace prospec::core

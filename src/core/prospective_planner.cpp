@@ -40,9 +40,32 @@ RolloutPolicy parse_rollout_policy(const std::string& name) {
                               "'");
 }
 
+CandidatePick parse_candidate_pick(const std::string& name) {
+  if (name == "best") return CandidatePick::kBest;
+  if (name == "random") return CandidatePick::kRandom;
+  throw std::invalid_argument("planner pick must be 'best' or 'random', got '" + name + "'");
+}
+
+int64_t pick_candidate(const float* cq, int64_t k, CandidatePick pick, OptionalGenerator gen) {
+  if (pick == CandidatePick::kRandom) {
+    return torch::randint(0, k, {1}, gen, torch::kInt64).item<int64_t>();
+  }
+  int64_t best = 0;
+  for (int64_t i = 1; i < k; ++i) {
+    if (std::isnan(cq[best])) break;
+    if (std::isnan(cq[i]) || cq[i] > cq[best]) best = i;
+  }
+  return best;
+}
+
 ProspectivePlanner::ProspectivePlanner(int k, int horizon, double discount, RolloutPolicy rollout,
-                                       double temperature)
-    : k_(k), horizon_(horizon), discount_(discount), rollout_(rollout), temperature_(temperature) {
+                                       double temperature, CandidatePick pick)
+    : k_(k),
+      horizon_(horizon),
+      discount_(discount),
+      rollout_(rollout),
+      temperature_(temperature),
+      pick_(pick) {
   check_params(k, horizon);
   if (!(discount > 0 && discount <= 1)) {
     throw std::invalid_argument("ProspectivePlanner: discount must be in (0, 1], got " +
@@ -114,14 +137,14 @@ std::vector<PlanResult> ProspectivePlanner::plan_batch(const torch::Tensor& z, A
                             all_actions.reshape({n * k * steps, -1}))
                      .reshape({n, k, steps});
   const auto cq = (q * discounts(discount_, horizon_, q).view({1, 1, steps})).sum(2);  // [N, k]
-  const auto best = cq.argmax(1);
+  const auto scores = cq.to(torch::kCPU, torch::kFloat32).contiguous();
   std::vector<PlanResult> results(n);
   for (int64_t i = 0; i < n; ++i) {
     auto& r = results[i];
     r.latents = all_latents.narrow(0, i * k, k);
     r.actions = all_actions.narrow(0, i * k, k);
     r.cq = cq[i];
-    r.best = best[i].item<int64_t>();
+    r.best = pick_candidate(scores.data_ptr<float>() + i * k, k, pick_, gen);
     r.action = r.actions.select(0, r.best).select(0, 0).clone();
   }
   return results;

@@ -177,6 +177,25 @@ TEST(BackgroundLearner, PauseWaitsForTheRunningUpdate) {
   learner.stop();
 }
 
+// An evaluation pauses; a checkpoint saved during it pauses and resumes; learning stays off
+// until the evaluation's own resume (async mode: the learner runs free up to an open limit).
+TEST(BackgroundLearner, PausesNestASaveInsideAnEvaluationDoesNotRestartLearning) {
+  std::atomic<int> calls{0};
+  BackgroundLearner learner([&] { ++calls; }, 1, 0);
+  learner.set_limit(3);
+  ASSERT_TRUE(learner.wait_for(3));
+  learner.pause();  // the evaluation
+  learner.set_limit(1000);
+  learner.pause();  // the save
+  learner.resume();
+  EXPECT_FALSE(learner.wait_for(1000)) << "a wait on a paused learner ends at once";
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_EQ(calls.load(), 3) << "updates ran after the save, inside the evaluation";
+  learner.resume();  // the evaluation ends
+  EXPECT_TRUE(learner.wait_for(1000));
+  learner.stop();
+}
+
 // The user's pause: while held no update starts and a wait ends at once (acting goes on); a
 // pause() / resume() pair (an evaluation, a save) in between does not release it; released,
 // the learner runs what is owed.

@@ -10,7 +10,7 @@ TEST(PlannerRequests, AcceptsWithinTheCeilingsAndRefusesOutsideChangingNothing) 
   PlannerRequests r(true, 3, 6, 32, 32);
   EXPECT_EQ(r.params().k, 3);
   EXPECT_EQ(r.params().t, 6);
-  for (auto [k, t] : {std::pair{0, 2}, {2, 0}, {33, 2}, {2, 33}, {-1, -1}}) {
+  for (auto [k, t] : {std::pair{0, 2}, {2, -1}, {33, 2}, {2, 33}, {-1, -1}}) {
     auto refused = r.set(k, t);
     EXPECT_FALSE(refused.success) << k << "," << t;
     EXPECT_NE(refused.message.find("refused"), std::string::npos);
@@ -21,6 +21,9 @@ TEST(PlannerRequests, AcceptsWithinTheCeilingsAndRefusesOutsideChangingNothing) 
   EXPECT_TRUE(ok.success);
   EXPECT_EQ(ok.params.k, 32);
   EXPECT_EQ(r.params().t, 1);
+  // t = 0, the critic alone, as the config takes it (prospec.planner_horizon's range).
+  EXPECT_TRUE(r.set(3, 0).success);
+  EXPECT_EQ(r.params().t, 0);
 }
 
 TEST(PlannerRequests, TheCeilingsAreNeverBelowTheRunsOwnValues) {

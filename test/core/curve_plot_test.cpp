@@ -49,6 +49,25 @@ TEST(CurvePlot, DrawsAPngBesideTheCsv) {
   EXPECT_FALSE(fs::exists(dir / "eval.png"));
 }
 
+// A run's first plot has one point, the evaluation at 0 env steps: drawn, and gnuplot says
+// nothing on the terminal (it inherits the node's stderr).
+TEST(CurvePlot, OneEvaluationDrawsWithoutAWordOnTheTerminal) {
+  if (!CurvePlot::available()) GTEST_SKIP() << "gnuplot is not installed";
+  const auto dir = fresh_dir("one_point");
+  std::ofstream(dir / "eval.csv") << "env_steps,mean_return,std_return,min_return,max_return,"
+                                     "episodes,policy_mean_return,policy_std_return,"
+                                     "planner_mean_return,planner_std_return\n"
+                                     "0,20.4,1,19,21,2,20.4,1,21.0,1\n";
+  CurvePlot plot(dir / "eval.csv", dir / "eval.png", "first", /*planner_curve=*/true, 100000);
+  testing::internal::CaptureStderr();
+  const bool started = plot.draw();
+  plot.wait();
+  const auto said = testing::internal::GetCapturedStderr();
+  ASSERT_TRUE(started);
+  EXPECT_EQ(said, "");
+  EXPECT_EQ(head(dir / "eval.png", 8), "\x89PNG\r\n\x1a\n");
+}
+
 TEST(CurvePlot, AFailedDrawingLeavesNoPicture) {
   if (!CurvePlot::available()) GTEST_SKIP() << "gnuplot is not installed";
   const auto dir = fresh_dir("no_csv");

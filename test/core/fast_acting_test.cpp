@@ -125,6 +125,35 @@ TEST(FastActingTest, PlansAsTheLibtorchPlannerDoesWithACandidateTemperature) {
   EXPECT_EQ(differing_best, 0) << "of " << plans << " plans";
 }
 
+// prospec.planner_pick random: both paths pick the same candidate (one draw each, from the
+// acting generator after the rollouts' draws), every candidate gets picked over many plans,
+// and the pick is not CQ's: the best candidate runs about 1/k of the time, not always.
+TEST(FastActingTest, RandomPickIsTheSameDrawOnBothPathsAndUniform) {
+  torch::manual_seed(23);
+  Networks n(128);
+  const int k = 4;
+  const ProspectivePlanner planner(k, 3, 0.99, RolloutPolicy::kSample, 1.0, CandidatePick::kRandom);
+  const ProspectivePlanner best(k, 3, 0.99, RolloutPolicy::kSample, 1.0, CandidatePick::kBest);
+  std::vector<int> picked(k, 0);
+  int picked_best = 0;
+  const int plans = 400;
+  for (int trial = 0; trial < plans; ++trial) {
+    const auto z = torch::tanh(2 * torch::randn({1, kLatent}));
+    EXPECT_TRUE(expect_same_plan(n, planner, z, false, 300 + trial)) << trial;
+    auto gen = generator(300 + trial);
+    const auto plan = planner.plan(z, *n.actor, *n.critic, n.dynamics, false, gen);
+    ++picked[plan.best];
+    picked_best += plan.best == plan.cq.argmax().item<int64_t>();
+    EXPECT_TRUE(plan.action.equal(plan.actions[plan.best][0]));
+  }
+  for (int i = 0; i < k; ++i) EXPECT_GT(picked[i], plans / k / 2) << "candidate " << i;
+  EXPECT_LT(picked_best, plans / 2) << "a random pick is the best candidate ~1/k of the time";
+  EXPECT_EQ(parse_candidate_pick("best"), CandidatePick::kBest);
+  EXPECT_EQ(parse_candidate_pick("random"), CandidatePick::kRandom);
+  EXPECT_THROW(parse_candidate_pick("greedy"), std::invalid_argument);
+  EXPECT_EQ(best.pick(), CandidatePick::kBest);
+}
+
 TEST(FastActingTest, PlansAsTheLibtorchPlannerDoesAtTable14Sizes) {
   torch::manual_seed(22);
   Networks n(1024);  // Table 14: actor and critic 1024 wide

@@ -197,7 +197,7 @@ TEST(AgentNode, PlannerParametersRefuseBadValuesAndApply) {
   EXPECT_TRUE(get.response.enabled);
   EXPECT_EQ(get.response.k, 3);
   EXPECT_EQ(get.response.t, 2);
-  for (auto [k, t] : {std::pair{0, 2}, {-2, 2}, {3, 0}, {3, -1}, {100000, 2}, {3, 100000}}) {
+  for (auto [k, t] : {std::pair{0, 2}, {-2, 2}, {3, -1}, {100000, 2}, {3, 100000}}) {
     prospec::SetPlannerParams set;
     set.request.k = k;
     set.request.t = t;

@@ -50,7 +50,8 @@ std::vector<double> random_action(std::mt19937& rng, int dim) {
 }
 
 TEST(Environment, SpecOfEachTask) {
-  Environment walker(state_only("walker_run"));
+  // Table 14's repeats: 2 for walker_walk, 4 for walker_run (and walker_stand).
+  Environment walker(state_only("walker_walk"));
   EXPECT_EQ(walker.spec().state_dim, 24);
   EXPECT_EQ(walker.spec().action_dim, 6);
   EXPECT_EQ(walker.spec().action_repeat, 2);
@@ -73,7 +74,8 @@ TEST(Environment, SpecOfEachTask) {
     int episode_length;
   };
   for (const Expected& x :
-       {Expected{"finger_spin", 9, 2, 2, 0.04, 500}, Expected{"reacher_easy", 6, 2, 4, 0.08, 250},
+       {Expected{"walker_run", 24, 6, 4, 0.1, 250}, Expected{"walker_stand", 24, 6, 4, 0.1, 250},
+        Expected{"finger_spin", 9, 2, 2, 0.04, 500}, Expected{"reacher_easy", 6, 2, 4, 0.08, 250},
         Expected{"cheetah_run", 17, 6, 4, 0.04, 250},
         Expected{"ball_in_cup_catch", 8, 2, 4, 0.08, 250}}) {
     Environment env(state_only(x.task));

@@ -32,7 +32,9 @@ class BackgroundLearner {
   // Blocks until count() >= target. False when the learner stopped, failed, was abandoned, is
   // paused or held.
   bool wait_for(int64_t target);
-  void pause();  // returns once no update runs; none starts until resume()
+  // Returns once no update runs; none starts until each pause() has had its resume(): pauses
+  // nest, so a save inside an evaluation (both pause) does not restart learning when it ends.
+  void pause();
   void resume();
   // The user's pause (the node's pause_learning), apart from pause(), which evaluations, saves and
   // loads take and give back: while held no update starts (the one under way ends) and
@@ -54,7 +56,8 @@ class BackgroundLearner {
   mutable std::mutex mutex_;
   std::condition_variable wake_, done_;
   int64_t count_ = 0, limit_ = 0;
-  bool paused_ = false, held_ = false, busy_ = false, stopping_ = false, abandoned_ = false;
+  int pauses_ = 0;  // pause() calls not yet resumed
+  bool held_ = false, busy_ = false, stopping_ = false, abandoned_ = false;
   std::optional<std::string> error_;
   std::thread thread_;
 };

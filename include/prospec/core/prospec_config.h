@@ -19,6 +19,10 @@ struct ProSpecConfig {
   // How the policy picks the actions of imagined steps j >= 1: "sample" (Algorithm 1:
   // a ~ pi(z_hat)) or "mean" (the tanh-squashed mean, as the authors' release does).
   std::string planner_rollout_policy = "sample";
+  // Which candidate's first action runs: "best" (eq. 32: the highest CQ) or "random" (one of
+  // the same k candidates uniformly at random, from the acting generator): the control that
+  // tells what the pick by CQ adds over acting on one policy sample (docs/algorithm.md).
+  std::string planner_pick = "best";
   // Spread of the candidates' first actions (issue 26; 1 = Algorithm 1's policy samples): each
   // is tanh(mu + T * std * eps), the policy's Gaussian with its std scaled by T. T > 1 makes
   // the k candidates differ more than k policy samples do, T = 0 makes them all the mean.

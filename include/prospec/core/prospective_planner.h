@@ -15,9 +15,17 @@
 namespace prospec::core {
 
 enum class RolloutPolicy { kSample, kMean };
+enum class CandidatePick { kBest, kRandom };
 
 // "sample" | "mean" -> RolloutPolicy; throws std::invalid_argument otherwise.
 RolloutPolicy parse_rollout_policy(const std::string& name);
+// "best" | "random" -> CandidatePick (prospec.planner_pick); throws std::invalid_argument.
+CandidatePick parse_candidate_pick(const std::string& name);
+
+// The candidate that runs, from the k scores cq[0..k): kBest takes the first maximum, a NaN
+// counting as the maximum (torch's argmax); kRandom draws one uniformly from `gen`. The one
+// pick of every acting path (ProspectivePlanner, FastActing).
+int64_t pick_candidate(const float* cq, int64_t k, CandidatePick pick, OptionalGenerator gen);
 
 struct PlanResult {
   torch::Tensor action;   // [A]: first action of the best candidate (what to execute)
@@ -33,7 +41,8 @@ class ProspectivePlanner {
   // [0, kMaxPlannerHorizon], discount outside (0, 1] or a negative temperature (the
   // candidates' first actions' std scale, prospec.planner_candidate_temperature).
   ProspectivePlanner(int k, int horizon, double discount,
-                     RolloutPolicy rollout = RolloutPolicy::kSample, double temperature = 1.0);
+                     RolloutPolicy rollout = RolloutPolicy::kSample, double temperature = 1.0,
+                     CandidatePick pick = CandidatePick::kBest);
 
   // Changes k and t between two actions. Validates first: throws std::invalid_argument and
   // leaves the planner unchanged on bad values.
@@ -44,6 +53,7 @@ class ProspectivePlanner {
   double discount() const { return discount_; }
   RolloutPolicy rollout() const { return rollout_; }
   double temperature() const { return temperature_; }
+  CandidatePick pick() const { return pick_; }
 
   // z [1, D] (the encoded current observation). Candidate 0 is the policy mean when
   // `deterministic` (evaluation), otherwise every candidate is a policy sample (its std scaled
@@ -66,6 +76,7 @@ class ProspectivePlanner {
   double discount_;
   RolloutPolicy rollout_;
   double temperature_;
+  CandidatePick pick_;
 };
 
 }  // namespace prospec::core
