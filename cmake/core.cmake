@@ -160,6 +160,14 @@ if(Python3_Interpreter_FOUND)
   # scripts/test.sh's list of skipped gtests, on both gtest versions' XML.
   add_test(NAME list_skipped
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_list_skipped.py)
+  # docs/RESULTS.md's and the README's tables against the committed rows
+  # (scripts/results_tables.py): a figure cannot drift from the rows behind it.
+  add_test(NAME results_tables
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_results_tables.py)
+  # docs/nodes.md and the README's node table against the nodes' code
+  # (scripts/node_reference.py): a parameter cannot be added without its line.
+  add_test(NAME node_reference
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_node_reference.py)
 else()
-  message(STATUS "prospec: no python3, the tests of prospec_grid_resume, committed_grids_check, imagination_table and list_skipped are not registered")
+  message(STATUS "prospec: no python3, the tests of prospec_grid_resume, committed_grids_check, imagination_table, list_skipped, results_tables and node_reference are not registered")
 endif()

@@ -1,4 +1,4 @@
-# Issue 26's table per task (docs/BENCHMARKS.md, "Issue 26's tables"): which committed rows each
+# Issue 26's table per task (docs/studies/imagination.md, "Issue 26's tables"): which committed rows each
 # figure comes from. Returns: a grid's summary.csv (seeds that reached 100k env steps). Checks:
 # prospec_planner_check summaries in `checks`, each at a 100k checkpoint; imagination = the
 # position checks (--probe-episodes 16, value rollouts cut to one step) or, where none ran, a

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
-#include <type_traits>
 
 namespace prospec::core {
 
@@ -45,78 +44,34 @@ torch::Tensor Augmenter::crop(const torch::Tensor& images, const torch::Tensor& 
 // The padded frame's window read straight from the stored bytes, clamped to the edge as
 // replicate padding is: no padded float copy of the batch (libtorch 1.13's float replication pad
 // and the conversion before it took ~1/6 of a pixel ProSpec-NP run's time here, perf on the
-// trainer). Values are those of pad-then-crop exactly (uint8 -> float is exact); with a table,
-// each byte's entry (prepare_for_encoder). `Out` is float or the table's element type; `nhwc`
-// writes channels-last order (the strides of a ChannelsLast [N, C, side, side] tensor).
-template <typename Out, bool nhwc>
-void shift_window(const uint8_t* in, Out* o, const Out* table, int64_t n, int64_t channels,
-                  int64_t h, int64_t w, int64_t side, int64_t pad, const int64_t* tp,
-                  const int64_t* lp) {
-  for (int64_t i = 0; i < n; ++i) {
-    const int64_t dy = tp[i] - pad, dx = lp[i] - pad;  // window origin in frame coordinates
-    // Output columns [first, last) read column x + dx; those before read column 0, after w - 1.
-    const int64_t first = std::clamp<int64_t>(-dx, 0, side);
-    const int64_t last = std::clamp<int64_t>(w - dx, first, side);
-    auto value = [table](uint8_t byte) {
-      if constexpr (std::is_same_v<Out, float>) {
-        return table ? table[byte] : static_cast<float>(byte);
-      } else {
-        return table[byte];
-      }
-    };
-    for (int64_t c = 0; c < channels; ++c) {
-      const uint8_t* plane = in + (i * channels + c) * h * w;
-      for (int64_t y = 0; y < side; ++y) {
-        const uint8_t* row = plane + std::clamp<int64_t>(y + dy, 0, h - 1) * w;
-        // Element (i, c, y, x) at dst + x * step.
-        Out* dst = nhwc ? o + ((i * side + y) * side) * channels + c
-                        : o + ((i * channels + c) * side + y) * side;
-        const int64_t step = nhwc ? channels : 1;
-        for (int64_t x = 0; x < first; ++x) dst[x * step] = value(row[0]);
-        for (int64_t x = first; x < last; ++x) dst[x * step] = value(row[x + dx]);
-        for (int64_t x = last; x < side; ++x) dst[x * step] = value(row[w - 1]);
-      }
-    }
-  }
-}
-
+// trainer). Values are those of pad-then-crop exactly (uint8 -> float is exact).
 torch::Tensor Augmenter::shift_from_bytes(const torch::Tensor& images, const torch::Tensor& top,
                                           const torch::Tensor& left) const {
   auto source = images.contiguous();
   const int64_t n = source.size(0), channels = source.size(1);
   const int64_t h = source.size(2), w = source.size(3), side = image_size_, pad = config_.pad;
+  auto out = torch::empty({n, channels, side, side}, torch::kFloat32);
   const uint8_t* in = source.data_ptr<uint8_t>();
+  float* o = out.data_ptr<float>();
   const int64_t* tp = top.data_ptr<int64_t>();
   const int64_t* lp = left.data_ptr<int64_t>();
-  if (!levels_.defined() || config_.intensity) {  // the intensity factor scales float 0..255
-    auto out = torch::empty({n, channels, side, side}, torch::kFloat32);
-    shift_window<float, false>(in, out.data_ptr<float>(), nullptr, n, channels, h, w, side, pad, tp,
-                               lp);
-    return out;
-  }
-  const auto format =
-      levels_channels_last_ ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Contiguous;
-  auto out =
-      torch::empty({n, channels, side, side},
-                   torch::TensorOptions().dtype(levels_.scalar_type()).memory_format(format));
-  AT_DISPATCH_FLOATING_TYPES_AND(at::kBFloat16, levels_.scalar_type(), "shift_window", [&] {
-    const auto* table = levels_.data_ptr<scalar_t>();
-    if (levels_channels_last_) {
-      shift_window<scalar_t, true>(in, out.data_ptr<scalar_t>(), table, n, channels, h, w, side,
-                                   pad, tp, lp);
-    } else {
-      shift_window<scalar_t, false>(in, out.data_ptr<scalar_t>(), table, n, channels, h, w, side,
-                                    pad, tp, lp);
+  for (int64_t i = 0; i < n; ++i) {
+    const int64_t dy = tp[i] - pad, dx = lp[i] - pad;  // window origin in frame coordinates
+    // Output columns [first, last) read column x + dx; those before read column 0, after w - 1.
+    const int64_t first = std::clamp<int64_t>(-dx, 0, side);
+    const int64_t last = std::clamp<int64_t>(w - dx, first, side);
+    for (int64_t c = 0; c < channels; ++c) {
+      const uint8_t* plane = in + (i * channels + c) * h * w;
+      for (int64_t y = 0; y < side; ++y) {
+        const uint8_t* row = plane + std::clamp<int64_t>(y + dy, 0, h - 1) * w;
+        float* dst = o + ((i * channels + c) * side + y) * side;
+        for (int64_t x = 0; x < first; ++x) dst[x] = row[0];
+        for (int64_t x = first; x < last; ++x) dst[x] = row[x + dx];
+        for (int64_t x = last; x < side; ++x) dst[x] = row[w - 1];
+      }
     }
-  });
+  }
   return out;
-}
-
-void Augmenter::prepare_for_encoder(const torch::Tensor& levels, bool channels_last) {
-  if (!levels.defined() || levels.dim() != 1 || levels.size(0) != 256 || !levels.device().is_cpu())
-    throw std::invalid_argument("Augmenter: the encoder's levels must be a [256] CPU tensor");
-  levels_ = levels.contiguous();
-  levels_channels_last_ = channels_last;
 }
 
 torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen) const {

@@ -27,15 +27,6 @@ void check_rank(const torch::Tensor& t, int64_t rank, const char* what) {
 
 }  // namespace
 
-torch::Tensor normalized_pixels(const torch::Tensor& values, torch::Dtype dtype) {
-  return values.to(dtype) / 255.0;
-}
-
-torch::Tensor pixel_levels(torch::Dtype dtype) {
-  // 256 values: whole vectors for every ATen CPU kernel width, as in a frame batch.
-  return normalized_pixels(torch::arange(256, torch::kFloat32), dtype).contiguous();
-}
-
 EncoderImpl::EncoderImpl(const NetworkConfig& config, const ObservationShape& shape,
                          EncoderCompute compute)
     : shape_(shape), compute_(compute), latent_dim_(config.latent_dim) {
@@ -94,14 +85,12 @@ torch::Tensor EncoderImpl::features(const torch::Tensor& obs) {
 
 torch::Tensor EncoderImpl::pixel_features(const torch::Tensor& obs) {
   if (compute_.dtype == torch::kFloat32 && !compute_.channels_last) {
-    return fc_(body_->forward(normalized_pixels(obs, torch::kFloat32)).flatten(1));
+    return fc_(body_->forward(obs.to(torch::kFloat32) / 255.0).flatten(1));
   }
   // The same layers as body_ and fc_, on weights cast to the compute dtype. 0..255 are exact in
-  // bf16 (8 significant bits), so only x / 255 and the products round. Input already in the
-  // compute dtype is normalised (the Augmenter's prepared batches): no float copy, no cast.
+  // bf16 (8 significant bits), so only x / 255 and the products round.
   const auto dtype = compute_.dtype;
-  const bool prepared = dtype != torch::kFloat32 && obs.scalar_type() == dtype;
-  auto x = prepared ? obs : normalized_pixels(obs, dtype);
+  auto x = obs.to(dtype) / 255.0;
   if (compute_.channels_last) x = x.contiguous(at::MemoryFormat::ChannelsLast);
   for (auto& conv : convs_) {
     const auto& o = conv->options;

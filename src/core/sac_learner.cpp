@@ -202,9 +202,6 @@ Learner::Learner(const Config& config, const AgentSpec& spec)
   if (config.pixels()) {
     augmenter_ = std::make_unique<Augmenter>(config.augmentation, config.env.render_size,
                                              config.env.image_size);
-    // A bf16 encoder on the CPU takes its input from the replay's bytes in one pass.
-    if (compute.dtype != torch::kFloat32 && device_.is_cpu())
-      augmenter_->prepare_for_encoder(pixel_levels(compute.dtype), compute.channels_last);
   }
 }
 

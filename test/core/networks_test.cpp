@@ -305,48 +305,6 @@ TEST(AugmentationTest, ShiftFromBytesIsPadThenCropExactly) {
   EXPECT_TRUE(offsets.count(0) && offsets.count(2 * pad)) << "the draws missed an edge offset";
 }
 
-// A bf16 encoder's batches straight from the bytes (prepare_for_encoder) are the float batches'
-// windows through the encoder's own normalisation, bit for bit, with the same random draws, in
-// either layout, and the encoder's latents from them are the float batch's exactly; the table
-// is not used where the intensity factor needs float pixels.
-TEST(AugmentationTest, PreparedShiftIsTheEncodersInputBitForBit) {
-  AugmentationConfig shift = crop_only();
-  shift.mode = "shift";
-  auto frames = torch::randint(0, 256, {12, 3, 9, 84, 84}, torch::kUInt8);  // [N, U, C, H, W]
-  Augmenter plain(shift, 84, 84);
-  auto gen = make_generator(5, GeneratorRole::kAugmentation);
-  const auto floats = plain.augment(frames, gen);
-  const auto after_plain = torch::rand({4}, gen);
-  for (const bool channels_last : {false, true}) {
-    Augmenter prepared(shift, 84, 84);
-    prepared.prepare_for_encoder(pixel_levels(torch::kBFloat16), channels_last);
-    auto again = make_generator(5, GeneratorRole::kAugmentation);
-    const auto out = prepared.augment(frames, again);
-    EXPECT_TRUE(torch::equal(torch::rand({4}, again), after_plain)) << "the same draws";
-    ASSERT_EQ(out.scalar_type(), torch::kBFloat16);
-    EXPECT_EQ(out.sizes(), floats.sizes());
-    const auto reference = normalized_pixels(floats, torch::kBFloat16);
-    EXPECT_TRUE(torch::equal(out.contiguous(), reference.contiguous())) << channels_last;
-    const auto images = out.view({36, 9, 84, 84});
-    EXPECT_EQ(images.is_contiguous(at::MemoryFormat::ChannelsLast), channels_last);
-    EncoderCompute compute;
-    compute.dtype = torch::kBFloat16;
-    compute.channels_last = channels_last;
-    torch::manual_seed(3);
-    Encoder encoder(small_network(), pixel_shape(), compute);
-    torch::NoGradGuard no_grad;
-    EXPECT_TRUE(
-        torch::equal(encoder->forward(images), encoder->forward(floats.view({36, 9, 84, 84}))))
-        << "latents, channels_last " << channels_last;
-  }
-  shift.intensity = true;
-  Augmenter with_intensity(shift, 84, 84);
-  with_intensity.prepare_for_encoder(pixel_levels(torch::kBFloat16), true);
-  EXPECT_EQ(with_intensity.augment(frames, gen).scalar_type(), torch::kFloat32);
-  EXPECT_THROW(with_intensity.prepare_for_encoder(torch::zeros({255}), true),
-               std::invalid_argument);
-}
-
 TEST(AugmentationTest, ShiftModeAndCentreView) {
   AugmentationConfig shift = crop_only();
   shift.mode = "shift";

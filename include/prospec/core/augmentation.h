@@ -22,12 +22,6 @@ class Augmenter {
   // [.., image, image]: crop offsets are uniform in 0..(R - image) inclusive per image; the
   // intensity factor 1 + scale * clamp(N(0,1), -2, 2) is drawn per image.
   torch::Tensor augment(const torch::Tensor& frames, at::Generator& gen) const;
-  // From now on, mode shift on CPU uint8 frames without intensity gives the encoder's own input
-  // instead of float 0..255: `levels` (pixel_levels in networks.h: x / 255 per byte in the
-  // encoder's compute dtype) looked up per pixel, channels-last when asked. The same random
-  // draws and, through the encoder, the same values bit for bit as the float batch; one pass
-  // over the frames in place of a float copy, a cast, a division and a layout copy per encoding.
-  void prepare_for_encoder(const torch::Tensor& levels, bool channels_last);
   // The evaluation/acting view: centre crop, float, no randomness.
   torch::Tensor centre(const torch::Tensor& frames) const;
 
@@ -40,8 +34,6 @@ class Augmenter {
   torch::Tensor shift_from_bytes(const torch::Tensor& images, const torch::Tensor& top,
                                  const torch::Tensor& left) const;
   AugmentationConfig config_;
-  torch::Tensor levels_;  // prepare_for_encoder's table (undefined: float output)
-  bool levels_channels_last_ = false;
   int64_t render_size_, image_size_;
 };
 

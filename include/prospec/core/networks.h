@@ -43,22 +43,13 @@ struct EncoderCompute {
 constexpr int64_t kEncoderConvKernel = 3;
 constexpr int64_t encoder_conv_stride(int layer) { return layer == 0 ? 2 : 1; }
 
-// The pixel encoder's input from 0..255 values (uint8 or float): x / 255 in the compute dtype,
-// the one formula for it.
-torch::Tensor normalized_pixels(const torch::Tensor& values, torch::Dtype dtype);
-// normalized_pixels of each byte 0..255, [256] in `dtype`: a table that gives a reduced-precision
-// encoder its input straight from stored frames (Augmenter), the same values bit for bit.
-torch::Tensor pixel_levels(torch::Dtype dtype);
-
 // Pixels: x/255 -> conv 3x3 s2 -> (num_conv_layers-1) x conv 3x3 s1, ReLU each -> fc -> LayerNorm
 // -> tanh. State: MLP -> fc -> LayerNorm -> tanh, so the latent means the same kind of thing.
 class EncoderImpl : public torch::nn::Module {
  public:
   EncoderImpl(const NetworkConfig& config, const ObservationShape& shape,
               EncoderCompute compute = {});
-  // pixels: [B, C, H, W] uint8 or float in 0..255, or, for a bf16 encoder, its bf16 input
-  // already normalised (pixel_levels' values, any layout); state: [B, S] float.
-  // Returns [B, latent_dim].
+  // pixels: [B, C, H, W] uint8 or float in 0..255; state: [B, S] float. Returns [B, latent_dim].
   torch::Tensor forward(const torch::Tensor& obs);
   int64_t latent_dim() const { return latent_dim_; }
   const ObservationShape& shape() const { return shape_; }
