@@ -1,5 +1,5 @@
-// prospec_benchmark: what the ProSpec components cost on this CPU (docs/BENCHMARKS.md,
-// "ProSpec components").
+// prospec_benchmark: what the ProSpec components cost on this CPU
+// (docs/studies/acting_and_planner.md, "ProSpec components").
 //   1. One action at batch 1 through ActingModel::act (encoder + policy, or encoder + planner):
 //      plain policy vs planner (k=3, t=6), (k=9, t=3) and (k=32, t=6), pixels and state, each on
 //      the libtorch networks and on FastActing (system.fast_acting), all interleaved; also plan()

@@ -1,6 +1,6 @@
 # ros_agent component (owned by AGENT): the ROS-free agent runtime (src/agent), the prospec_agent
 # node (src/ros/agent_*, src/nodes/prospec_agent_main.cpp), its tests and benchmark helpers.
-# See docs/architecture.md and docs/BENCHMARKS.md ("Agent node").
+# See docs/architecture.md and docs/studies/ros_loop.md ("Agent node").
 if(NOT TARGET prospec_core)
   message(STATUS "ros_agent: prospec_core not defined yet; agent targets skipped")
   return()
@@ -179,7 +179,7 @@ else()
 endif()
 
 # Benchmark helper: observation -> action latency and step rate of a running pair
-# (scripts/bench_agent.sh, docs/BENCHMARKS.md "Agent node").
+# (scripts/bench_agent.sh, docs/studies/ros_loop.md "Agent node").
 add_executable(prospec_agent_latency bench/agent_latency.cpp)
 target_include_directories(prospec_agent_latency SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(prospec_agent_latency ${catkin_LIBRARIES})

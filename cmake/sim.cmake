@@ -59,7 +59,7 @@ else()
   message(STATUS "prospec: no urdfdom, prospec_sim_urdf and its test (test_sim_urdf) are not built")
 endif()
 
-# Raw in-process simulator throughput (docs/BENCHMARKS.md, scripts/bench_sim.sh).
+# Raw in-process simulator throughput (docs/studies/simulator.md, scripts/bench_sim.sh).
 add_executable(prospec_sim_benchmark bench/sim_benchmark.cpp)
 target_link_libraries(prospec_sim_benchmark prospec_sim CLI11::CLI11)
 target_link_libraries(prospec_sim_benchmark prospec_warnings)

@@ -6,4 +6,4 @@ env:
   task: cheetah_run
   action_repeat: 4        # Table 14: 4 "otherwise". From state, 2 (SimbaV2's, MR.Q's: twice
                           # the updates in 100k env steps) gives ~100 more at 80-100k env steps
-                          # (docs/BENCHMARKS.md, issue 28's anchors): --set env.action_repeat=2
+                          # (docs/studies/dmc100k.md, issue 28's anchors): --set env.action_repeat=2

@@ -1,4 +1,4 @@
-# The earlier small-budget ProSpec vs ProSpec-NP comparison (docs/BENCHMARKS.md, "ProSpec
+# The earlier small-budget ProSpec vs ProSpec-NP comparison (docs/studies/learning_state.md, "ProSpec
 # against ProSpec-NP (small budget, state)"): the learning test's small-network settings,
 # 32k env steps, 3 seeds.  scripts/prospec_grid.py run grids/compare_cartpole_small.yaml --jobs 2
 name: compare_cartpole_small

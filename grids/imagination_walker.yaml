@@ -1,5 +1,5 @@
 # Issue 26 on the walker: the decayed latent-consistency term (TD-MPC2's shape, dynamics only),
-# which kept cartpole's imagined ranking right on three seeds (docs/BENCHMARKS.md, "Three seeds of
+# which kept cartpole's imagined ranking right on three seeds (docs/studies/planner_value.md, "Three seeds of
 # each shape"), against ProSpec without it, on walker_walk and walker_stand from state (the
 # state suite's settings). The suite's walker rows come from grids/learning_state.yaml, whose
 # cycle distance is the same (latent_mse). Then scripts/planner_check_variants.sh on each final

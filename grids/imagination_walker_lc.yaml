@@ -1,4 +1,4 @@
-# Issue 26, why the latent-consistency term breaks the walker's imagination (docs/BENCHMARKS.md,
+# Issue 26, why the latent-consistency term breaks the walker's imagination (docs/studies/imagination.md,
 # "Imagination against what followed": 28-54x worse than "nothing changes" at 20k env steps,
 # aux_loss 30x ProSpec's from 10k on and 74211 at 91k): the first 20k env steps of
 # imagination_walker's lc_dynamics_decay run again with train.csv's per-term columns

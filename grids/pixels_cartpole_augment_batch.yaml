@@ -1,4 +1,4 @@
-# Issue 25, the stall (docs/BENCHMARKS.md, "The plateau"): from state the same SAC schedule
+# Issue 25, the stall (docs/studies/pixels_cartpole.md, "The plateau"): from state the same SAC schedule
 # (discount, critic EMA, action repeat 8, 12.5k updates, batch 128) reaches 813 by 20k env steps,
 # so what holds the pixel agents at 200-550 is learning from pixels. Two suspects, one change each
 # against SAC alone under the CPU pixel profile (encoder at 1e-3, planner and ProSpec losses off:

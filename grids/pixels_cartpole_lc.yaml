@@ -1,6 +1,6 @@
 # Issue 26 item 5: the best imagination variant from state (lc_bound05: the decayed
 # latent-consistency term on the dynamics only, horizon 3, the couplings' scale clamp at 0.5;
-# walker_stand's imagined body within 0.1 m at the first step, docs/BENCHMARKS.md "Where the
+# walker_stand's imagined body within 0.1 m at the first step, docs/studies/imagination.md "Where the
 # imagination puts the walker") on cartpole_swingup from pixels to 30k env steps, against the
 # paper's objective under the same pixel settings. The paper's arm is grids/pixels_cartpole_shift.yaml's
 # ProSpec (same profile, shift, render 84; its seeds' first 30k env steps), so only the variant runs:

@@ -1,4 +1,4 @@
-# Issue 25, the plateau (docs/BENCHMARKS.md, "From pixels, cartpole_swingup"): the CPU pixel
+# Issue 25, the plateau (docs/studies/pixels_cartpole.md, "From pixels, cartpole_swingup"): the CPU pixel
 # profile's ProSpec run stalls at 200-275 from 40k env steps. Its encoder learns at 1e-4 while the
 # critic and actor learn at 1e-3; in DrQ and CURL the critic's loss moves the encoder at the
 # critic's rate (1e-3 on cartpole). These runs change the encoder's rate (and the auxiliary

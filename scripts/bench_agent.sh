@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Agent node benchmark (docs/BENCHMARKS.md, "Agent node"): agent steps/s of the whole ROS loop
+# Agent node benchmark (docs/studies/ros_loop.md, "Agent node"): agent steps/s of the whole ROS loop
 # (lock-step mujoco_sim + prospec_agent, reproducible mode: every step waits for its update)
 # against the headless trainer prospec_train on the same config, and observation -> action
 # latency with the planner, measured by prospec_agent_latency.

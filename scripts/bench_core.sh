@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Learning-core benchmarks (docs/BENCHMARKS.md, "Learning core"):
+# Learning-core benchmarks (docs/studies/learning_core.md, "Learning core"):
 #   scripts/bench_core.sh bench            GEMM rate, encoder scaling, update times, replay memory
 #   scripts/bench_core.sh learn [STEPS] [SEEDS...]
 #                                          state-based walker-walk SAC runs (default 20000 env

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ProSpec components benchmark (docs/BENCHMARKS.md, "ProSpec components"): one action at batch 1
+# ProSpec components benchmark (docs/studies/acting_and_planner.md, "ProSpec components"): one action at batch 1
 # with the planner (k=3 t=6, k=9 t=3) vs the plain policy, pixels and state; plan() and its
 # parts; one Learner::update() at batch 512 without / with the ProSpec losses and where the
 # extra time goes. Single thread, niced (the machine is shared).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Real-time mode benchmark (docs/BENCHMARKS.md, "Real-time mode"): the simulator free-running
+# Real-time mode benchmark (docs/studies/ros_loop.md, "Real-time mode"): the simulator free-running
 # at real_time_factor RTF (it steps on its own clock and holds the latest action between
 # answers), the agent in async mode acting on the newest observation while its learner trains
 # beside it; Table 14 networks and planner (k = 3, t = 6), walker_walk from state, batch 128.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Simulator benchmark (docs/BENCHMARKS.md, "Simulator"): raw in-process agent-steps/s and
+# Simulator benchmark (docs/studies/simulator.md, "Simulator"): raw in-process agent-steps/s and
 # render frames/s (prospec_sim_benchmark), then the mujoco_sim node in lock-step over ROS
 # against a responder that answers each observation at once, with and without 84x84 images,
 # and the ratio node / raw for the same render setting: ROUNDS rounds on walker_walk, then one

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The pixel step part by part (docs/BENCHMARKS.md, "The pixel step, part by part"): for each
+# The pixel step part by part (docs/RESULTS.md, "The pixel step, part by part"): for each
 # prospec_train build given and each learner thread count, a fresh walker_walk run from pixels
 # with the CPU pixel profile (ProSpec, k = 3, t = 6, batch 128) through its 1000 random env
 # steps, then `--profile-steps` agent steps timed part by part (render, act, each encoder pass,

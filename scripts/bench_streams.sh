@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Several simulators feeding one agent (docs/BENCHMARKS.md, "Several simulators"): train.launch
+# Several simulators feeding one agent (docs/studies/ros_loop.md, "Several simulators"): train.launch
 # sims:=N for N in 1 2 4, walker_walk, Table 14 networks and planner (k = 3, t = 6), lock-step,
 # reproducible rounds (one batched acting pass per round of N observations):
 #   - collection alone (sac.updates_per_step=0: the agent acts, stores, does not learn), state

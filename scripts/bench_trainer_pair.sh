@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Two prospec_train builds on the same short pixel run, back to back (docs/BENCHMARKS.md, "The
+# Two prospec_train builds on the same short pixel run, back to back (docs/studies/pixel_updates.md, "The
 # trainer's own profile"): wall time and agent steps/s of each, and whether every learning
 # column of train.csv and eval.csv came out identical (a speed change must not change a seed's run).
 #   usage: scripts/bench_trainer_pair.sh BEFORE_DIR AFTER_DIR [ENV_STEPS] [-- --set key=value ...]

@@ -7,7 +7,7 @@ export ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}"
 export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 # OpenBLAS picks its kernels from the CPU model. A CPU it does not know (these VMs report a
 # generic "Intel(R) Xeon(R) Processor") gets its Prescott (SSE3) kernels: GEMM 22 GFLOP/s on one
-# core here, 82 with SkylakeX's (docs/BENCHMARKS.md). Choose by the instruction sets the CPU
+# core here, 82 with SkylakeX's (docs/studies/learning_core.md). Choose by the instruction sets the CPU
 # reports, unless the user set OPENBLAS_CORETYPE.
 if [ -z "${OPENBLAS_CORETYPE:-}" ] && [ -r /proc/cpuinfo ]; then
   case " $(grep -m1 '^flags' /proc/cpuinfo) " in

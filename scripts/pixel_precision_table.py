@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""docs/BENCHMARKS.md's bf16 against fp32 table (issue 25 item 1): cartpole_swingup from pixels,
+"""docs/studies/pixels_cartpole.md's bf16 against fp32 table (issue 25 item 1): cartpole_swingup from pixels,
 two seeds per precision to 30k env steps, from the committed evaluation rows."""
 import csv, statistics as st
 def rows(p):

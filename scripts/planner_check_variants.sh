@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The planner's pick on one state checkpoint under several planner settings (issue 26,
-# docs/BENCHMARKS.md "Issue 26: what the planner's pick is worth, by planner setting"): as the run
+# docs/studies/planner_value.md "Issue 26: what the planner's pick is worth, by planner setting"): as the run
 # plans (k, t of the run), the critic alone (t = 0), wider candidates (temperature 2), more
 # candidates (k = 8) and both. Each writes runs/planner_check/<name>_<variant>/.
 #   usage: scripts/planner_check_variants.sh CHECKPOINT NAME [extra prospec_planner_check args]

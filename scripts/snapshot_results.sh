@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Copies grids' summaries, finished or not, into docs/results: the per-run evaluation rows
-# (summary.csv) and the table (results.md) behind docs/BENCHMARKS.md's figures, and each task's
+# (summary.csv) and the table (results.md) behind docs/RESULTS.md's figures, and each task's
 # curves, so that what a running grid has shown so far can be committed and checked; and each
 # run's own CSVs and status (docs/results/<name>_runs/, `prospec_grid.py archive`), from which
 # `prospec_grid.py restore` brings the finished runs back when runs/ is lost with a machine.

@@ -3,7 +3,7 @@
 # pixel update is 8-10 s on one core here (batch 512, fp32), days per run. This profile keeps
 # Table 14's networks, losses, schedules, k = 3, t = 6, U = 5 and the EMA rates and changes only
 # what the CPU needs and the augmentation that learns better under it, each value with its
-# reason (docs/BENCHMARKS.md, "Pixel updates in bf16" and "From pixels, cartpole_swingup: the
+# reason (docs/studies/pixel_updates.md and pixels_cartpole.md, "Pixel updates in bf16" and "From pixels, cartpole_swingup: the
 # CPU pixel profile").
 env:
   render_size: 84             # DrQ's frame, shifted below (Table 14 says "random crop"; CURL

@@ -3,7 +3,7 @@
 # slow on a CPU: network widths, the SAC batch, and the cycle loss's virtual trajectories
 # (Table 14's 128 starts x M = 10 = 1280 six-step round trips cost ~170 ms per update here, more
 # than everything else together). Kept from Table 14: k = 3, t = 6, U = 5, lambda_pred =
-# lambda_c = 1, the ramp-up, EMA rates and periods, the schedules. docs/BENCHMARKS.md ("CPU
+# lambda_c = 1, the ramp-up, EMA rates and periods, the schedules. docs/studies/state_profile.md ("CPU
 # profile") has its speed against Table 14's and what it may cost.
 env:
   observation: state

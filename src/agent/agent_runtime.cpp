@@ -111,6 +111,20 @@ struct AgentRuntime::Impl {
   // The last action was for an evaluation episode (the learner is paused for it); read by the
   // node's diagnostics from another thread.
   std::atomic<bool> evaluation_under_way{false};
+  // What the acting thread is doing that counts no env step, for the progress line (any thread
+  // reads): an evaluation's episode i of n ({0, 0}: none), a checkpoint being written.
+  std::atomic<int> evaluation_episode{0}, evaluation_episodes{0};
+  std::atomic<bool> saving{false};
+  struct Saving {  // `saving` while in scope
+    explicit Saving(std::atomic<bool>& flag) : flag_(flag) { flag_ = true; }
+    ~Saving() { flag_ = false; }
+    std::atomic<bool>& flag_;
+  };
+  void note_evaluation_progress() {
+    const auto [started, all] = episodes->evaluation_progress();
+    evaluation_episode = started;
+    evaluation_episodes = all;
+  }
 
   // Its thread runs one_update(), which uses the members above: stopped first of all in ~Impl,
   // so the order of the members does not matter.
@@ -166,6 +180,7 @@ struct AgentRuntime::Impl {
     const EvaluationsSoFar so_far{env_steps_now, eval_log->last_env_steps()};
     if (episodes) {
       episodes->restart(so_far);
+      note_evaluation_progress();
       return;
     }
     EpisodeBookSettings s;
@@ -199,6 +214,7 @@ struct AgentRuntime::Impl {
 
   void finish_episode(int stream) {
     const auto done = episodes->finish(stream);
+    note_evaluation_progress();
     if (done.mode.evaluation) {
       auto row = stats->evaluation_episode(done.mode.with_planner, done.episode_return,
                                            done.evaluation_complete);
@@ -224,6 +240,7 @@ struct AgentRuntime::Impl {
   void begin_segment(const AgentInput& in) {
     auto& s = streams[in.stream];
     if (in.first) episodes->begin(in.stream);
+    note_evaluation_progress();
     if (probe) probe->break_segment(in.stream);
     auto obs = replay_observation(in, true);
     episodes->mode(in.stream).evaluation ? agent->begin_evaluation_episode(obs, in.stream)
@@ -242,8 +259,11 @@ struct AgentRuntime::Impl {
     const double discount = in.terminal ? 0.0 : in.discount;
     agent->observe(s.prev_action, in.reward, discount, obs, in.last, in.stream);
     const auto due = episodes->training_step(agent->progress().env_steps);
-    if (due.autosave) saves->autosave(agent->progress().env_steps);
-    if (due.keep) saves->keep(*due.keep);
+    if (due.autosave || due.keep) {
+      const Saving saving_now(saving);
+      if (due.autosave) saves->autosave(agent->progress().env_steps);
+      if (due.keep) saves->keep(*due.keep);
+    }
   }
 
   void apply_planner_params() {
@@ -542,6 +562,7 @@ ServiceResult AgentRuntime::save_checkpoint(const std::string& path, bool includ
   m.learner->settle(m.agent_steps());
   m.learner->pause();
   try {
+    const Impl::Saving saving_now(m.saving);
     m.saves->save(result.path, include_replay);
     result.success = true;
     result.agent_steps = m.agent->progress().agent_steps;
@@ -643,6 +664,15 @@ bool AgentRuntime::learning_paused() const { return impl_->learner->held(); }
 
 bool AgentRuntime::evaluating() const { return impl_->evaluation_under_way.load(); }
 
+std::string AgentRuntime::activity() const {
+  if (impl_->saving) return "writing a checkpoint";
+  const int episode = impl_->evaluation_episode, episodes = impl_->evaluation_episodes;
+  if (episodes > 0) {
+    return "evaluating, episode " + std::to_string(episode) + " of " + std::to_string(episodes);
+  }
+  return "";
+}
+
 void AgentRuntime::finish_run() {
   auto& m = *impl_;
   std::lock_guard<std::mutex> lock(m.acting_mutex);
@@ -697,6 +727,7 @@ void AgentRuntime::shutdown() {
   m.learner->stop();
   if (m.options.save_on_shutdown) {
     use_torch_threads(m.config.system.acting_threads);
+    const Impl::Saving saving_now(m.saving);
     m.saves->final_autosave();
   }
 }

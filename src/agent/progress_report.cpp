@@ -47,6 +47,9 @@ std::string format_progress(const ProgressSample& previous, const ProgressSample
     // A loaded checkpoint set the counters back: this interval's steps cannot be counted.
     std::snprintf(tail, sizeof tail, "counters set back from %llu env steps (a checkpoint loaded)",
                   static_cast<unsigned long long>(previous.env_steps));
+  } else if ((steps == 0 || !(seconds > 0)) && !c.activity.empty()) {
+    std::snprintf(tail, sizeof tail, "no env step in the last %.0f s: %s", seconds,
+                  c.activity.c_str());
   } else if (steps == 0 || !(seconds > 0)) {
     std::snprintf(tail, sizeof tail,
                   "no env step in the last %.0f s (waiting for the simulator's observations, or a "

@@ -74,8 +74,9 @@ ActingModel::ActingModel(const Config& config, const AgentSpec& spec)
         Augmenter::centre_only(config.env.render_size, config.env.image_size));
   }
   // Only where it plans: for the plain policy alone the packed path saves ~0.5 ms per action
-  // while its sync (repacking) costs ~5 ms more than libtorch's copy (docs/BENCHMARKS.md); the
-  // ProSpec-MLP ablation's dynamics has no packed form, so it acts on libtorch throughout.
+  // while its sync (repacking) costs ~5 ms more than libtorch's copy
+  // (docs/studies/acting_and_planner.md); the ProSpec-MLP ablation's dynamics has no packed form,
+  // so it acts on libtorch throughout.
   auto* flow = dynamic_cast<FlowDynamics*>(dynamics_.get());
   if (config.system.fast_acting && device_.is_cpu() && planner_ && flow) {
     fast_ = std::make_unique<FastActing>();

@@ -112,7 +112,8 @@ torch::Tensor Augmenter::augment(const torch::Tensor& frames, at::Generator& gen
     const auto factor = (1.0 + config_.intensity_scale * noise.to(out.device())).view({n, 1, 1, 1});
     // In place where `out` is our own copy: a second tensor of the whole batch (650 MB for the
     // ProSpec sequences at batch 512) doubles the memory traffic and, past glibc's trim
-    // threshold, every update's page faults (3.1 s against 0.04 s measured, docs/BENCHMARKS.md).
+    // threshold, every update's page faults (3.1 s against 0.04 s measured,
+    // docs/studies/pixel_updates.md).
     const bool own = !out.storage().is_alias_of(frames.storage());
     out = own ? out.mul_(factor) : out * factor;
   }

@@ -24,7 +24,7 @@ torch::nn::Sequential two_layer_head(int64_t in, int64_t hidden, int64_t out) {
 
 // Each row scaled to unit L2 norm (BYOL's cosine), x / max(|x|, 1e-12) as F::normalize has it,
 // written as x * rsqrt(max(|x|^2, 1e-24)): normalize's backward through its broadcast division
-// took ~1 ms of a state update at 640 rows (docs/BENCHMARKS.md, "State update parts").
+// took ~1 ms of a state update at 640 rows (docs/studies/state_profile.md, "State update parts").
 torch::Tensor unit_rows(const torch::Tensor& x) {
   return x * x.square().sum(1, /*keepdim=*/true).clamp_min(1e-24).rsqrt();
 }

@@ -476,6 +476,7 @@ void AgentNode::print_progress_locked() {
   context.episodes = returns.size();
   context.last_return = returns.empty() ? NAN : returns.back();
   context.last_eval = runtime_->last_evaluation_return();
+  context.activity = runtime_->activity();
   const double wall = ros::WallTime::now().toSec();
   const agent::ProgressSample now{wall, runtime_->agent_steps() * task_.action_repeat,
                                   runtime_->updates()};

@@ -134,7 +134,7 @@ AgentNodeOptions read_agent_node_options(const ros::NodeHandle& nh) {
       profile = (std::filesystem::path(dir) / "cpu_pixels.yaml").string();
       ROS_INFO(
           "prospec_agent: pixels without a GPU (device cpu): the CPU pixel profile %s is in "
-          "force (bf16 encoder, batch 128; docs/BENCHMARKS.md); profile:=paper runs Table 14 "
+          "force (bf16 encoder, batch 128; docs/RESULTS.md); profile:=paper runs Table 14 "
           "as it is (8-10 s per update here), device:=cuda runs it on a GPU",
           profile.c_str());
     }

@@ -1,5 +1,5 @@
 // What the prospective planner does while collecting data, measured per training episode by
-// prospec_train (docs/BENCHMARKS.md "Why planning helps or not"):
+// prospec_train (docs/studies/planner_value.md "Why planning helps or not"):
 //   override_fraction   planned actions whose best candidate is not candidate 0, i.e. where
 //                       the planner replaced the plain policy's own draw (candidate 0 is the
 //                       sample ProSpec-NP would have executed);

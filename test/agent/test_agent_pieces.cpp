@@ -303,6 +303,18 @@ TEST(ProgressReport, AnIntervalWithoutStepsSaysSoInsteadOfAZeroEta) {
   EXPECT_EQ(line.find('\n'), std::string::npos);
 }
 
+// When the runtime says what it is doing, the line says that instead of the guess.
+TEST(ProgressReport, AnIntervalWithoutStepsSaysWhatTheRunIsDoingWhenKnown) {
+  ProgressContext c;
+  c.total_env_steps = 100000;
+  c.activity = "evaluating, episode 3 of 10";
+  const auto line = format_progress({0, 0, 0}, {10, 0, 0}, c);
+  EXPECT_NE(line.find("no env step in the last 10 s: evaluating, episode 3 of 10"),
+            std::string::npos)
+      << line;
+  EXPECT_EQ(line.find("waiting for the simulator"), std::string::npos) << line;
+}
+
 TEST(ProgressReport, CountersSetBackByALoadSayWhatHappened) {
   ProgressContext c;
   c.total_env_steps = 500000;

@@ -294,13 +294,18 @@ TEST(AgentRuntime, PlannerParametersAreCheckedAndApplyFromTheNextAction) {
   EXPECT_TRUE(params.enabled);
   EXPECT_EQ(params.k, 3);
   EXPECT_EQ(params.t, 2);
-  for (auto [k, t] : {std::pair{0, 2}, {3, 0}, {-1, 2}, {3, -4}, {1000, 2}, {3, 1000}}) {
+  for (auto [k, t] : {std::pair{0, 2}, {-1, 2}, {3, -4}, {1000, 2}, {3, 1000}}) {
     auto refused = agent.set_planner_params(k, t);
     EXPECT_FALSE(refused.success) << k << " " << t;
     EXPECT_FALSE(refused.message.empty());
     EXPECT_EQ(refused.params.k, 3);
     EXPECT_EQ(refused.params.t, 2);
   }
+  // t = 0 (the critic alone scores the k first actions), as prospec.planner_horizon takes it.
+  ASSERT_TRUE(agent.set_planner_params(3, 0).success);
+  auto zero = agent.on_observation(driver.next_input());
+  ASSERT_EQ(zero.candidates.size(), 3u);
+  for (const auto& c : zero.candidates) EXPECT_EQ(c.points.size(), 1u);  // t + 1
   auto ok = agent.set_planner_params(5, 4);
   ASSERT_TRUE(ok.success) << ok.message;
   EXPECT_EQ(agent.planner_params().k, 5);

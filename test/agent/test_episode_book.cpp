@@ -39,6 +39,25 @@ TEST(EpisodeBook, TrainsUntilAnEvaluationIsDueThenEvaluatesFromTheNextEpisode) {
   EXPECT_FALSE(book.begin(0).evaluation);
 }
 
+// The progress line's "evaluating, episode i of n": both modes' episodes count, the one running
+// included; {0, 0} outside an evaluation.
+TEST(EpisodeBook, AnEvaluationsProgressCountsTheEpisodesStartedOfBothModes) {
+  auto settings = every_1000(2);
+  settings.evaluation.planner_enabled = true;  // 2 with the policy, 2 with the planner
+  EpisodeBook book(1, settings, kStartEvaluated);
+  book.begin(0);
+  EXPECT_EQ(book.evaluation_progress(), (std::pair{0, 0}));  // training
+  book.training_step(1000);
+  book.finish(0);
+  for (int i = 1; i <= 4; ++i) {
+    EXPECT_TRUE(book.begin(0).evaluation);
+    EXPECT_EQ(book.evaluation_progress(), (std::pair{i, 4}));
+    book.finish(0);
+  }
+  EXPECT_EQ(book.evaluation_progress(), (std::pair{0, 0}));
+  EXPECT_FALSE(book.begin(0).evaluation);
+}
+
 TEST(EpisodeBook, AutosavesAtEachMultipleOfItsPeriod) {
   EpisodeBook book(1, every_1000(1, 500), kStartEvaluated);
   book.begin(0);

@@ -5,7 +5,7 @@ and position error from the imagination checks, the pick's gain with its standar
 from the checks' (sqrt(sum se^2) / n), the best candidate's gain against noise alone (k counted
 from the per-candidate rows in --per-check); a check the spec names but that is missing is one line on
 stderr, exit 1. Then the committed spec: every row it names is committed, so the tables in
-docs/BENCHMARKS.md recompute."""
+docs/studies/imagination.md recompute."""
 import csv
 import os
 import subprocess

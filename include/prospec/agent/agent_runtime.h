@@ -141,6 +141,9 @@ class AgentRuntime {
   bool learning_paused() const;
   // An evaluation episode is under way (no learning meanwhile). Any thread.
   bool evaluating() const;
+  // What the run does that counts no env step: "evaluating, episode i of n", "writing a
+  // checkpoint", or "" (the progress line's words for a pause in the env steps). Any thread.
+  std::string activity() const;
   // Whether training episodes act with the planner (true) or the policy alone, from the next
   // action on; evaluation episodes keep their protocol's mode. "" or why refused (switching on
   // a run without a planner). Any thread.

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "prospec/agent/evaluation_schedule.h"
@@ -55,6 +56,13 @@ class EpisodeBook {
   // An evaluation has episodes still to start or under way.
   bool evaluation_under_way() const {
     return evaluations_.evaluation_pending() || evaluation_running(-1);
+  }
+  // The evaluation under way: its episodes started so far (the one running counted) and in all;
+  // {0, 0} when none is.
+  std::pair<int, int> evaluation_progress() const {
+    if (!evaluation_under_way()) return {0, 0};
+    const int all = evaluations_.episodes_per_evaluation();
+    return {all - evaluations_.episodes_to_start(), all};
   }
   const EpisodeMode& mode(int stream) const { return episodes_[stream].mode; }
   // Evaluations every `every` env steps from `env_steps_now` on (one under way runs to its end).

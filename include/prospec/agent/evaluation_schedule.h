@@ -80,6 +80,12 @@ class EvaluationSchedule {
   EpisodeMode next_episode();
   // Episodes of the current evaluation are still to start.
   bool evaluation_pending() const { return !queue_.empty(); }
+  // How many: the current evaluation's episodes not yet started.
+  int episodes_to_start() const { return static_cast<int>(queue_.size()); }
+  // The episodes of one evaluation (both modes).
+  int episodes_per_evaluation() const {
+    return settings_.episodes * (settings_.planner_enabled ? 2 : 1);
+  }
   // An evaluation episode that started but will not finish (its simulator left or restarted)
   // runs again: the next episode to start takes its mode.
   void retry(const EpisodeMode& abandoned);

@@ -23,6 +23,9 @@ struct ProgressContext {
   double last_return = 0, last_eval = 0;  // NaN: none yet
   bool pixels = false;
   std::string device = "cpu";  // config system.device
+  // What the run is doing meanwhile, when known ("evaluating, episode 2 of 10"): said on a line
+  // whose interval had no env step, in place of the guess.
+  std::string activity;
 };
 
 // "1h05m", "12 min", "45 s".

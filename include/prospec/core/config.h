@@ -79,8 +79,8 @@ struct SacConfig {
   // Rows per encoder forward/backward chunk in every encoder pass of an update (0 = the whole
   // batch at once). Each chunk is its own conv node in the autograd graph, so the result is the
   // full-batch gradient up to float summation order. 64 because CPU conv backward here is
-  // super-linear above batch 128 (5.4x faster at 512, docs/BENCHMARKS.md). CPU only: on CUDA
-  // every pass is one (encode_in_chunks).
+  // super-linear above batch 128 (5.4x faster at 512, docs/studies/learning_core.md). CPU only: on
+  // CUDA every pass is one (encode_in_chunks).
   int encoder_micro_batch = 64;
 };
 
@@ -126,7 +126,7 @@ struct TrainConfig {
 struct SystemConfig {
   std::string device = "cpu";  // cpu | cuda (cuda: a clear error when torch sees no GPU)
   // libtorch intra-op threads for learning and for acting. Acting is batch 1: one thread is
-  // fastest there (docs/BENCHMARKS.md, "Thread counts"). learner_threads 0 = auto
+  // fastest there (docs/studies/ros_loop.md, "Thread counts"). learner_threads 0 = auto
   // (learner_threads_for): one run gets the machine's cores; a grid of runs side by side sets 1.
   int learner_threads = 0;
   int acting_threads = 1;
@@ -136,15 +136,15 @@ struct SystemConfig {
   int learner_threads_for(bool acting_alongside) const;
   // The acting copy's policy, critic and flow dynamics on packed weights without libtorch's
   // per-op dispatch (FastActing): the same actions and plans to float rounding, the same random
-  // draws, about 3x less planner time per action (docs/BENCHMARKS.md, "ProSpec components").
-  // CPU and planner only (device cuda, and the plain policy of ProSpec-NP, act on libtorch,
-  // whose sync is cheaper than repacking); false acts on the libtorch networks.
+  // draws, about 3x less planner time per action (docs/studies/acting_and_planner.md, "ProSpec
+  // components"). CPU and planner only (device cuda, and the plain policy of ProSpec-NP, act on
+  // libtorch, whose sync is cheaper than repacking); false acts on the libtorch networks.
   bool fast_acting = true;
   // The pixel encoder's arithmetic (EncoderCompute in networks.h): fp32, or bf16 for its
   // convolutions and fc (fp32 weights, gradients, optimiser state, losses and TD targets). On a
   // CPU with native bf16 (AVX512-BF16 or AMX) oneDNN runs a bf16 pixel update ~2-3x faster
-  // (docs/BENCHMARKS.md, "Pixel updates in bf16"); on one without, bf16 falls back to fp32
-  // with a one-line note. Table 14 says nothing of precision: fp32 is the reference.
+  // (docs/studies/pixel_updates.md, "Pixel updates in bf16"); on one without, bf16 falls back to
+  // fp32 with a one-line note. Table 14 says nothing of precision: fp32 is the reference.
   std::string encoder_precision = "fp32";  // fp32 | bf16
   // NHWC activations for the encoder's convolutions (channels-last, oneDNN's native layout).
   bool encoder_channels_last = false;
@@ -154,7 +154,7 @@ struct SystemConfig {
 // How camera images are rendered (the trainer's simulator; the ROS simulator node takes its
 // ~render_backend parameter instead).
 struct RenderConfig {
-  // osmesa | egl | auto. osmesa: Mesa's software GL, what docs/BENCHMARKS.md measured; egl: a GPU
+  // osmesa | egl | auto. osmesa: Mesa's software GL, what docs/RESULTS.md measured; egl: a GPU
   // through EGL (or Mesa surfaceless on a CPU: the same pixels, test_sim_render_backends); auto:
   // EGL where a context can be made, else OSMesa with a one-line log of why.
   std::string backend = "osmesa";

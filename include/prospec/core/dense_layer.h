@@ -2,8 +2,9 @@
 // One fully connected layer y = x W^T + b (optionally ReLU) for inference on a few rows, with its
 // weights packed once for that: the acting copy's planner runs the 1024-wide actor on 1 to 9 rows
 // and the critic on k (t+1) rows, where a BLAS call repacks the whole weight matrix every time
-// and libtorch's per-op dispatch costs more than the arithmetic (docs/BENCHMARKS.md, "ProSpec
-// components"). Free of torch: its users compile without the torch headers.
+// and libtorch's per-op dispatch costs more than the arithmetic
+// (docs/studies/acting_and_planner.md, "ProSpec components"). Free of torch: its users compile
+// without the torch headers.
 
 #include <cstdint>
 #include <vector>

@@ -1,7 +1,8 @@
 // glibc serves every allocation above 32 MB with mmap and returns it with munmap, so each SAC
 // update at batch 512 re-faults (and the kernel re-zeroes) gigabytes of fresh pages: that, not
-// the arithmetic, made updates super-linear in batch size here (docs/BENCHMARKS.md). Call once at
-// program start, before threads: big blocks then come from the heap and stay there for reuse.
+// the arithmetic, made updates super-linear in batch size here (docs/studies/learning_core.md).
+// Call once at program start, before threads: big blocks then come from the heap and stay there for
+// reuse.
 #pragma once
 
 #include <malloc.h>

@@ -117,10 +117,10 @@ void soft_update(const torch::nn::Module& online, torch::nn::Module& target, dou
 
 // The encoder on `obs` in passes of `chunk` rows (chunk <= 0: one pass), concatenated. Same
 // result as one pass (the encoder is per-sample); faster on CPU, where conv is super-linear in
-// batch size (docs/BENCHMARKS.md, "Learning core"). With grad, each chunk is its own conv node,
-// so the backward runs per chunk too. A CPU workaround only: on CUDA, where one large pass is
-// what the GPU is fast at, it is always one pass.
-// Checks throw_if_abandoned() (update_abandon.h) before each chunk.
+// batch size (docs/studies/learning_core.md, "Learning core"). With grad, each chunk is its own
+// conv node, so the backward runs per chunk too. A CPU workaround only: on CUDA, where one large
+// pass is what the GPU is fast at, it is always one pass. Checks throw_if_abandoned()
+// (update_abandon.h) before each chunk.
 torch::Tensor encode_in_chunks(EncoderImpl& encoder, const torch::Tensor& obs, int64_t chunk);
 
 }  // namespace prospec::core

@@ -55,7 +55,8 @@ struct ProSpecConfig {
   // Not in the paper (0 = the paper): adds this weight x sum over the U steps of the MSE between
   // the imagined latent z_hat_u and the target encoder's latent of o_u to eq. 4 (TD-MPC's latent
   // consistency), so that the planner's critic scores imagined latents from the distribution it
-  // was trained on (docs/algorithm.md sec. 2, BENCHMARKS "What the planner's choices are worth").
+  // was trained on (docs/algorithm.md sec. 2, docs/studies/planner_value.md, "What the planner's
+  // choices are worth").
   double latent_consistency_weight = 0.0;
   // Where the latent-consistency term's gradient goes (issue 26): "encoder" = through z_hat's
   // start latent into the online encoder as well as into the dynamics (as eq. 4's does);
@@ -82,7 +83,8 @@ struct ProSpecConfig {
   // the forward ones; "projected" = 1 - cos between q(g(z_check_0)) of the recovered start
   // latent and g_m(f_m(o_0)) of the real first observation (PlayVirtual's, target side without
   // gradient). Both add cycle_action_weight x the MSE of the recovered actions. Default: the one
-  // that learned best in the comparison of docs/BENCHMARKS.md (issue 9; walker_walk 3 seeds).
+  // that learned best in the comparison of docs/studies/faithfulness.md (issue 9; walker_walk 3
+  // seeds).
   std::string cycle_distance = "latent_mse";
   double cycle_action_weight = 1.0;  // weight of the recovered-action term of d in eq. 10
 };

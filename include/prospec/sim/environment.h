@@ -28,7 +28,7 @@ struct EnvironmentOptions {
   int action_repeat = 0;
   bool render = true;  // false: state only (no GL context at all)
   // The GL library that renders (render_backend.h). OSMesa by default: the figures in
-  // docs/BENCHMARKS.md were rendered with it; EGL gives the same pixels (test_sim_render_backends).
+  // docs/RESULTS.md were rendered with it; EGL gives the same pixels (test_sim_render_backends).
   RenderBackend render_backend = RenderBackend::kOsmesa;
   int image_width = 84, image_height = 84;
   int camera = 0;
