@@ -209,7 +209,7 @@ def readme_times(spec):
     rows = run_times(short)
     keep = {e["what"] for e in spec["run_times"] if e.get("readme")}
     return rows[:2] + [r for r in rows[2:] if r.split(" | ")[0].lstrip("| ") in keep
-                       or "estimate" in r]
+                       or "estimate" in r or "projected" in r]
 
 
 def pixel_curves(spec):
@@ -315,7 +315,26 @@ def run_times(spec):
             rows.append([f"walker_walk from pixels, ProSpec: {n} agent steps at {est['label']} "
                          "s per step",
                          span([n * s for s in steps], hours) + " (estimate)", "-", "-"])
+    ros = spec.get("ros_walker_rate")
+    if ros and exists(ros["file"]):
+        rate = ros_learning_rate(path(ros["file"]))
+        rows.append([ros["what"], hours(ros["total_env_steps"] / rate) + " (projected)", "-",
+                     f"{ros['action_repeat'] / rate:.2f}"])
     return table(["run (to 100k env steps)", "wall time per run", "runs", "s per agent step"], rows)
+
+
+def ros_learning_rate(progress_file):
+    """The median env steps/s of the agent node's progress lines once it updates (the lines of
+    docs/results/ros_walker_step/*.txt: "... | N updates | R env steps/s | ETA ...")."""
+    rates = []
+    for line in open(progress_file):
+        m = re.search(r"\| (\d+) updates \| ([\d.]+) env steps/s", line)
+        if m and int(m.group(1)) > 0:
+            rates.append(float(m.group(2)))
+    if not rates:
+        raise TablesError(f"{progress_file}: no progress line with updates")
+    rates.sort()
+    return rates[len(rates) // 2] if len(rates) % 2 else sum(rates[len(rates) // 2 - 1:][:2]) / 2
 
 
 # ---- raw benchmark outputs ------------------------------------------------------------------

@@ -88,6 +88,12 @@ run_times:
 pixel_walker_estimate: {from: "cartpole_swingup from pixels, ProSpec", agent_steps: 50000,
                         label: "the cartpole ProSpec pixel runs'"}
 
+# The main job through ROS: its progress lines' median rate once learning runs (a few minutes
+# of a fresh train_walker.launch, docs/results/ros_walker_step/README.md), projected to 100k.
+ros_walker_rate: {file: docs/results/ros_walker_step/after_one_arena.txt, action_repeat: 2,
+                  total_env_steps: 100000,
+                  what: "walker_walk from pixels, ProSpec, through train_walker.launch: its first minutes of learning"}
+
 # Raw benchmark outputs.
 speed:
   updates: docs/results/pixel_precision_bench.txt
