@@ -23,20 +23,10 @@ if [ "$mode" = slow ]; then
 fi
 out="$(mktemp -d /tmp/prospec_agent_signal.XXXXXX)"
 lpid=""
+# shellcheck source=stop_roslaunch.sh
+. "$(dirname "${BASH_SOURCE[0]}")/stop_roslaunch.sh"
 cleanup() {
-  # Ctrl-C first: roslaunch then ends the nodes and the master it started (its escalation takes
-  # up to 17 s); SIGKILL to it alone would leave them running.
-  if [ -n "$lpid" ] && kill -0 "$lpid" 2>/dev/null; then
-    kill -INT "$lpid"
-    for _ in $(seq 200); do
-      kill -0 "$lpid" 2>/dev/null || break
-      sleep 0.1
-    done
-    if kill -0 "$lpid" 2>/dev/null; then
-      pkill -9 -P "$lpid" || true
-      kill -9 "$lpid" || true
-    fi
-  fi
+  stop_roslaunch "$lpid" 200
   rm -rf "$out"
 }
 trap cleanup EXIT

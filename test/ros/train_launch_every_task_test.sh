@@ -12,18 +12,10 @@ train="$2"
 limit="${PROSPEC_FIRST_UPDATE_LIMIT_S:-90}"
 out="$(mktemp -d /tmp/prospec_every_task.XXXXXX)"
 lpid=""
+# shellcheck source=stop_roslaunch.sh
+. "$(dirname "${BASH_SOURCE[0]}")/stop_roslaunch.sh"
 stop_launch() {
-  if [ -n "$lpid" ] && kill -0 "$lpid" 2>/dev/null; then
-    kill -INT "$lpid"
-    for _ in $(seq 250); do
-      kill -0 "$lpid" 2>/dev/null || break
-      sleep 0.1
-    done
-    if kill -0 "$lpid" 2>/dev/null; then
-      pkill -9 -P "$lpid" || true
-      kill -9 "$lpid" || true
-    fi
-  fi
+  stop_roslaunch "$lpid" 250
   lpid=""
 }
 trap 'stop_launch; rm -rf "$out"' EXIT
