@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <thread>
 
 #include <fstream>
@@ -238,6 +239,12 @@ int SystemConfig::learner_threads_for(bool acting_alongside) const {
   int cores = sched_getaffinity(0, sizeof set, &set) == 0
                   ? CPU_COUNT(&set)
                   : static_cast<int>(std::thread::hardware_concurrency());
+  // OMP_NUM_THREADS, where set, caps it: the usual way to say "this many threads" to a
+  // libtorch program (the grids and the tests set 1).
+  if (const char* omp = std::getenv("OMP_NUM_THREADS")) {
+    const int wanted = std::atoi(omp);
+    if (wanted > 0) cores = std::min(cores, wanted);
+  }
   cores = std::max(cores, 1);
   return acting_alongside ? std::max(1, cores - 1) : cores;
 }

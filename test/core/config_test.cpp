@@ -2,7 +2,13 @@
 // trip, and the shipped config files.
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <optional>
+#include <string>
 #include <utility>
 #include <variant>
 
@@ -33,6 +39,34 @@ TEST(ConfigTest, DefaultsAreTable14) {
   EXPECT_EQ(c.env.frame_stack, 3);
   EXPECT_EQ(c.sac.initial_random_env_steps, 1000);
   EXPECT_EQ(c.prospec.planner_candidates, 3);
+}
+
+// learner_threads 0: the process's cores (one fewer beside async acting), capped by
+// OMP_NUM_THREADS where it is set; a number given is taken as it is.
+TEST(ConfigTest, AutoLearnerThreadsAreTheCoresCappedByOmpNumThreads) {
+  const char* was = std::getenv("OMP_NUM_THREADS");
+  const std::optional<std::string> saved = was ? std::optional<std::string>(was) : std::nullopt;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+  const int cores = CPU_COUNT(&set);
+  SystemConfig system;
+  ASSERT_EQ(system.learner_threads, 0);
+  unsetenv("OMP_NUM_THREADS");
+  EXPECT_EQ(system.learner_threads_for(false), cores);
+  EXPECT_EQ(system.learner_threads_for(true), std::max(1, cores - 1));
+  setenv("OMP_NUM_THREADS", "1", 1);
+  EXPECT_EQ(system.learner_threads_for(false), 1);
+  EXPECT_EQ(system.learner_threads_for(true), 1);
+  setenv("OMP_NUM_THREADS", "not a number", 1);
+  EXPECT_EQ(system.learner_threads_for(false), cores);
+  system.learner_threads = 3;
+  EXPECT_EQ(system.learner_threads_for(false), 3);
+  if (saved) {
+    setenv("OMP_NUM_THREADS", saved->c_str(), 1);
+  } else {
+    unsetenv("OMP_NUM_THREADS");
+  }
 }
 
 TEST(ConfigTest, ErrorsNameTheKey) {
