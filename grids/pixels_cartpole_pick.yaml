@@ -5,6 +5,8 @@
 # each ends within a session and its rows are archived (snapshot_results.sh) and restored on
 # the next machine (prospec_grid.py restore).
 #   scripts/prospec_grid.py run grids/pixels_cartpole_pick.yaml --jobs 1
+# Binary: prospec_train built at commit 8b6bcce (its learning code is every later run's until it
+# changes; rebuild that commit for the rest of the grid, or rerun every seed with a new one).
 name: pixels_cartpole_pick
 obs: pixels
 profile: config/profiles/cpu_pixels.yaml
