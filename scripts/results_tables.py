@@ -323,6 +323,51 @@ def run_times(spec):
     return table(["run (to 100k env steps)", "wall time per run", "runs", "s per agent step"], rows)
 
 
+def permutation_p(a, b):
+    """Two-sided exact permutation test of mean(a) - mean(b): the share of all splits of the
+    pooled values into groups of len(a) and len(b) whose |difference| is at least the observed."""
+    import itertools
+    pooled, n = a + b, len(a)
+    observed = abs(sum(a) / len(a) - sum(b) / len(b))
+    hits = total = 0
+    for idx in itertools.combinations(range(len(pooled)), n):
+        x = [pooled[i] for i in idx]
+        y = [pooled[i] for i in range(len(pooled)) if i not in idx]
+        hits += abs(sum(x) / len(x) - sum(y) / len(y)) >= observed - 1e-9
+        total += 1
+    return hits / total
+
+
+def pick_control(spec):
+    """The pixel control of what the pick by CQ adds: each variant's finished seeds (their last
+    evaluation at the grid's end) at the checkpoints and in AUC, and ProSpec against random-pick
+    and ProSpec-NP by an exact two-sided permutation test over seeds."""
+    pc = spec["pick_control"]
+    summary, end = pc["summary"], pc["end_env_steps"]
+    if not exists(summary):
+        return [f"Not yet run (`scripts/prospec_grid.py run {pc['grid']}`)."]
+    rows, finals = [], {}
+    for variant, label in pc["variants"].items():
+        curves = imag.seed_curves(path(summary), pc["task"], variant)
+        done = [c for c in curves.values() if c and c[-1]["env_steps"] >= end]
+        running = len(curves) - len(done)
+        finals[variant] = [grid.at_step(c, end) for c in done]
+        cells = [imag.cell([grid.at_step(c, st) for c in done], 1) for st in pc["at"]]
+        rows.append([label, len(done), running] + cells +
+                    [imag.cell([grid.area_under_curve(c) for c in done], 1)])
+    out = table(["variant", "seeds done", "running"] + [f"at {st // 1000}k" for st in pc["at"]]
+                + ["AUC"], rows)
+    base = finals.get("prospec", [])
+    for other in ("random_pick", "prospec_np"):
+        o = finals.get(other, [])
+        if len(base) >= 2 and len(o) >= 2:
+            diff = sum(base) / len(base) - sum(o) / len(o)
+            out += ["", f"ProSpec - {pc['variants'][other]} at {end // 1000}k: {diff:+.1f}, "
+                        f"exact permutation p = {permutation_p(base, o):.3f} "
+                        f"({len(base)} and {len(o)} seeds)."]
+    return out
+
+
 def ros_learning_rate(progress_file):
     """The median env steps/s of the agent node's progress lines once it updates (the lines of
     docs/results/ros_walker_step/*.txt: "... | N updates | R env steps/s | ETA ...")."""
@@ -394,7 +439,8 @@ def speed_acting(spec):
 
 def step_profiles(spec):
     """scripts/bench_step_profile.sh's tables side by side, one column pair per file (its
-    heading line says the task, the steps and the thread counts): every part to depth 2."""
+    heading line says the task, the steps and the thread counts): the step's parts to depth 1,
+    the update's to depth 2."""
     files = sorted(glob.glob(path(spec["speed"]["step_profiles"])))
     if not files:
         return ["Not yet run (`scripts/bench_step_profile.sh OUT_DIR BUILD_DIR`; its tables go to "
@@ -412,7 +458,10 @@ def step_profiles(spec):
                 continue
             label = m.group(1).rstrip()
             depth = (len(label) - len(label.lstrip())) // 2
-            if depth > 2:
+            if depth == 0:
+                top = label.strip()
+            # The update's parts to depth 2; the step's to depth 1 (render is env_step whole).
+            if depth > 2 or (depth == 2 and top != "update"):
                 continue
             key = (depth, label.strip())
             if key not in values:
@@ -497,7 +546,7 @@ def soak(spec):
                   "stalls > 1 s / longest", "Ctrl-C to gone"], rows)
 
 
-BLOCKS = {"readme_headline": readme_headline, "readme_times": readme_times,
+BLOCKS = {"pick_control": pick_control, "readme_headline": readme_headline, "readme_times": readme_times,
           "state_headline": state_headline, "state_settings": state_settings,
           "pixels_headline": pixels_headline, "pixel_curves": pixel_curves, "ablation": ablation,
           "planner_pick": planner_pick, "run_times": run_times, "speed_updates": speed_updates,

@@ -94,6 +94,12 @@ ros_walker_rate: {file: docs/results/ros_walker_step/after_one_arena.txt, action
                   total_env_steps: 100000,
                   what: "walker_walk from pixels, ProSpec, through train_walker.launch: its first minutes of learning"}
 
+# The pixel control of the pick (grids/pixels_cartpole_pick.yaml).
+pick_control: {grid: grids/pixels_cartpole_pick.yaml, summary: docs/results/pixels_cartpole_pick_summary.csv,
+               task: cartpole_swingup, end_env_steps: 30000, at: [25000, 30000],
+               variants: {prospec: "ProSpec (the pick by CQ)", random_pick: "random-pick (one of the same k at random)",
+                          prospec_np: "ProSpec-NP (the policy alone)"}}
+
 # Raw benchmark outputs.
 speed:
   updates: docs/results/pixel_precision_bench.txt

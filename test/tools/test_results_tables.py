@@ -160,22 +160,45 @@ def main():
                     "part                                             ms/step  % of step  calls/step\n"
                     f"{'step':<46} {812.5:9.2f} {100.0:8.1f} {1.0:11.2f}\n"
                     f"{'  act':<46} {3.1:9.2f} {0.4:8.1f} {1.0:11.2f}\n"
-                    f"{'  update':<46} {790.0:9.2f} {97.2:8.1f} {1.0:11.2f}\n"
-                    f"{'    critic':<46} {400.0:9.2f} {49.2:8.1f} {1.0:11.2f}\n"
+                    f"{'    plan_or_policy':<46} {1.3:9.2f} {0.2:8.1f} {1.0:11.2f}\n"
+                    f"{'update':<46} {790.0:9.2f} {97.2:8.1f} {1.0:11.2f}\n"
+                    f"{'  critic':<46} {600.0:9.2f} {73.8:8.1f} {1.0:11.2f}\n"
+                    f"{'    target':<46} {400.0:9.2f} {49.2:8.1f} {1.0:11.2f}\n"
                     f"{'      deep':<46} {10.0:9.2f} {1.2:8.1f} {1.0:11.2f}\n")
         with open(os.path.join(res, "step_profile_main_t2.txt"), "w") as f:
             f.write("step profile: walker_walk from pixels, 60 agent steps from 1120 env steps, "
                     "learner threads 2, acting threads 1\n"
                     "part                                             ms/step  % of step  calls/step\n"
                     f"{'step':<46} {500.0:9.2f} {100.0:8.1f} {1.0:11.2f}\n"
-                    f"{'  update':<46} {480.0:9.2f} {96.0:8.1f} {1.0:11.2f}\n")
+                    f"{'update':<46} {480.0:9.2f} {96.0:8.1f} {1.0:11.2f}\n")
         prof = show("step_profiles")
         check("| step | 812.50 | 100.0 | 500.00 | 100.0 |" in prof
-              and "| &nbsp;&nbsp;update | 790.00 | 97.2 | 480.00 | 96.0 |" in prof
+              and "| update | 790.00 | 97.2 | 480.00 | 96.0 |" in prof
               and "| &nbsp;&nbsp;act | 3.10 | 0.4 | - | - |" in prof
-              and "| &nbsp;&nbsp;&nbsp;&nbsp;critic | 400.00 | 49.2 | - | - |" in prof
-              and "deep" not in prof and "learner threads 2" in prof and "60 agent steps" in prof,
-              "step profiles side by side: their parts to depth 2, with their header lines")
+              and "| &nbsp;&nbsp;&nbsp;&nbsp;target | 400.00 | 49.2 | - | - |" in prof
+              and "plan_or_policy" not in prof and "deep" not in prof
+              and "learner threads 2" in prof and "60 agent steps" in prof,
+              "step profiles side by side: the step's parts to depth 1, the update's to depth 2")
+
+        # The pixel pick control: two finished seeds a variant and one running.
+        check("Not yet run" in show("pick_control") or "running" in show("pick_control"),
+              "the pick control before or while its runs go")
+        rows = []
+        for variant, finals_ in (("prospec", (300.0, 320.0)), ("random_pick", (200.0, 210.0)),
+                                 ("prospec_np", (250.0, 260.0))):
+            for seed, final in enumerate(finals_, start=1):
+                for st in range(0, 30001, 5000):
+                    rows.append({"task": "cartpole_swingup", "variant": variant, "seed": seed,
+                                 "env_steps": st, "eval_return": final if st == 30000 else st / 100,
+                                 "policy_return": 0, "planner_return": "nan"})
+        rows += [{"task": "cartpole_swingup", "variant": "prospec", "seed": 3, "env_steps": 0,
+                  "eval_return": 10.0, "policy_return": 0, "planner_return": "nan"}]
+        write_csv(os.path.join(res, "pixels_cartpole_pick_summary.csv"), rows)
+        pick = show("pick_control")
+        check("| ProSpec (the pick by CQ) | 2 | 1 | 250.0 +- 0.0 (2) | 310.0 +- 14.1 (2) |" in pick
+              and "ProSpec - random-pick (one of the same k at random) at 30k: +105.0, exact "
+                  "permutation p = 0.333 (2 and 2 seeds)" in pick,
+              "the pick control: the finished seeds, and the exact permutation test")
 
         page = os.path.join(tmp, "page.md")
         good = "x\n<!-- results_tables: ablation -->\n<!-- end results_tables -->\n"
