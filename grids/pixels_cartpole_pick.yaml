@@ -7,6 +7,11 @@
 #   scripts/prospec_grid.py run grids/pixels_cartpole_pick.yaml --jobs 1
 # Binary: prospec_train built at commit 8b6bcce (its learning code is every later run's until it
 # changes; rebuild that commit for the rest of the grid, or rerun every seed with a new one).
+# ProSpec and ProSpec-NP seeds 1-3 are the 100k grid pixels_cartpole_shift's first 30k env
+# steps where a run here gives the same rows (seed 1 of each, rerun with this binary, did to the
+# last digit): `scripts/prospec_grid.py restore grids/pixels_cartpole_pick.yaml
+# docs/results/pixels_cartpole_shift_runs --first-part`; the two whose evaluations a resume
+# shifted (ProSpec s3, ProSpec-NP s1) are run here.
 name: pixels_cartpole_pick
 obs: pixels
 profile: config/profiles/cpu_pixels.yaml

@@ -6,7 +6,7 @@
   scripts/prospec_grid.py summarize DIR
   scripts/prospec_grid.py status DIR
   scripts/prospec_grid.py archive DIR DEST
-  scripts/prospec_grid.py restore GRID.yaml SOURCE [--out DIR]
+  scripts/prospec_grid.py restore GRID.yaml SOURCE [--out DIR] [--first-part]
   scripts/prospec_grid.py check GRID.yaml|DIR [...] [--trainer PATH]
 
 A grid file (see grids/*.yaml) names the runs:
@@ -45,6 +45,10 @@ existed) a committed summary.csv, whose evaluation rows become eval.csv of each 
 the grid's env steps; those runs have no train.csv, so their wall time, speed and planner
 columns are unknown and the summary says how many such runs it covers. A run not finished in
 SOURCE is not restored (without its checkpoint it starts again), nor one DIR already has.
+`--first-part`: SOURCE is the archive of a longer grid with the same runs (a 100k grid for a 30k
+one): each run's rows up to this grid's env steps, for a trainer shown to reproduce that run
+(rerun one seed and compare its rows first); their status says so and gives no wall time. A run
+without an evaluation at exactly that step (a resume shifted its evaluations) is not taken.
 
 `check` sets each task and variant of the grids up as its first run would start (`prospec_train
 --check`: config, profile, overrides, simulator and agent, nothing trained or written), one line
@@ -181,6 +185,8 @@ def restore(args):
     out = os.path.abspath(args.out or os.path.join(ROOT, "runs", "grid_" + grid["name"]))
     lock = lock_dir(out)  # noqa: F841 (not beside a live grid's runs)
     from_summary = os.path.isfile(args.source)
+    if from_summary and args.first_part:
+        raise GridError("--first-part takes a grid's archive directory, not a summary.csv")
     rows = restore_rows(args.source) if from_summary else {}
     if not from_summary and not os.path.isdir(args.source):
         raise GridError(f"{args.source}: neither an archive directory nor a summary.csv")
@@ -213,13 +219,45 @@ def restore(args):
                 skipped.append(name)
                 continue
             os.makedirs(r["dir"], exist_ok=True)
-            for f in RUN_FILES:
-                if os.path.exists(os.path.join(src, f)):
-                    shutil.copyfile(os.path.join(src, f), os.path.join(r["dir"], f))
+            if args.first_part:
+                if not restore_first_part(src, r, args.source):
+                    shutil.rmtree(r["dir"])
+                    skipped.append(name)
+                    continue
+            else:
+                for f in RUN_FILES:
+                    if os.path.exists(os.path.join(src, f)):
+                        shutil.copyfile(os.path.join(src, f), os.path.join(r["dir"], f))
         restored += 1
     print(f"restore: {restored} finished runs -> {out}"
           + (f"; not finished there, will start again: {', '.join(skipped)}" if skipped else ""))
     return 0
+
+
+def restore_first_part(src, run, source):
+    """A longer grid's finished run as this grid's run: its eval.csv and train.csv rows up to
+    this grid's total_env_steps (the same run's first part where the trainer reproduces it,
+    which the user has checked: `restore --first-part`). No wall time: the run's was longer.
+    False, nothing written, when it has no evaluation at exactly that step (it ended before, or
+    a resume shifted its evaluations: a run of this grid would not give its rows)."""
+    total = total_env_steps(run)
+    with open(os.path.join(src, "eval.csv")) as fin:
+        if not any(int(float(r["env_steps"])) == total for r in csv.DictReader(fin)):
+            return False
+    for f in ("eval.csv", "train.csv"):
+        path = os.path.join(src, f)
+        if not os.path.exists(path):
+            continue
+        with open(path) as fin:
+            rows = list(csv.DictReader(fin))
+        with open(os.path.join(run["dir"], f), "w", newline="") as fout:
+            w = csv.DictWriter(fout, fieldnames=list(rows[0]) if rows else [])
+            w.writeheader()
+            w.writerows(r for r in rows if int(float(r["env_steps"])) <= total)
+    write_status(run["dir"], {"state": "done", "task": run["task"], "variant": run["variant"],
+                              "seed": run["seed"], "restored_from": source,
+                              "first_part_to_env_steps": total})
+    return True
 
 
 def read_status(run_dir):
@@ -724,6 +762,9 @@ def main():
     p.add_argument("grid")
     p.add_argument("source")
     p.add_argument("--out", help="grid directory (default runs/grid_<name>)")
+    p.add_argument("--first-part", action="store_true",
+                   help="SOURCE is a longer grid's archive: take each run's rows up to this "
+                        "grid's total_env_steps (where the trainer reproduces that run)")
     p = sub.add_parser("check", help="set each task and variant up as its run would start")
     p.add_argument("grids", nargs="+", help="grid files, or directories of them")
     p.add_argument("--trainer", help="prospec_train binary (default: the build's)")

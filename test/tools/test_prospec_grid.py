@@ -6,7 +6,8 @@ run's, no evaluation row is doubled, and the summary's rows are the per-run eval
 The curve averages seeds at the step each evaluation was due, however far a resume shifted it.
 Archived and restored into an empty directory (as on a new machine), the finished runs are
 skipped by `run` and summarised as before; restored from the summary.csv alone, likewise, with
-the runs that had not finished left to start again.
+the runs that had not finished left to start again; a longer grid's runs restored as a shorter
+one's first part (`restore --first-part`), those with shifted evaluations left out.
 
   test_prospec_grid.py --trainer PATH/prospec_train
 """
@@ -148,6 +149,42 @@ def restored_and_skipped(args, check, tmp, grid, out, results):
           f"a missing source is one line, exit 2: {bad.stderr.strip()}")
 
 
+def first_part_restored(check, tmp):
+    """`restore --first-part`: a longer grid's finished runs as a shorter grid's, their rows up to
+    its env steps; a run whose evaluations a resume shifted off the schedule is left to run."""
+    archive = os.path.join(tmp, "longer")
+    for seed, steps in ((3, (0, 2000, 4000, 6000)), (4, (0, 2528, 4528, 6528))):
+        d = os.path.join(archive, "cartpole_swingup", "prospec", f"s{seed}")
+        os.makedirs(d)
+        with open(os.path.join(d, "eval.csv"), "w") as f:
+            f.write("env_steps,mean_return\n" + "".join(f"{st},{st / 10}\n" for st in steps))
+        with open(os.path.join(d, "train.csv"), "w") as f:
+            f.write("episode,env_steps,return\n"
+                    + "".join(f"{e},{1000 * e},{e}.5\n" for e in range(1, 7)))
+        with open(os.path.join(d, "status.json"), "w") as f:
+            f.write('{"state": "done", "wall_s": 99.0}')
+    grid = os.path.join(tmp, "shorter.yaml")
+    write_grid(grid, "shorter", {"prospec": "[]"})
+    with open(grid) as f:
+        text = f.read().replace("seeds: [3]", "seeds: [3, 4]")
+    with open(grid, "w") as f:
+        f.write(text)
+    out = os.path.join(tmp, "shorter_out")
+    r = grid_tool("restore", grid, archive, "--out", out, "--first-part")
+    check(r.returncode == 0 and "1 finished runs" in r.stdout and "prospec/s4" in r.stdout,
+          f"restore --first-part: {r.stdout.strip()}")
+    run3 = os.path.join(out, "cartpole_swingup", "prospec", "s3")
+    check([x["env_steps"] for x in rows(os.path.join(run3, "eval.csv"))] == ["0", "2000", "4000"]
+          and rows(os.path.join(run3, "train.csv"))[-1]["env_steps"] == str(STEPS),
+          "its rows up to the shorter grid's env steps")
+    with open(os.path.join(run3, "status.json")) as f:
+        status = f.read()
+    check('"first_part_to_env_steps": 4000' in status and "wall_s" not in status,
+          "its status says so, without the longer run's wall time")
+    check(not os.path.exists(os.path.join(out, "cartpole_swingup", "prospec", "s4")),
+          "the shifted run is not taken")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--trainer", required=True)
@@ -235,6 +272,8 @@ def main():
     restored_and_skipped(args, check, tmp, grid, out, results)
     # 6. Checked before running.
     checked_before_running(args, check, tmp)
+    # 7. A longer grid's runs as a shorter one's first part.
+    first_part_restored(check, tmp)
     if failures:
         print(f"{len(failures)} check(s) failed; files kept in {tmp}")
         return 1
