@@ -21,6 +21,10 @@ cmake --build . --target prospec_agent mujoco_sim agent_test_node test_agent_run
 rm -rf "$logs" && mkdir -p "$logs"
 # exitcode=0: reports are judged below, not by each process's exit status.
 export TSAN_OPTIONS="log_path=$logs/report exitcode=0 second_deadlock_stack=1"
+# One libtorch thread per learner (system.learner_threads auto reads it): Debian's libgomp is not
+# a TSAN build, so its worker threads' synchronisation is invisible to TSAN; the runs checked
+# here are the ones our own threads (acting, learner, ROS callbacks) make.
+export OMP_NUM_THREADS=1
 status=0
 ./devel/lib/prospec/test_agent_runtime || status=1
 (
