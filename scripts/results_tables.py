@@ -23,6 +23,7 @@ brackets. A grid whose files are not there yet reads "not yet run".
 """
 import csv
 import glob
+import itertools
 import json
 import math
 import os
@@ -326,7 +327,6 @@ def run_times(spec):
 def permutation_p(a, b):
     """Two-sided exact permutation test of mean(a) - mean(b): the share of all splits of the
     pooled values into groups of len(a) and len(b) whose |difference| is at least the observed."""
-    import itertools
     pooled, n = a + b, len(a)
     observed = abs(sum(a) / len(a) - sum(b) / len(b))
     hits = total = 0
